@@ -1,0 +1,35 @@
+"""Typed errors of seesaw_ros. Each message names the offending item and value."""
+
+from __future__ import annotations
+
+
+class SeesawError(Exception):
+    """Base of every error the rig raises on purpose."""
+
+
+class ParameterError(SeesawError, ValueError):
+    """A model parameter is missing, unknown, non-finite or out of its allowed range."""
+
+
+class ParameterFileError(ParameterError):
+    """A parameter file cannot be read or holds unknown keys."""
+
+
+class WindSpecError(SeesawError, ValueError):
+    """A wind schedule or wind command is malformed or out of range."""
+
+
+class SimulationError(SeesawError):
+    """The simulator was used wrongly (for example advanced past the wind schedule)."""
+
+
+class AnalysisError(SeesawError, ValueError):
+    """The signal analysis was given inconsistent input."""
+
+
+class BagError(SeesawError):
+    """A bag is missing, empty, truncated, corrupt or cannot be written."""
+
+
+class ExperimentError(SeesawError, ValueError):
+    """An experiment file is malformed."""
