@@ -1,0 +1,1 @@
+"""Online signal analysis: cycle amplitudes, frequency, growth rate, onset state machine."""

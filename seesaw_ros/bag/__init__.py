@@ -1,0 +1,1 @@
+"""Bag I/O on rosbags: crash-safe recording, recovery, reading, export and info."""

@@ -1,0 +1,1 @@
+"""Theory: linear stability (eigenvalues and harmonic balance), optimum tuning, asymptotics."""

@@ -1,0 +1,136 @@
+"""Piecewise-linear wind schedule: breakpoints (t, U), kicks, and how far it is known."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from seesaw_ros.errors import WindSpecError
+
+
+@dataclass(frozen=True)
+class Kick:
+    """A velocity impulse: psi' jumps by ``dpsi`` at time ``t`` (nondimensional tau)."""
+
+    t: float
+    dpsi: float
+
+
+@dataclass(frozen=True)
+class Plateau:
+    """A constant-wind interval [t0, t1) at wind ``u``; ``leg`` is 'up', 'down' or 'flat'."""
+
+    t0: float
+    t1: float
+    u: float
+    leg: str = "flat"
+
+
+@dataclass(frozen=True)
+class WindSchedule:
+    """U(t) through breakpoints, linear in between, held at the last value afterwards.
+
+    Two breakpoints at the same time make a step: the later value applies from that time on.
+    ``horizon`` is the time up to which the schedule is authoritative; a simulator must not
+    integrate past it (it waits for more schedule). ``math.inf`` means final.
+
+    Attributes:
+        times: breakpoint times, non-decreasing, finite, >= 0.
+        values: wind U at each breakpoint, finite and >= 0.
+        kicks: velocity impulses, sorted by time.
+        plateaus: constant-wind intervals, as declared by the profile that built this.
+        horizon: how far the schedule is known.
+    """
+
+    times: tuple[float, ...]
+    values: tuple[float, ...]
+    kicks: tuple[Kick, ...] = ()
+    plateaus: tuple[Plateau, ...] = ()
+    horizon: float = math.inf
+    _t: np.ndarray = field(init=False, repr=False, compare=False)
+    _u: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.times, dtype=np.float64)
+        u = np.asarray(self.values, dtype=np.float64)
+        if t.ndim != 1 or t.shape != u.shape or t.size == 0:
+            msg = (f"wind schedule needs matching, non-empty times and values "
+                   f"(got {t.size} times, {u.size} values)")
+            raise WindSpecError(msg)
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))):
+            msg = "wind schedule times and values must be finite"
+            raise WindSpecError(msg)
+        if t[0] < 0.0 or np.any(np.diff(t) < 0.0):
+            msg = "wind schedule times must be >= 0 and non-decreasing"
+            raise WindSpecError(msg)
+        if np.any(u < 0.0):
+            msg = f"wind U must be >= 0, got {float(u.min())!r}"
+            raise WindSpecError(msg)
+        if math.isnan(self.horizon) or self.horizon < t[-1]:
+            msg = f"wind schedule horizon {self.horizon!r} is before its last breakpoint {t[-1]!r}"
+            raise WindSpecError(msg)
+        object.__setattr__(self, "times", tuple(float(x) for x in t))
+        object.__setattr__(self, "values", tuple(float(x) for x in u))
+        object.__setattr__(self, "kicks", tuple(sorted(self.kicks, key=lambda k: k.t)))
+        object.__setattr__(self, "_t", t)
+        object.__setattr__(self, "_u", u)
+
+    @classmethod
+    def constant(cls, u: float, *, kicks: tuple[Kick, ...] = ()) -> WindSchedule:
+        """A wind held at ``u`` for ever."""
+        return cls((0.0,), (float(u),), kicks=kicks, plateaus=(Plateau(0.0, math.inf, float(u)),))
+
+    @property
+    def t_array(self) -> np.ndarray:
+        """Breakpoint times as a read-only float64 array."""
+        return self._t
+
+    @property
+    def u_array(self) -> np.ndarray:
+        """Breakpoint values as a read-only float64 array."""
+        return self._u
+
+    @property
+    def end(self) -> float:
+        """Time of the last breakpoint."""
+        return self.times[-1]
+
+    def at(self, t: float | np.ndarray) -> float | np.ndarray:
+        """U at time(s) ``t``; at a step the later value applies."""
+        idx = np.searchsorted(self._t, t, side="right") - 1
+        idx = np.clip(idx, 0, self._t.size - 1)
+        nxt = np.clip(idx + 1, 0, self._t.size - 1)
+        t0, t1 = self._t[idx], self._t[nxt]
+        u0, u1 = self._u[idx], self._u[nxt]
+        span = np.where(t1 > t0, t1 - t0, 1.0)
+        frac = np.clip(np.where(t1 > t0, (np.asarray(t) - t0) / span, 0.0), 0.0, 1.0)
+        out = u0 + frac * (u1 - u0)
+        return float(out) if np.ndim(out) == 0 else out
+
+    def to_dict(self) -> dict:
+        """JSON-ready form; :meth:`from_dict` inverts it."""
+        return {
+            "times": list(self.times),
+            "values": list(self.values),
+            "kicks": [[k.t, k.dpsi] for k in self.kicks],
+            "plateaus": [[p.t0, p.t1, p.u, p.leg] for p in self.plateaus],
+            "horizon": None if math.isinf(self.horizon) else self.horizon,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict) -> WindSchedule:
+        """Inverse of :meth:`to_dict`."""
+        try:
+            horizon = d.get("horizon")
+            return cls(
+                tuple(d["times"]), tuple(d["values"]),
+                kicks=tuple(Kick(float(t), float(v)) for t, v in d.get("kicks", ())),
+                plateaus=tuple(Plateau(float(a), float(b), float(u), str(leg))
+                               for a, b, u, leg in d.get("plateaus", ())),
+                horizon=math.inf if horizon is None else float(horizon),
+            )
+        except (KeyError, TypeError, ValueError) as exc:
+            msg = f"malformed wind schedule: {exc}"
+            raise WindSpecError(msg) from None
