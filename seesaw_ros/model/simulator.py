@@ -1,0 +1,234 @@
+"""The simulator object: advances (psi, psi', w, w') along a wind schedule, in chunks."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from seesaw_ros.errors import ParameterError, SimulationError
+from seesaw_ros.model.equations import pack, variant_code
+from seesaw_ros.model.integrator import COLUMNS, DIVERGED, integrate
+from seesaw_ros.model.parameters import ModelParameters
+from seesaw_ros.wind.schedule import WindSchedule
+
+STATE_KEYS = ("psi", "dpsi", "w", "dw")
+
+
+@dataclass(frozen=True)
+class SimulatorOptions:
+    """Numerical options of the simulator.
+
+    Attributes:
+        sample_rate: output samples per unit tau (> 0).
+        max_step: largest RK4 step; the step is ``1/(sample_rate*k)`` with the smallest
+            integer ``k`` that keeps it at or below ``max_step``.
+        psi_max: divergence bound: a run whose |psi| exceeds it ends with status
+            ``diverged``. The paper's galloping amplitudes are below 1; 20 is far beyond
+            anything quasi-steady theory describes.
+    """
+
+    sample_rate: float = 8.0
+    max_step: float = 1.0 / 16.0
+    psi_max: float = 20.0
+
+    def __post_init__(self) -> None:
+        for name in ("sample_rate", "max_step", "psi_max"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                msg = f"simulator option {name!r} = {v!r} is out of range (allowed: finite > 0)"
+                raise ParameterError(msg)
+
+    @property
+    def steps_per_sample(self) -> int:
+        """RK4 steps per output sample."""
+        return max(1, math.ceil((1.0 / self.sample_rate) / self.max_step - 1e-9))
+
+    @property
+    def step(self) -> float:
+        """The RK4 step in tau."""
+        return 1.0 / (self.sample_rate * self.steps_per_sample)
+
+
+class Chunk(NamedTuple):
+    """Samples from one advance: rows of (t, psi, psi', w, w', U) and the run status."""
+
+    samples: np.ndarray
+    status: str
+
+    def column(self, name: str) -> np.ndarray:
+        """One named column (see :data:`seesaw_ros.model.integrator.COLUMNS`)."""
+        return self.samples[:, COLUMNS.index(name)]
+
+
+def parse_state(text: str | dict | None) -> np.ndarray:
+    """Initial state from ``'psi=0.5,dpsi=0,w=0,dw=0'`` or a mapping; omitted parts are 0."""
+    y = np.zeros(4)
+    if not text:
+        return y
+    items = text.items() if isinstance(text, dict) else (
+        part.split("=", 1) if "=" in part else (part, None)
+        for part in str(text).split(",") if part.strip())
+    for key, value in items:
+        key = str(key).strip()
+        if key not in STATE_KEYS:
+            msg = f"unknown state component {key!r} (known: {', '.join(STATE_KEYS)})"
+            raise ParameterError(msg)
+        try:
+            v = float(value)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            msg = f"state component {key!r} needs a number, got {value!r}"
+            raise ParameterError(msg) from None
+        if not math.isfinite(v):
+            msg = f"state component {key!r} must be finite, got {v!r}"
+            raise ParameterError(msg)
+        y[STATE_KEYS.index(key)] = v
+    return y
+
+
+class Simulator:
+    """Integrates one model variant along a wind schedule and emits samples.
+
+    Time is kept as an integer step count, so chunked and single advances agree bit for
+    bit. Kicks in the schedule apply at the first sample time at or after their time.
+    After divergence the simulator stays ``diverged`` (no samples) until :meth:`reset`.
+    """
+
+    def __init__(self, params: ModelParameters, *, variant: str = "full",
+                 options: SimulatorOptions | None = None,
+                 schedule: WindSchedule | None = None,
+                 initial: np.ndarray | None = None) -> None:
+        self.options = options or SimulatorOptions()
+        self._variant = variant_code(variant)
+        self.variant = variant
+        self.params = params
+        self._initial = parse_state(None) if initial is None else np.array(initial, float)
+        self._schedule: WindSchedule | None = None
+        self.reset(self._initial)
+        if schedule is not None:
+            self.set_schedule(schedule)
+
+    # --- configuration ---------------------------------------------------------------
+    @property
+    def params(self) -> ModelParameters:
+        """The model parameters in use."""
+        return self._params
+
+    @params.setter
+    def params(self, value: ModelParameters) -> None:
+        self._params = value
+        self._p, self._cn = pack(value)
+
+    def set_variant(self, variant: str) -> None:
+        """Switch the model variant from now on."""
+        self._variant = variant_code(variant)
+        self.variant = variant
+
+    def set_schedule(self, schedule: WindSchedule) -> None:
+        """Use ``schedule`` from now on; its kicks before the current time are dropped."""
+        self._schedule = schedule
+        self._tb = schedule.t_array
+        self._ub = schedule.u_array
+        now = self.time
+        self._kicks = [k for k in schedule.kicks if k.t >= now - 0.5 * self.options.step]
+
+    @property
+    def schedule(self) -> WindSchedule | None:
+        """The wind schedule in use (``None`` until one is set)."""
+        return self._schedule
+
+    # --- state -----------------------------------------------------------------------
+    def reset(self, initial: np.ndarray | None = None, *, time: float = 0.0) -> None:
+        """Back to the initial state (or ``initial``) at ``time``; clears divergence."""
+        if initial is not None:
+            self._initial = np.array(initial, dtype=np.float64)
+        self._y = self._initial.copy()
+        k = self.options.steps_per_sample
+        self._sample = int(round(time * self.options.sample_rate))
+        self._step = self._sample * k
+        self.status = "ok"
+        if self._schedule is not None:
+            self.set_schedule(self._schedule)
+
+    @property
+    def state(self) -> np.ndarray:
+        """Copy of (psi, psi', w, w')."""
+        return self._y.copy()
+
+    @property
+    def time(self) -> float:
+        """Current time tau."""
+        return self._step * self.options.step
+
+    @property
+    def sample_index(self) -> int:
+        """Number of sample periods since tau = 0."""
+        return self._sample
+
+    def wind(self) -> float:
+        """Wind U at the current time (0 without a schedule)."""
+        return 0.0 if self._schedule is None else float(self._schedule.at(self.time))
+
+    def kick(self, dpsi: float) -> None:
+        """Apply a velocity impulse now: psi' += dpsi."""
+        if not math.isfinite(dpsi):
+            msg = f"kick size must be finite, got {dpsi!r}"
+            raise SimulationError(msg)
+        self._y[1] += dpsi
+
+    def available(self) -> int:
+        """How many samples the schedule lets the simulator advance without waiting."""
+        if self._schedule is None or self.status == "diverged":
+            return 0
+        h = self._schedule.horizon
+        if math.isinf(h):
+            return 2**62
+        return max(0, math.floor((h - self.time) * self.options.sample_rate + 1e-9))
+
+    # --- integration -----------------------------------------------------------------
+    def advance(self, n_samples: int) -> Chunk:
+        """Advance by ``n_samples`` output samples (fewer if the run diverges).
+
+        Raises:
+            SimulationError: if no schedule is set or it does not cover the whole advance.
+        """
+        if self._schedule is None:
+            msg = "no wind schedule set: call set_schedule() first"
+            raise SimulationError(msg)
+        if n_samples < 0:
+            msg = f"n_samples must be >= 0, got {n_samples!r}"
+            raise SimulationError(msg)
+        if n_samples > self.available() and self.status != "diverged":
+            msg = (f"wind schedule covers {self.available()} more samples (to tau = "
+                   f"{self._schedule.horizon}), {n_samples} requested")
+            raise SimulationError(msg)
+        out = np.empty((n_samples, len(COLUMNS)), dtype=np.float64)
+        if self.status == "diverged":
+            return Chunk(out[:0], self.status)
+        rate = self.options.sample_rate
+        k = self.options.steps_per_sample
+        h = self.options.step
+        done = 0
+        while done < n_samples:
+            while self._kicks and self._kicks[0].t <= self.time + 0.5 * h:
+                self._y[1] += self._kicks.pop(0).dpsi
+            todo = n_samples - done
+            if self._kicks:
+                until = math.ceil(self._kicks[0].t * rate - 1e-9) - self._sample
+                todo = min(todo, max(1, until))
+            written, status = integrate(self._y, self._step, h, k, todo, self._variant,
+                                        self._p, self._cn, self._tb, self._ub,
+                                        self.options.psi_max, out[done:done + todo])
+            done += written
+            self._sample += written
+            self._step = self._sample * k
+            if status == DIVERGED:
+                self.status = "diverged"
+                break
+        return Chunk(out[:done], self.status)
+
+    def run(self, duration: float) -> Chunk:
+        """Advance by ``duration`` tau (rounded to whole samples)."""
+        return self.advance(int(round(duration * self.options.sample_rate)))
