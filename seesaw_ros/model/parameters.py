@@ -19,12 +19,12 @@ _ALIASES = {
     "c3_tilde": "c3",
     "ct3": "c3",
 }
-_SCALARS = (
+SCALAR_KEYS = (
     "eps", "beta1", "beta2", "q",
     "eta1", "eta2", "eta3", "eta4", "eta5", "eta6", "eta7",
     "u_min",
 )
-KEYS = (*_SCALARS, "cn", "c1", "c3")
+KEYS = (*SCALAR_KEYS, "cn", "c1", "c3")
 
 
 def _finite(name: str, value: Any) -> float:
@@ -110,7 +110,7 @@ class ModelParameters:
     u_min: float = 0.05
 
     def __post_init__(self) -> None:
-        for name in _SCALARS:
+        for name in SCALAR_KEYS:
             object.__setattr__(self, name, _finite(name, getattr(self, name)))
         object.__setattr__(self, "cn", parse_cn(self.cn))
         _check_ranges(self)
@@ -181,7 +181,7 @@ def from_mapping(values: Mapping[str, Any], *, base: ModelParameters | None = No
             i = 0 if key == "c1" else 1
             cn += [0.0] * (i + 1 - len(cn))
             cn[i] = _finite(key, value)
-        elif key in _SCALARS:
+        elif key in SCALAR_KEYS:
             current[key] = value
         else:
             msg = (f"unknown parameter {raw_key!r} (known: {', '.join(KEYS)}; aliases: "

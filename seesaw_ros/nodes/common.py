@@ -1,0 +1,110 @@
+"""Shared pieces of the node shells: QoS, message conversion, diagnostics, ``main()``."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any
+
+# Localhost-only discovery unless the user explicitly chose otherwise (DESIGN.md §6).
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+import numpy as np  # noqa: E402
+import rclpy  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
+from rclpy.executors import ExternalShutdownException  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.qos import (  # noqa: E402
+    DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
+)
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String  # noqa: E402
+
+from seesaw_ros.errors import SeesawError  # noqa: E402
+from seesaw_ros.topics import STATE_LABELS, QosSpec, topic  # noqa: E402
+
+
+def qos(spec: QosSpec) -> QoSProfile:
+    """The rclpy QoS profile of a :class:`~seesaw_ros.topics.QosSpec`."""
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=spec.depth,
+        reliability=ReliabilityPolicy.RELIABLE if spec.reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=(DurabilityPolicy.TRANSIENT_LOCAL if spec.transient_local
+                    else DurabilityPolicy.VOLATILE),
+    )
+
+
+def topic_qos(name: str) -> QoSProfile:
+    """QoS of a rig topic by relative name."""
+    return qos(topic(name).qos)
+
+
+def state_message(samples: np.ndarray) -> Float64MultiArray:
+    """A state block: rows of (t, psi, psi', w, w', U), row-major."""
+    n, m = samples.shape
+    msg = Float64MultiArray()
+    msg.layout.dim = [
+        MultiArrayDimension(label=STATE_LABELS[0], size=n, stride=n * m),
+        MultiArrayDimension(label=STATE_LABELS[1], size=m, stride=m),
+    ]
+    msg.data = np.ascontiguousarray(samples, dtype=np.float64).ravel()
+    return msg
+
+
+def state_samples(msg: Float64MultiArray) -> np.ndarray:
+    """Rows of (t, psi, psi', w, w', U) from a state block."""
+    data = np.asarray(msg.data, dtype=np.float64)
+    cols = msg.layout.dim[1].size if len(msg.layout.dim) > 1 else 6
+    return data.reshape(-1, cols)
+
+
+def json_message(payload: Any) -> String:
+    """A std_msgs/String holding compact JSON."""
+    return String(data=json.dumps(payload, separators=(",", ":"), allow_nan=False))
+
+
+def diagnostic(node: Node, *, level: int, message: str, values: dict[str, Any],
+               name: str | None = None) -> DiagnosticArray:
+    """A one-status DiagnosticArray stamped with the node clock."""
+    status = DiagnosticStatus(
+        level=bytes([level]),
+        name=name or f"{node.get_namespace().rstrip('/')}/{node.get_name()}",
+        message=message,
+        hardware_id="seesaw_ros",
+        values=[KeyValue(key=k, value=str(v)) for k, v in values.items()],
+    )
+    arr = DiagnosticArray(status=[status])
+    arr.header.stamp = node.get_clock().now().to_msg()
+    return arr
+
+
+OK_LEVEL, WARN_LEVEL, ERROR_LEVEL = 0, 1, 2
+
+
+def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
+    """Init rclpy, build the node, spin until Ctrl-C or SIGTERM, shut down cleanly.
+
+    A :class:`~seesaw_ros.errors.SeesawError` while building the node (a bad parameter)
+    prints the reason and returns 2.
+    """
+    rclpy.init(args=list(sys.argv if args is None else args))
+    node = None
+    try:
+        node = factory()
+        rclpy.spin(node)
+    except SeesawError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0

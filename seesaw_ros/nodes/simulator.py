@@ -1,0 +1,250 @@
+"""Simulator node: integrates the model along the commanded wind and owns sim time."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64, Float64MultiArray, String
+from std_srvs.srv import SetBool, Trigger
+
+from seesaw_ros import __version__
+from seesaw_ros.errors import ParameterError, SeesawError
+from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
+from seesaw_ros.nodes.common import (
+    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, diagnostic, json_message, run_node, state_message,
+    topic_qos,
+)
+from seesaw_ros.nodes.parameters import declare_model_parameters, model_changes
+from seesaw_ros.wind.schedule import WindSchedule
+
+_NUMERIC = ("sample_rate", "max_step", "psi_max")
+
+
+def _stamp(t: float) -> Time:
+    ns = int(round(t * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+class SimulatorNode(Node):
+    """Integrates along the wind schedule from ``wind/schedule`` and publishes the state.
+
+    It waits (publishing ``/clock`` at its current time) until the schedule covers the
+    next sample, so a run is a pure function of parameters, initial state and schedule.
+    ``real_time_factor`` 0 runs as fast as possible; 1.0 is real time. A reset puts the
+    state back to the initial state but keeps time running, so ``/clock`` never goes back.
+    """
+
+    def __init__(self) -> None:
+        super().__init__("seesaw_simulator")
+        self.params = declare_model_parameters(self)
+        variant = self.declare_parameter("variant", "full").value
+        opts = {k: self.declare_parameter(k, float(getattr(SimulatorOptions(), k))).value
+                for k in _NUMERIC}
+        self.batch = int(self.declare_parameter("batch_size", 2048).value)
+        self.rtf = float(self.declare_parameter("real_time_factor", 0.0).value)
+        self.js_period = 1.0 / float(self.declare_parameter("joint_state_rate", 30.0).value)
+        self.kick_size = float(self.declare_parameter("kick_size", 0.01).value)
+        initial = parse_state(self.declare_parameter("initial", "").value)
+        self._check_loop(self.batch, self.rtf, self.js_period, self.kick_size)
+        self.sim = Simulator(self.params, variant=variant,
+                             options=SimulatorOptions(**opts), initial=initial)
+        self.paused = False
+        self.sent = {"state": 0, "/clock": 0, "joint_states": 0, "wind/applied": 0,
+                     "simulator/status": 0, "/diagnostics": 0}
+
+        self.pub_state = self.create_publisher(Float64MultiArray, "state", topic_qos("state"))
+        self.pub_clock = self.create_publisher(Clock, "/clock", topic_qos("/clock"))
+        self.pub_js = self.create_publisher(JointState, "joint_states", topic_qos("joint_states"))
+        self.pub_u = self.create_publisher(Float64, "wind/applied", topic_qos("wind/applied"))
+        self.pub_status = self.create_publisher(String, "simulator/status",
+                                                topic_qos("simulator/status"))
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", topic_qos("/diagnostics"))
+        self.create_subscription(String, "wind/schedule", self._on_schedule,
+                                 topic_qos("wind/schedule"))
+        self.create_service(Trigger, "simulator/reset", self._on_reset)
+        self.create_service(SetBool, "simulator/pause", self._on_pause)
+        self.create_service(Trigger, "simulator/kick", self._on_kick)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self._wall_ref = time.monotonic()
+        self._sim_ref = self.sim.time
+        self._last_js = 0.0
+        self._last_status = 0.0
+        self._last_state = ""
+        self.create_timer(0.001, self._step)
+        self._publish_clock()
+        self._report(force=True)
+
+    # --- validation ------------------------------------------------------------------
+    @staticmethod
+    def _check_loop(batch: int, rtf: float, js_period: float, kick: float) -> None:
+        if batch < 1 or batch > 1_000_000:
+            msg = f"parameter 'batch_size' = {batch!r} is out of range (allowed: 1..1000000)"
+            raise ParameterError(msg)
+        if not (math.isfinite(rtf) and rtf >= 0.0):
+            msg = f"parameter 'real_time_factor' = {rtf!r} is out of range (allowed: >= 0)"
+            raise ParameterError(msg)
+        if not (math.isfinite(js_period) and js_period > 0.0):
+            msg = "parameter 'joint_state_rate' must be finite and > 0"
+            raise ParameterError(msg)
+        if not math.isfinite(kick):
+            msg = f"parameter 'kick_size' = {kick!r} must be finite"
+            raise ParameterError(msg)
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        try:
+            new = model_changes(self.sim.params, params)
+            values = {p.name: p.value for p in params}
+            if "variant" in values:
+                Simulator(self.sim.params, variant=values["variant"])
+            batch = int(values.get("batch_size", self.batch))
+            rtf = float(values.get("real_time_factor", self.rtf))
+            jsr = float(values.get("joint_state_rate", 1.0 / self.js_period))
+            kick = float(values.get("kick_size", self.kick_size))
+            if jsr <= 0.0:
+                raise ParameterError(f"parameter 'joint_state_rate' = {jsr!r} must be > 0")
+            self._check_loop(batch, rtf, 1.0 / jsr, kick)
+            for name in _NUMERIC + ("preset", "params_file", "initial"):
+                if name in values:
+                    raise ParameterError(f"parameter {name!r} can only be set at start-up")
+        except (SeesawError, TypeError, ValueError) as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        if new is not None:
+            self.sim.params = new
+        if "variant" in values:
+            self.sim.set_variant(values["variant"])
+        if rtf != self.rtf:
+            self._wall_ref, self._sim_ref = time.monotonic(), self.sim.time
+        self.batch, self.rtf, self.js_period, self.kick_size = batch, rtf, 1.0 / jsr, kick
+        self._report(force=True)
+        return SetParametersResult(successful=True)
+
+    # --- inputs ----------------------------------------------------------------------
+    def _on_schedule(self, msg: String) -> None:
+        try:
+            schedule = WindSchedule.from_dict(json.loads(msg.data))
+        except (SeesawError, ValueError) as exc:
+            self.get_logger().error(f"ignoring malformed wind schedule: {exc}")
+            return
+        self.sim.set_schedule(schedule)
+        self._wall_ref, self._sim_ref = time.monotonic(), self.sim.time
+        self._report(force=True)
+
+    def _on_reset(self, _req, resp):
+        self.sim.reset(time=self.sim.time)
+        resp.success, resp.message = True, f"state reset at tau = {self.sim.time:g}"
+        self._report(force=True)
+        return resp
+
+    def _on_pause(self, req, resp):
+        self.paused = bool(req.data)
+        self._wall_ref, self._sim_ref = time.monotonic(), self.sim.time
+        resp.success = True
+        resp.message = ("paused" if self.paused else "resumed") + f" at tau = {self.sim.time:g}"
+        self._report(force=True)
+        return resp
+
+    def _on_kick(self, _req, resp):
+        if self.sim.status == "diverged":
+            resp.success, resp.message = False, "diverged: reset first"
+            return resp
+        self.sim.kick(self.kick_size)
+        resp.success = True
+        resp.message = f"kicked dpsi += {self.kick_size:g} at tau = {self.sim.time:g}"
+        return resp
+
+    # --- the loop --------------------------------------------------------------------
+    def run_state(self) -> str:
+        """One word for what the simulator is doing."""
+        if self.sim.status == "diverged":
+            return "diverged"
+        if self.paused:
+            return "paused"
+        if self.sim.schedule is None:
+            return "waiting"
+        return "running" if self.sim.available() > 0 else "idle"
+
+    def _step(self) -> None:
+        if self.run_state() != "running":
+            self._report()
+            return
+        n = min(self.batch, self.sim.available())
+        if self.rtf > 0.0:
+            target = self._sim_ref + (time.monotonic() - self._wall_ref) * self.rtf
+            n = min(n, math.floor((target - self.sim.time) * self.sim.options.sample_rate))
+            if n <= 0:
+                return
+        chunk = self.sim.advance(n)
+        if len(chunk.samples):
+            self.pub_state.publish(state_message(chunk.samples))
+            self.sent["state"] += 1
+            self.pub_u.publish(Float64(data=float(chunk.samples[-1, 5])))
+            self.sent["wind/applied"] += 1
+            self._publish_clock()
+            now = time.monotonic()
+            if now - self._last_js >= self.js_period:
+                self._last_js = now
+                row = chunk.samples[-1]
+                js = JointState(name=["psi", "w"], position=[row[1], row[3]],
+                                velocity=[row[2], row[4]])
+                js.header.stamp = _stamp(row[0])
+                self.pub_js.publish(js)
+                self.sent["joint_states"] += 1
+        if chunk.status == "diverged":
+            self.get_logger().error(f"diverged at tau = {self.sim.time:g}: |psi| > "
+                                    f"{self.sim.options.psi_max:g} or non-finite state")
+            self._report(force=True)
+        else:
+            self._report()
+
+    def _publish_clock(self) -> None:
+        self.pub_clock.publish(Clock(clock=_stamp(self.sim.time)))
+        self.sent["/clock"] += 1
+
+    def status(self) -> dict:
+        """The simulator's status as a JSON-ready mapping."""
+        return {
+            "state": self.run_state(), "t": self.sim.time, "u": self.sim.wind(),
+            "variant": self.sim.variant, "params": self.sim.params.to_dict(),
+            "sample_rate": self.sim.options.sample_rate, "step": self.sim.options.step,
+            "real_time_factor": self.rtf, "version": __version__, "sent": dict(self.sent),
+        }
+
+    def _report(self, *, force: bool = False) -> None:
+        now = time.monotonic()
+        state = self.run_state()
+        if not force and state == self._last_state and now - self._last_status < 1.0:
+            return
+        if state != self._last_state or force:
+            if state in ("waiting", "idle", "paused"):
+                self._publish_clock()
+        self._last_state, self._last_status = state, now
+        st = self.status()
+        self.sent["simulator/status"] += 1
+        self.sent["/diagnostics"] += 1
+        st["sent"] = dict(self.sent)
+        self.pub_status.publish(json_message(st))
+        level = {"diverged": ERROR_LEVEL, "waiting": WARN_LEVEL}.get(state, OK_LEVEL)
+        text = {"diverged": f"diverged at tau = {self.sim.time:g}; call simulator/reset",
+                "waiting": "waiting for a wind schedule"}.get(state, state)
+        values = {"state": state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",
+                  "variant": self.sim.variant,
+                  **{f"sent/{k}": v for k, v in self.sent.items()}}
+        self.pub_diag.publish(diagnostic(self, level=level, message=text, values=values))
+
+
+def main(args=None) -> int:
+    """Console entry point ``seesaw-simulator``."""
+    return run_node(SimulatorNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

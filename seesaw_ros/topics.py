@@ -1,0 +1,88 @@
+"""The rig's topic and service contract: names, types, QoS. Pure data, no rclpy.
+
+Names are relative to the rig's namespace, except ``/clock`` and ``/diagnostics`` which
+follow the ROS conventions (a namespaced rig remaps ``/clock`` to ``<ns>/clock``; see the
+launcher). ``msgs_docs/`` documents each entry, and a test checks both against the live
+graph.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+
+class QosSpec(NamedTuple):
+    """A QoS profile in words: reliability, durability, history depth."""
+
+    reliable: bool = True
+    transient_local: bool = False
+    depth: int = 10
+
+
+class TopicSpec(NamedTuple):
+    """One topic: relative name, ROS type, QoS and the node that publishes it."""
+
+    name: str
+    msgtype: str
+    qos: QosSpec
+    publisher: str
+
+
+class ServiceSpec(NamedTuple):
+    """One service: relative name, ROS type and the node that serves it."""
+
+    name: str
+    srvtype: str
+    server: str
+
+
+STATE_QOS = QosSpec(reliable=True, depth=1000)
+LATCHED = QosSpec(reliable=True, transient_local=True, depth=1)
+EVENTS = QosSpec(reliable=True, transient_local=True, depth=1000)
+CLOCK_QOS = QosSpec(reliable=False, depth=10)
+
+#: Column order of a state block (std_msgs/Float64MultiArray, rows of samples).
+STATE_COLUMNS = ("t", "psi", "dpsi", "w", "dw", "u")
+STATE_LABELS = ("samples", ",".join(STATE_COLUMNS))
+#: Column order of an analysis estimate (std_msgs/Float64MultiArray, one row).
+ESTIMATE_COLUMNS = ("t", "u", "amplitude", "frequency", "growth_rate", "state")
+
+SIMULATOR, WIND, ANALYSIS = "seesaw_simulator", "seesaw_wind", "seesaw_analysis"
+
+TOPICS: tuple[TopicSpec, ...] = (
+    TopicSpec("/clock", "rosgraph_msgs/msg/Clock", CLOCK_QOS, SIMULATOR),
+    TopicSpec("state", "std_msgs/msg/Float64MultiArray", STATE_QOS, SIMULATOR),
+    TopicSpec("joint_states", "sensor_msgs/msg/JointState", QosSpec(reliable=False), SIMULATOR),
+    TopicSpec("wind/applied", "std_msgs/msg/Float64", QosSpec(reliable=True, depth=100),
+              SIMULATOR),
+    TopicSpec("simulator/status", "std_msgs/msg/String", LATCHED, SIMULATOR),
+    TopicSpec("wind/schedule", "std_msgs/msg/String", LATCHED, WIND),
+    TopicSpec("wind/status", "std_msgs/msg/String", EVENTS, WIND),
+    TopicSpec("wind/progress", "std_msgs/msg/String", EVENTS, WIND),
+    TopicSpec("analysis/estimate", "std_msgs/msg/Float64MultiArray",
+              QosSpec(reliable=True, depth=100), ANALYSIS),
+    TopicSpec("analysis/plateaus", "std_msgs/msg/String", EVENTS, ANALYSIS),
+    TopicSpec("analysis/events", "std_msgs/msg/String", EVENTS, ANALYSIS),
+    TopicSpec("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray",
+              QosSpec(reliable=True, depth=100), "*"),
+)
+
+#: Topics the rig subscribes to (commands), with the node that listens.
+INPUTS: tuple[TopicSpec, ...] = (
+    TopicSpec("wind/command", "std_msgs/msg/String", QosSpec(reliable=True, depth=100), WIND),
+)
+
+SERVICES: tuple[ServiceSpec, ...] = (
+    ServiceSpec("simulator/reset", "std_srvs/srv/Trigger", SIMULATOR),
+    ServiceSpec("simulator/pause", "std_srvs/srv/SetBool", SIMULATOR),
+    ServiceSpec("simulator/kick", "std_srvs/srv/Trigger", SIMULATOR),
+)
+
+
+def topic(name: str) -> TopicSpec:
+    """The spec of a published topic by relative name."""
+    for spec in (*TOPICS, *INPUTS):
+        if spec.name == name:
+            return spec
+    msg = f"unknown rig topic {name!r}"
+    raise KeyError(msg)
