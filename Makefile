@@ -1,0 +1,33 @@
+# seesaw_ros: `make demo` and `make test` each set up .venv on first use.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+# Localhost-only DDS discovery for everything make starts (DESIGN.md §6).
+export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+
+.PHONY: demo test bench bags install clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[ros,test,bench]'
+	$(BIN)/python -c "import seesaw_ros.model.integrator, seesaw_ros.model.simulator as s; s.Simulator(s.ModelParameters(), schedule=__import__('seesaw_ros.wind.schedule', fromlist=['x']).WindSchedule.constant(1.0)).advance(1)"
+	touch $(STAMP)
+
+install: $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/seesaw-rig demo
+
+test: $(STAMP)
+	$(BIN)/python -m pytest tests
+
+bench: $(STAMP)
+	$(BIN)/python bench/sim_core.py
+
+bags: $(STAMP)
+	$(BIN)/seesaw-rig bag make-examples --out bags
+
+clean:
+	rm -rf $(VENV) .pytest_cache
