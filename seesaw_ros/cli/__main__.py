@@ -1,0 +1,3 @@
+from seesaw_ros.cli import main
+
+raise SystemExit(main())

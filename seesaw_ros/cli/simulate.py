@@ -1,0 +1,114 @@
+"""``seesaw-rig simulate``: one run of the model core, summarised."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from seesaw_ros.cli.options import add_model_arguments, model_parameters
+from seesaw_ros.errors import ParameterError
+from seesaw_ros.model.integrator import COLUMNS
+from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
+from seesaw_ros.wind.schedule import WindSchedule
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the sub-command."""
+    p = sub.add_parser("simulate", help="integrate the model under a constant wind or a ramp")
+    add_model_arguments(p)
+    wind = p.add_mutually_exclusive_group()
+    wind.add_argument("--wind", type=float, default=None, metavar="U",
+                      help="constant wind U (default 2.0)")
+    wind.add_argument("--ramp", metavar="U0:U1", help="linear ramp over the whole run")
+    p.add_argument("--duration", type=float, default=20000.0, metavar="TAU",
+                   help="run length in tau (default 20000)")
+    p.add_argument("--initial", default="psi=0.01", help="e.g. psi=0.5,dpsi=0,w=0,dw=0")
+    p.add_argument("--sample-rate", type=float, default=8.0, help="samples per tau")
+    p.add_argument("--window", type=float, default=500.0,
+                   help="final window (tau) for the steady amplitude (default 500)")
+    p.add_argument("--out", metavar="FILE", help="write the samples as .csv or .npz")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def wind_schedule(args: argparse.Namespace) -> WindSchedule:
+    """The schedule of --wind or --ramp."""
+    if args.ramp:
+        try:
+            u0, u1 = (float(x) for x in args.ramp.split(":"))
+        except ValueError:
+            msg = f"--ramp needs U0:U1, got {args.ramp!r}"
+            raise ParameterError(msg) from None
+        return WindSchedule((0.0, args.duration), (u0, u1))
+    return WindSchedule.constant(2.0 if args.wind is None else args.wind)
+
+
+def steady_oscillation(t: np.ndarray, psi: np.ndarray) -> tuple[float, float]:
+    """(amplitude, angular frequency) over the samples: half peak-to-peak of the interpolated
+    extrema and the mean spacing of the maxima; (0, nan) without a full cycle."""
+    from seesaw_ros.analysis.extrema import ExtremumDetector
+
+    ex = ExtremumDetector().push(t, psi)
+    top, bottom = ex.value[ex.kind > 0], ex.value[ex.kind < 0]
+    if top.size < 2 or bottom.size < 1:
+        return 0.0, math.nan
+    t_max = ex.t[ex.kind > 0]
+    return 0.5 * (top.mean() - bottom.mean()), 2 * math.pi / float(np.diff(t_max).mean())
+
+
+def write_samples(path: str, samples: np.ndarray) -> None:
+    """Samples to .csv (header row) or .npz (one array per column)."""
+    suffix = Path(path).suffix.lower()
+    if suffix == ".npz":
+        np.savez(path, **{c: samples[:, i] for i, c in enumerate(COLUMNS)})
+    elif suffix == ".csv":
+        np.savetxt(path, samples, delimiter=",", header=",".join(COLUMNS), comments="",
+                   fmt="%.17g")
+    else:
+        msg = f"--out {path!r}: use a .csv or .npz file name"
+        raise ParameterError(msg)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Integrate, then print the summary."""
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        msg = f"--duration must be > 0, got {args.duration!r}"
+        raise ParameterError(msg)
+    params = model_parameters(args)
+    y0 = parse_state(args.initial)
+    sim = Simulator(params, variant=args.variant, schedule=wind_schedule(args), initial=y0,
+                    options=SimulatorOptions(sample_rate=args.sample_rate))
+    sim.advance(1)  # compiled code is loaded (or built) outside the timed run
+    sim.reset()
+    start = time.perf_counter()
+    chunk = sim.run(args.duration)
+    wall = time.perf_counter() - start
+    samples = np.vstack([np.array([[0.0, *y0, sim.schedule.at(0.0)]]), chunk.samples])
+    final = samples[samples[:, 0] >= samples[-1, 0] - args.window]
+    amp, freq = steady_oscillation(final[:, 0], final[:, 1])
+    if args.out:
+        write_samples(args.out, samples)
+    result = {
+        "status": chunk.status, "variant": args.variant, "t_end": float(samples[-1, 0]),
+        "u_end": float(samples[-1, 5]), "amplitude": amp,
+        "frequency": None if math.isnan(freq) else freq, "window": args.window,
+        "samples": int(samples.shape[0]), "wall_seconds": wall,
+        "tau_per_second": float(samples[-1, 0]) / wall if wall > 0 else None,
+        "params": params.to_dict(), "out": args.out,
+    }
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"{args.variant} model, {result['t_end']:g} tau, U = {result['u_end']:g} at the "
+              f"end: status {chunk.status}")
+        print(f"  steady amplitude over the last {args.window:g} tau: {amp:.6g}")
+        print(f"  frequency: {freq:.6g} rad/tau" if not math.isnan(freq) else "  no full cycle")
+        print(f"  speed: {result['tau_per_second']:.3g} tau per wall second")
+        if args.out:
+            print(f"  samples written to {args.out}")
+    return 0 if chunk.status == "ok" else 1

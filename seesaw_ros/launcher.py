@@ -1,0 +1,188 @@
+"""Start the rig's nodes as separate OS processes, and stop every one of them.
+
+No rclpy here: nodes are started as ``python -m seesaw_ros.nodes.<name> --ros-args ...``.
+Every child runs with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` unless ``network=True``
+is asked for explicitly. Children get their own session (so a terminal Ctrl-C reaches
+the launcher, which stops them in order) and die with the launcher if it is killed.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO
+
+from seesaw_ros.errors import SeesawError
+
+#: Node short names and their modules, in start order. Stopping goes in reverse.
+NODES = {
+    "recorder": "seesaw_ros.nodes.recorder",
+    "analysis": "seesaw_ros.nodes.analysis",
+    "wind": "seesaw_ros.nodes.wind",
+    "simulator": "seesaw_ros.nodes.simulator",
+}
+DEFAULT_NODES = ("simulator", "wind", "analysis")
+
+
+class LaunchError(SeesawError):
+    """A node could not be started or did not stop."""
+
+
+def rig_environment(*, network: bool = False, domain_id: int | None = None,
+                    base: Mapping[str, str] | None = None) -> dict[str, str]:
+    """Environment for rig processes: localhost-only discovery unless ``network``."""
+    env = dict(os.environ if base is None else base)
+    if network:
+        if env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") == "LOCALHOST":
+            env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
+    else:
+        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    if domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(domain_id)
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    return env
+
+
+def normalize_namespace(ns: str) -> str:
+    """``rig1`` -> ``/rig1``; ``/`` stays ``/``."""
+    ns = "/" + ns.strip("/")
+    return ns
+
+
+def node_command(name: str, *, namespace: str = "/", params_file: str | None = None,
+                 parameters: Mapping[str, object] | None = None,
+                 remaps: Sequence[str] = ()) -> list[str]:
+    """The command line of one node process."""
+    try:
+        module = NODES[name]
+    except KeyError:
+        msg = f"unknown node {name!r} (known: {', '.join(NODES)})"
+        raise LaunchError(msg) from None
+    ns = normalize_namespace(namespace)
+    cmd = [sys.executable, "-m", module, "--ros-args", "-r", f"__ns:={ns}"]
+    if ns != "/":
+        cmd += ["-r", f"/clock:={ns}/clock"]
+    for r in remaps:
+        cmd += ["-r", r]
+    if name != "simulator":
+        cmd += ["-p", "use_sim_time:=true"]
+    if params_file:
+        cmd += ["--params-file", str(params_file)]
+    for key, value in (parameters or {}).items():
+        cmd += ["-p", f"{key}:={_ros_value(value)}"]
+    return cmd
+
+
+def _ros_value(value: object) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (list, tuple)):
+        return "[" + ",".join(_ros_value(v) for v in value) + "]"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def _die_with_parent() -> None:  # pragma: no cover - runs in the child
+    os.setsid()
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+@dataclass
+class Rig:
+    """The rig's node processes. Use as a context manager; leaving it stops them all.
+
+    Attributes:
+        nodes: short names of the nodes to start (see :data:`NODES`).
+        namespace: ROS namespace of every node; ``/clock`` is remapped into it.
+        network: allow DDS discovery beyond localhost (explicit opt-in).
+        params_file: a ROS ``--params-file`` passed to every node.
+        parameters: per-node ROS parameters, ``{'simulator': {'q': 1.022}}``.
+        log_dir: write each node's output to ``<log_dir>/<node>.log`` instead of inheriting.
+    """
+
+    nodes: Sequence[str] = DEFAULT_NODES
+    namespace: str = "/"
+    network: bool = False
+    params_file: str | None = None
+    parameters: Mapping[str, Mapping[str, object]] = field(default_factory=dict)
+    log_dir: str | Path | None = None
+    domain_id: int | None = None
+    procs: dict[str, subprocess.Popen] = field(default_factory=dict, init=False)
+    _logs: list[IO] = field(default_factory=list, init=False)
+
+    def start(self) -> None:
+        """Start every node, in :data:`NODES` order."""
+        env = rig_environment(network=self.network, domain_id=self.domain_id)
+        order = [n for n in NODES if n in self.nodes]
+        unknown = set(self.nodes) - set(NODES)
+        if unknown:
+            msg = f"unknown node(s) {', '.join(sorted(unknown))} (known: {', '.join(NODES)})"
+            raise LaunchError(msg)
+        for name in order:
+            cmd = node_command(name, namespace=self.namespace, params_file=self.params_file,
+                               parameters=self.parameters.get(name))
+            out: IO | None = None
+            if self.log_dir is not None:
+                Path(self.log_dir).mkdir(parents=True, exist_ok=True)
+                out = open(Path(self.log_dir) / f"{name}.log", "wb")  # noqa: SIM115
+                self._logs.append(out)
+            self.procs[name] = subprocess.Popen(
+                cmd, env=env, stdout=out, stderr=subprocess.STDOUT if out else None,
+                stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+
+    def failed(self) -> dict[str, int]:
+        """Nodes that have exited, with their exit codes."""
+        return {n: p.returncode for n, p in self.procs.items() if p.poll() is not None}
+
+    def stop(self, *, timeout: float = 10.0) -> dict[str, int]:
+        """SIGINT every node (reverse start order), then SIGTERM, then SIGKILL stragglers.
+
+        Returns the exit code of each node.
+        """
+        for name in reversed(list(self.procs)):
+            p = self.procs[name]
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+            # The simulator goes first so the recorder sees the end of the stream.
+            if name == "simulator":
+                _wait(p, timeout / 2)
+        codes: dict[str, int] = {}
+        for name, p in self.procs.items():
+            if not _wait(p, timeout):
+                p.terminate()
+                if not _wait(p, 3.0):
+                    p.kill()
+                    p.wait()
+            codes[name] = p.returncode
+        for f in self._logs:
+            f.close()
+        self._logs.clear()
+        return codes
+
+    def __enter__(self) -> Rig:
+        self.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+
+def _wait(p: subprocess.Popen, timeout: float) -> bool:
+    deadline = time.monotonic() + timeout
+    while p.poll() is None:
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.02)
+    return True
