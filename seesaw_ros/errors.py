@@ -33,3 +33,7 @@ class BagError(SeesawError):
 
 class ExperimentError(SeesawError, ValueError):
     """An experiment file is malformed."""
+
+
+class TheoryError(SeesawError, ValueError):
+    """A theory computation was given invalid options or is outside its range of validity."""
