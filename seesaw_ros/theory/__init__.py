@@ -1,1 +1,45 @@
-"""Theory: linear stability (eigenvalues and harmonic balance), optimum tuning, asymptotics."""
+"""Theory: linear stability (eigenvalues and harmonic balance), optimum tuning, asymptotics.
+
+- :mod:`~seesaw_ros.theory.linear`: eigenvalues of the linearization (3.21)-(3.22),
+  growth rates, stability boundaries and intervals;
+- :mod:`~seesaw_ros.theory.harmonic_balance`: the paper's route (3.27)-(3.28);
+- :mod:`~seesaw_ros.theory.optimum`: first instability and the optimal (Q, beta2);
+- :mod:`~seesaw_ros.theory.asymptotic`: slow-flow critical wind and amplitudes
+  (3.42)-(3.45);
+- :mod:`~seesaw_ros.theory.summary`: all of it as one JSON-ready record.
+
+Pure numpy/scipy; no ROS.
+"""
+
+from seesaw_ros.theory.asymptotic import critical_u
+from seesaw_ros.theory.harmonic_balance import harmonic_balance_boundaries
+from seesaw_ros.theory.linear import (
+    Boundary,
+    Intervals,
+    LinearMode,
+    growth_rate,
+    growth_rates,
+    stability_boundaries,
+    stability_intervals,
+    state_matrix,
+)
+from seesaw_ros.theory.optimum import Optimum, first_instability, optimal_tuning
+from seesaw_ros.theory.summary import format_summary, theory_summary
+
+__all__ = [
+    "Boundary",
+    "Intervals",
+    "LinearMode",
+    "Optimum",
+    "critical_u",
+    "first_instability",
+    "format_summary",
+    "growth_rate",
+    "growth_rates",
+    "harmonic_balance_boundaries",
+    "optimal_tuning",
+    "stability_boundaries",
+    "stability_intervals",
+    "state_matrix",
+    "theory_summary",
+]
