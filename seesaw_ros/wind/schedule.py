@@ -69,11 +69,14 @@ class WindSchedule:
             msg = f"wind U must be >= 0, got {float(u.min())!r}"
             raise WindSpecError(msg)
         if math.isnan(self.horizon) or self.horizon < t[-1]:
-            msg = f"wind schedule horizon {self.horizon!r} is before its last breakpoint {t[-1]!r}"
+            msg = (f"wind schedule horizon {float(self.horizon)!r} is before its last breakpoint "
+                   f"{float(t[-1])!r}")
             raise WindSpecError(msg)
         object.__setattr__(self, "times", tuple(float(x) for x in t))
         object.__setattr__(self, "values", tuple(float(x) for x in u))
         object.__setattr__(self, "kicks", tuple(sorted(self.kicks, key=lambda k: k.t)))
+        t.flags.writeable = False
+        u.flags.writeable = False
         object.__setattr__(self, "_t", t)
         object.__setattr__(self, "_u", u)
 
@@ -115,7 +118,8 @@ class WindSchedule:
             "times": list(self.times),
             "values": list(self.values),
             "kicks": [[k.t, k.dpsi] for k in self.kicks],
-            "plateaus": [[p.t0, p.t1, p.u, p.leg] for p in self.plateaus],
+            "plateaus": [[p.t0, None if math.isinf(p.t1) else p.t1, p.u, p.leg]
+                         for p in self.plateaus],
             "horizon": None if math.isinf(self.horizon) else self.horizon,
         }
 
@@ -127,7 +131,8 @@ class WindSchedule:
             return cls(
                 tuple(d["times"]), tuple(d["values"]),
                 kicks=tuple(Kick(float(t), float(v)) for t, v in d.get("kicks", ())),
-                plateaus=tuple(Plateau(float(a), float(b), float(u), str(leg))
+                plateaus=tuple(Plateau(float(a), math.inf if b is None else float(b), float(u),
+                                       str(leg))
                                for a, b, u, leg in d.get("plateaus", ())),
                 horizon=math.inf if horizon is None else float(horizon),
             )
