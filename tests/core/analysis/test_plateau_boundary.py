@@ -1,0 +1,161 @@
+"""Plateau reports from known cycle sequences, and boundary estimates between plateaus."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from seesaw_ros.analysis.boundary import boundary_between
+from seesaw_ros.analysis.plateau import leg_between, plateau_report
+from seesaw_ros.analysis.records import CycleEstimate, OnsetState, PlateauReport
+from seesaw_ros.analysis.settings import AnalysisSettings
+
+S = AnalysisSettings()
+PERIOD = 2 * math.pi
+
+
+def cycles(t0: float, t1: float, law) -> list[CycleEstimate]:
+    """One cycle per period over [t0, t1] with amplitude law(t_mid)."""
+    tm = np.arange(t0 + PERIOD, t1 - PERIOD, PERIOD)
+    return [CycleEstimate(float(x + PERIOD / 4), float(x), float(law(x)), 0.0, PERIOD, 1.0,
+                          1.1) for x in tm]
+
+
+def report(law, *, t0: float = 1000.0, t1: float = 4000.0, **kw) -> PlateauReport:
+    kw.setdefault("final_state", OnsetState.QUIET)
+    return plateau_report(u=1.1, t0=t0, t1=t1, leg="up", cycles=cycles(t0, t1, law),
+                          settings=S, **kw)
+
+
+def test_linear_plateau_skips_the_settling_time() -> None:
+    """A decay at -1e-4 after settling is found exactly, whatever happens before."""
+    def law(t: float) -> float:
+        return 1e-3 * math.exp(-1e-4 * (t - 1000.0)) * (3.0 if t < 1000.0 + S.settle_tau else 1.0)
+    r = report(law)
+    assert r.regime == "linear"
+    assert r.growth_rate == pytest.approx(-1e-4, abs=1e-13)
+    assert r.growth_rate_stderr < 1e-12
+    assert r.n_cycles == len([c for c in cycles(1000.0, 4000.0, law)
+                              if c.t_mid >= 1000.0 + S.settle_tau])
+    steady = [law(c.t_mid) for c in cycles(1000.0, 4000.0, law)
+              if c.t_mid >= 4000.0 - S.steady_window_tau]
+    assert r.amplitude == pytest.approx(np.mean(steady), rel=1e-12)
+    assert r.amplitude_std == pytest.approx(np.std(steady, ddof=1), rel=1e-9)
+    assert r.frequency == pytest.approx(1.0, rel=1e-12)
+    assert (r.u, r.t0, r.t1, r.leg, r.final_state) == (1.1, 1000.0, 4000.0, "up",
+                                                       OnsetState.QUIET)
+
+
+def test_linear_rate_comes_from_the_small_amplitude_part_only() -> None:
+    """Growth at 2e-3 below linear_amplitude_max, then at 5e-4: the rate is 2e-3."""
+    t_cross = 1400.0 + math.log(S.linear_amplitude_max / 1e-3) / 2e-3
+
+    def law(t: float) -> float:
+        if t < t_cross:
+            return 1e-3 * math.exp(2e-3 * (t - 1400.0))
+        return S.linear_amplitude_max * math.exp(5e-4 * (t - t_cross))
+    r = report(law)
+    assert r.regime == "linear"
+    assert r.growth_rate == pytest.approx(2e-3, rel=1e-9)
+
+
+@pytest.mark.parametrize(("law", "regime"), [
+    (lambda t: 0.2, "saturated"),
+    (lambda t: 0.2 * (1 + 1e-6 * math.sin(t / 50)), "saturated"),
+    (lambda t: 0.05 * math.exp(4e-4 * (t - 1000.0)), "nonlinear"),
+    (lambda t: 0.2 * math.exp(-3e-4 * (t - 1000.0)), "nonlinear"),
+])
+def test_large_oscillations_are_not_linear(law, regime: str) -> None:
+    """A limit cycle is 'saturated' (rate ~0); a large changing one is 'nonlinear'."""
+    r = report(law)
+    assert r.regime == regime
+    assert math.isfinite(r.growth_rate)
+
+
+def test_short_plateau_is_unresolved() -> None:
+    """Fewer than min_fit_cycles settled cycles: NaN rate and steady values."""
+    r = report(lambda t: 1e-3, t0=1000.0, t1=1000.0 + S.settle_tau + 30.0)
+    assert r.regime == "unresolved" and r.n_cycles == 0
+    assert math.isnan(r.growth_rate) and math.isnan(r.growth_rate_stderr)
+    empty = plateau_report(u=1.0, t0=0.0, t1=150.0, leg="flat", cycles=[],
+                           final_state=OnsetState.QUIET, settings=S)
+    assert math.isnan(empty.amplitude) and math.isnan(empty.frequency)
+
+
+def test_leg() -> None:
+    """The leg compares with the previous plateau's wind; the first plateau is flat."""
+    assert [leg_between(None, 1.0), leg_between(1.0, 1.1), leg_between(1.1, 1.0),
+            leg_between(1.0, 1.0)] == ["flat", "up", "down", "flat"]
+
+
+def plateau(u: float, sigma: float, *, regime: str = "linear", se: float = 1e-6,
+            final: OnsetState = OnsetState.QUIET, leg: str = "up") -> PlateauReport:
+    return PlateauReport(u, 0.0, 1.0, leg, 0.01, 0.0, sigma, se, 1.0, 100, regime, final)
+
+
+def linear_sigma(u: float) -> float:
+    return 3e-3 * (u - 1.0237)
+
+
+@pytest.mark.parametrize(("u_a", "u_b", "leg"), [(0.9, 1.1, "up"), (1.1, 0.9, "down")])
+def test_sigma_interpolation_finds_the_zero_of_a_linear_rate(u_a: float, u_b: float,
+                                                             leg: str) -> None:
+    """For sigma linear in U, the estimate is its zero (1.0237) on either leg."""
+    b = boundary_between(plateau(u_a, linear_sigma(u_a)), plateau(u_b, linear_sigma(u_b),
+                                                                  leg=leg))
+    assert b.u == pytest.approx(1.0237, abs=1e-12)
+    assert (b.kind, b.direction, b.method, b.u_lo, b.u_hi) == (
+        "onset", leg, "plateau_sigma_interp", 0.9, 1.1)
+    assert (b.sigma_lo, b.sigma_hi) == (linear_sigma(0.9), linear_sigma(1.1))
+
+
+def test_sigma_interpolation_error_matches_monte_carlo() -> None:
+    """u_stderr agrees with the spread of u under normal errors of the rates (5 %)."""
+    lo, hi = plateau(4.0, -2e-4, se=3e-5), plateau(4.2, 1e-4, se=5e-5)
+    b = boundary_between(lo, hi)
+    rng = np.random.default_rng(3)
+    s_lo = -2e-4 + 3e-5 * rng.standard_normal(200_000)
+    s_hi = 1e-4 + 5e-5 * rng.standard_normal(200_000)
+    ok = (s_lo < 0) & (s_hi > 0)
+    u = (4.0 * s_hi[ok] - 4.2 * s_lo[ok]) / (s_hi[ok] - s_lo[ok])
+    spread = np.subtract(*np.percentile(u, [84.13, 15.87])) / 2
+    assert b.u_stderr == pytest.approx(spread, rel=0.05)
+
+
+def test_restabilization_is_named_along_increasing_wind() -> None:
+    """sigma going + to - with increasing U is a restabilization, on either leg."""
+    for a, b in ((plateau(8.4, 2e-4), plateau(8.6, -1e-4)),
+                 (plateau(8.6, -1e-4, leg="down"), plateau(8.4, 2e-4, leg="down"))):
+        est = boundary_between(a, b)
+        assert est.kind == "restabilization"
+        assert est.u == pytest.approx(8.4 + 0.2 * 2 / 3, abs=1e-12)
+
+
+@pytest.mark.parametrize(("a", "b"), [
+    (plateau(0.9, -1e-4), plateau(1.1, -1e-5)),
+    (plateau(0.9, -1e-4), plateau(1.1, 1e-4, regime="nonlinear")),
+    (plateau(0.9, -1e-4, regime="saturated"), plateau(1.1, 1e-4)),
+    (plateau(0.9, -1e-4), plateau(1.1, math.nan, regime="unresolved")),
+    (plateau(1.0, -1e-4), plateau(1.0, 1e-4, leg="flat")),
+    (plateau(1.2, 0.0, regime="saturated", final=OnsetState.GALLOPING),
+     plateau(1.1, 0.0, regime="saturated", final=OnsetState.GALLOPING, leg="down")),
+])
+def test_no_boundary(a: PlateauReport, b: PlateauReport) -> None:
+    """No sign change, a non-linear rate, or same wind: no estimate."""
+    assert boundary_between(a, b) is None
+
+
+@pytest.mark.parametrize(("u_a", "u_b", "kind", "leg"), [
+    (1.1, 0.9, "onset", "down"), (8.0, 8.6, "restabilization", "up")])
+def test_amplitude_collapse(u_a: float, u_b: float, kind: str, leg: str) -> None:
+    """Galloping lost between two plateaus: the midpoint of the bracket, kind by U."""
+    gallop = plateau(u_a, -3e-5, regime="saturated", final=OnsetState.GALLOPING)
+    for end in (OnsetState.DECAYING, OnsetState.RESTABILIZED):
+        b = boundary_between(gallop, plateau(u_b, -1e-3, regime="nonlinear", final=end,
+                                             leg=leg))
+        assert (b.method, b.kind, b.direction) == ("amplitude_collapse", kind, leg)
+        assert (b.u, b.u_lo, b.u_hi) == (0.5 * (u_a + u_b), min(u_a, u_b), max(u_a, u_b))
+        assert math.isnan(b.u_stderr)
+    assert boundary_between(gallop, plateau(u_b, 0.0, final=OnsetState.DIVERGED)) is None
