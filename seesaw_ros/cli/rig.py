@@ -122,7 +122,7 @@ def wind_command(args: argparse.Namespace) -> dict:
     elif args.profile == "ramp":
         profile.update(u0=args.u0, u1=args.u1, duration=args.duration)
     elif args.profile == "staircase":
-        profile.update(start=args.start, stop=args.stop, step=args.step, dwell=args.dwell,
+        profile.update(u_start=args.start, u_stop=args.stop, step=args.step, dwell=args.dwell,
                        transition=args.transition)
     else:
         profile.update(u_lo=args.u_lo, u_hi=args.u_hi, step=args.step, dwell=args.dwell,
@@ -182,11 +182,11 @@ def cmd_status(args: argparse.Namespace) -> int:
               f"variant {sim['variant']}")
     est = report["analysis"]
     if est:
-        from seesaw_ros.analysis import STATE_NAMES
+        from seesaw_ros.analysis import OnsetState
 
         print(f"  analysis: amplitude {est['amplitude']:.4g}, frequency {est['frequency']:.5g}, "
               f"growth rate {est['growth_rate']:.3g}, state "
-              f"{STATE_NAMES[int(est['state'])]}")
+              f"{list(OnsetState)[int(est['state'])].value}")
     for ev in report["events"]:
         print(f"  event: {ev}")
     return 0

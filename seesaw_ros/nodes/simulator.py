@@ -6,6 +6,7 @@ import json
 import math
 import time
 
+import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
@@ -37,7 +38,7 @@ class SimulatorNode(Node):
     """Integrates along the wind schedule from ``wind/schedule`` and publishes the state.
 
     It waits (publishing ``/clock`` at its current time) until the schedule covers the
-    next sample, so a run is a pure function of parameters, initial state and schedule.
+    next sample, and marks the end of a schedule with an empty state block, so a run is a pure function of parameters, initial state and schedule.
     ``real_time_factor`` 0 runs as fast as possible; 1.0 is real time. A reset puts the
     state back to the initial state but keeps time running, so ``/clock`` never goes back.
     """
@@ -79,6 +80,7 @@ class SimulatorNode(Node):
         self._last_js = 0.0
         self._last_status = 0.0
         self._last_state = ""
+        self._end_marked = True
         self.create_timer(0.001, self._step)
         self._publish_clock()
         self._report(force=True)
@@ -173,7 +175,14 @@ class SimulatorNode(Node):
         return "running" if self.sim.available() > 0 else "idle"
 
     def _step(self) -> None:
-        if self.run_state() != "running":
+        state = self.run_state()
+        if state != "running":
+            if state == "idle" and not self._end_marked:
+                # End-of-schedule marker: an empty block, in order with the data, so an
+                # analyzer closes its last plateau the same way live and in replay.
+                self.pub_state.publish(state_message(np.empty((0, 6))))
+                self.sent["state"] += 1
+                self._end_marked = True
             self._report()
             return
         n = min(self.batch, self.sim.available())
@@ -184,6 +193,7 @@ class SimulatorNode(Node):
                 return
         chunk = self.sim.advance(n)
         if len(chunk.samples):
+            self._end_marked = False
             self.pub_state.publish(state_message(chunk.samples))
             self.sent["state"] += 1
             self.pub_u.publish(Float64(data=float(chunk.samples[-1, 5])))

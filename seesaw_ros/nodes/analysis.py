@@ -1,0 +1,155 @@
+"""Analysis node: online amplitude, frequency and growth rate, onset events, diagnostics."""
+
+from __future__ import annotations
+
+import math
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from std_msgs.msg import Float64MultiArray, String
+
+from seesaw_ros.analysis import (
+    AnalysisSettings, BoundaryEstimate, OnsetEvent, OnsetState, PlateauReport,
+)
+from seesaw_ros.analysis.stream import StateStream
+from seesaw_ros.errors import SeesawError
+from seesaw_ros.nodes.common import (
+    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, diagnostic, json_message, run_node, state_samples,
+    topic_qos,
+)
+
+#: Numeric codes of the onset states in ``analysis/estimate`` (column ``state``).
+STATE_CODES = {s: i for i, s in enumerate(OnsetState)}
+
+
+def _clean(x: object) -> object:
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, OnsetState):
+        return x.value
+    return x
+
+
+def output_payload(rec: OnsetEvent | PlateauReport | BoundaryEstimate) -> dict:
+    """JSON-ready form of an analysis record (NaN becomes null)."""
+    d = {k: _clean(v) for k, v in rec._asdict().items()}
+    d["type"] = {OnsetEvent: "transition", PlateauReport: "plateau",
+                 BoundaryEstimate: "boundary"}[type(rec)]
+    return d
+
+
+class AnalysisNode(Node):
+    """Feeds ``state`` blocks to :class:`~seesaw_ros.analysis.OnlineAnalyzer`.
+
+    Its results depend only on the samples, never on arrival times, so a replayed bag
+    gives the same events as the live run (see :class:`~seesaw_ros.analysis.stream.StateStream`
+    for runs, end markers and restarts).
+    """
+
+    def __init__(self) -> None:
+        super().__init__("seesaw_analysis")
+        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        defaults = AnalysisSettings().to_dict()
+        self.settings = AnalysisSettings.from_dict(
+            {k: self.declare_parameter(k, v).value for k, v in defaults.items()})
+        self.stream = StateStream(self.settings)
+        self.pub_est = self.create_publisher(Float64MultiArray, "analysis/estimate",
+                                             topic_qos("analysis/estimate"))
+        self.pub_events = self.create_publisher(String, "analysis/events",
+                                                topic_qos("analysis/events"))
+        self.pub_plateaus = self.create_publisher(String, "analysis/plateaus",
+                                                  topic_qos("analysis/plateaus"))
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
+                                              topic_qos("/diagnostics"))
+        self.create_subscription(Float64MultiArray, "state", self._on_state, topic_qos("state"))
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.received = 0
+        self.sent = {"analysis/estimate": 0, "analysis/events": 0, "analysis/plateaus": 0,
+                     "/diagnostics": 0}
+        self._last_diag = 0.0
+        self._last_state = self.analyzer.state
+        self.create_timer(1.0, self._diagnostics)
+
+    @property
+    def analyzer(self):
+        """The analyzer of the current run."""
+        return self.stream.analyzer
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        changes = {p.name: p.value for p in params if p.name in AnalysisSettings().to_dict()}
+        if not changes:
+            return SetParametersResult(successful=True)
+        try:
+            new = self.settings.replace(**changes)
+        except (SeesawError, TypeError, ValueError) as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        self.settings = new
+        self.stream = StateStream(new)
+        self.get_logger().info("analysis settings changed: analysis restarted")
+        return SetParametersResult(successful=True)
+
+    def _on_state(self, msg: Float64MultiArray) -> None:
+        s = state_samples(msg)
+        self.received += 1
+        self._publish(self.stream.feed(s))
+        if not len(s):
+            return
+        lt = self.analyzer.latest
+        est = Float64MultiArray()
+        est.data = [float(s[-1, 0]), float(s[-1, 5]), lt.amplitude, lt.frequency,
+                    lt.growth_rate, float(STATE_CODES[lt.state])]
+        self.pub_est.publish(est)
+        self.sent["analysis/estimate"] += 1
+        if self.analyzer.state != self._last_state:
+            self._last_state = self.analyzer.state
+            self._diagnostics()
+
+    def _publish(self, outputs) -> None:
+        for rec in outputs:
+            if isinstance(rec, PlateauReport):
+                self.pub_plateaus.publish(json_message(output_payload(rec)))
+                self.sent["analysis/plateaus"] += 1
+            elif isinstance(rec, (OnsetEvent, BoundaryEstimate)):
+                self.pub_events.publish(json_message(output_payload(rec)))
+                self.sent["analysis/events"] += 1
+                if isinstance(rec, OnsetEvent):
+                    self.get_logger().info(f"{rec.previous.value} -> {rec.kind.value} at "
+                                           f"U = {rec.u:g}, tau = {rec.t:g}")
+                else:
+                    self.get_logger().info(f"{rec.kind} boundary U = {rec.u:.4f} "
+                                           f"({rec.method}, {rec.direction} leg)")
+
+    def close(self) -> None:
+        """Flush the last plateau on shutdown."""
+        try:
+            self._publish(self.stream.finish())
+        except Exception:  # noqa: BLE001 - shutting down; the context may be gone
+            pass
+
+    def _diagnostics(self) -> None:
+        state = self.analyzer.state
+        lt = self.analyzer.latest
+        galloping = state in (OnsetState.GALLOPING, OnsetState.GROWING)
+        level = {OnsetState.DIVERGED: ERROR_LEVEL, OnsetState.GALLOPING: WARN_LEVEL}.get(
+            state, OK_LEVEL)
+        self.sent["/diagnostics"] += 1
+        values = {"state": state.value, "galloping": str(state == OnsetState.GALLOPING).lower(),
+                  "amplitude": f"{lt.amplitude:.6g}", "frequency": f"{lt.frequency:.6g}",
+                  "growth_rate": f"{lt.growth_rate:.6g}", "u": f"{lt.u:.6g}",
+                  "t": f"{lt.t:.6g}", "received/state": self.received,
+                  **{f"sent/{k}": v for k, v in self.sent.items()}}
+        text = f"{state.value}" + (" (oscillation growing or galloping)" if galloping else "")
+        self.pub_diag.publish(diagnostic(self, level=level, message=text, values=values))
+        self._last_diag = time.monotonic()
+
+
+def main(args=None) -> int:
+    """Console entry point ``seesaw-analysis``."""
+    return run_node(AnalysisNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,65 @@
+"""Helpers for tests that run the real rig: node processes over real DDS, localhost only."""
+
+from __future__ import annotations
+
+import itertools
+import os
+import uuid
+from contextlib import contextmanager
+
+import numpy as np
+
+from seesaw_ros.launcher import Rig
+
+_count = itertools.count()
+
+
+def namespace() -> str:
+    """A namespace of this test's own, so tests never see each other's rigs."""
+    return f"/t{os.getpid()}_{next(_count)}_{uuid.uuid4().hex[:4]}"
+
+
+@contextmanager
+def running_rig(tmp_path, *, nodes=("simulator", "wind", "analysis"), parameters=None,
+                collect_state: bool = False):
+    """Start the rig in its own namespace and yield (rig, client)."""
+    from seesaw_ros.nodes.client import RigClient
+    from seesaw_ros.nodes.common import state_samples, topic_qos
+    from std_msgs.msg import Float64MultiArray
+
+    ns = namespace()
+    rig = Rig(nodes=nodes, namespace=ns, parameters=parameters or {}, log_dir=tmp_path / "logs")
+    rig.start()
+    try:
+        with RigClient(ns) as client:
+            client.blocks = []
+            if collect_state:
+                client.node.create_subscription(
+                    Float64MultiArray, "state",
+                    lambda m: client.blocks.append(state_samples(m)), topic_qos("state"))
+            yield rig, client
+    finally:
+        codes = rig.stop()
+        assert all(c == 0 for c in codes.values()), (codes, _logs(tmp_path))
+
+
+def _logs(tmp_path) -> str:
+    return "\n".join(f"--- {p.name}\n{p.read_text()[-2000:]}"
+                     for p in sorted((tmp_path / "logs").glob("*.log")))
+
+
+def samples(client) -> np.ndarray:
+    """All state rows the client received, in order."""
+    rows = [b for b in client.blocks if len(b)]
+    return np.vstack(rows) if rows else np.empty((0, 6))
+
+
+def run_experiment(client, profile: dict, *, timeout: float = 120.0, settle: float = 1.0):
+    """Start ``profile``, wait for it to finish and for the analysis to close its plateau."""
+    start = len(client.progress)
+    answer = client.send({"action": "start", "name": "test", "profile": profile}, timeout=30)
+    assert answer["accepted"], answer
+    client.wait_finished(timeout=timeout, start=start)
+    levels = answer["levels"]
+    client.spin_until(lambda: len(client.plateaus) >= levels, settle + 10.0)
+    return answer
