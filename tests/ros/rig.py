@@ -34,9 +34,10 @@ def running_rig(tmp_path, *, nodes=("simulator", "wind", "analysis"), parameters
         with RigClient(ns) as client:
             client.blocks = []
             if collect_state:
-                client.node.create_subscription(
+                sub = client.node.create_subscription(
                     Float64MultiArray, "state",
                     lambda m: client.blocks.append(state_samples(m)), topic_qos("state"))
+                assert client.spin_until(lambda: sub.get_publisher_count() > 0, 20.0)
             yield rig, client
     finally:
         codes = rig.stop()

@@ -1,0 +1,132 @@
+"""The live rig's behaviour: determinism, rejection of bad input, clean start and stop."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from seesaw_ros.launcher import rig_environment
+
+from .rig import namespace, run_experiment, running_rig, samples
+
+pytestmark = pytest.mark.ros
+
+SWEEP = {"type": "sweep", "u_lo": 3.0, "u_hi": 6.0, "step": 0.5, "dwell": 1000, "kick": 0.001}
+
+
+def test_two_identical_runs_record_identical_state(tmp_path):
+    """The same experiment twice gives bit-identical state samples, whatever the timing."""
+    runs = []
+    for i in range(2):
+        params = {"simulator": {"q": 1.022, "batch_size": 500 + 1500 * i}}
+        with running_rig(tmp_path / str(i), parameters=params, collect_state=True) as (_, c):
+            answer = run_experiment(c, SWEEP)
+            c.spin_until(lambda: False, 0.5)
+            runs.append(samples(c))
+    assert runs[0].shape == (int(answer["end"]) * 8, 6)
+    assert np.array_equal(runs[0], runs[1])
+
+
+def _set_parameter(client, node: str, name: str, value: float):
+    from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+
+    ns = client.node.get_namespace().rstrip("/")
+    cli = client.node.create_client(SetParameters, f"{ns}/{node}/set_parameters")
+    assert cli.wait_for_service(timeout_sec=10.0)
+    req = SetParameters.Request(parameters=[Parameter(
+        name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=value))])
+    fut = cli.call_async(req)
+    client.spin_until(fut.done, 10.0)
+    return fut.result().results[0]
+
+
+def test_bad_commands_and_parameters_are_rejected_while_the_experiment_runs(tmp_path):
+    """Malformed, unknown, NaN and absurd commands and bad parameters change nothing."""
+    params = {"simulator": {"q": 1.022, "real_time_factor": 20000.0}}
+    with running_rig(tmp_path, parameters=params) as (_, c):
+        answer = c.send({"action": "start", "name": "keep", "profile": SWEEP}, timeout=30)
+        assert answer["accepted"]
+        bad = ['{"action": "start", "profile": ', '[1, 2]',
+               '{"action": "start", "profile": {"type": "constant", "u": NaN}}',
+               '{"action": "start", "profile": {"type": "constant", "u": -1}}',
+               '{"action": "start", "profile": {"type": "constant", "u": 1e6}}',
+               '{"action": "start", "colour": "red", "profile": {"type": "constant", "u": 1}}',
+               '{"action": "start", "profile": {"type": "staircase", "levels": [1.0],'
+               ' "dwell": 1e12}}']
+        for text in bad:
+            reply = c.send(text, timeout=10)
+            assert reply["accepted"] is False and reply["reason"], reply
+        assert _set_parameter(c, "seesaw_simulator", "beta2", -0.5).successful is False
+        res = _set_parameter(c, "seesaw_simulator", "eps", float("nan"))
+        assert res.successful is False and "eps" in res.reason
+        assert _set_parameter(c, "seesaw_analysis", "amplitude_on", -1.0).successful is False
+        end = c.wait_finished(timeout=120)
+        assert end["event"] == "finished" and end["name"] == "keep"
+        assert not [p for p in c.progress if p["event"] in ("replaced", "stopped")]
+        assert c.sim_status["state"] == "idle"
+        assert c.sim_status["params"]["beta2"] == 0.028
+
+
+def test_bad_startup_parameter_exits_nonzero_with_a_reason():
+    """A node given an invalid parameter exits 2 and says which parameter and why."""
+    env = rig_environment()
+    out = subprocess.run([sys.executable, "-m", "seesaw_ros.nodes.simulator", "--ros-args",
+                          "-r", f"__ns:={namespace()}", "-p", "beta2:=-1.0"],
+                         env=env, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2
+    assert "'beta2' = -1.0 is out of range" in out.stderr
+
+
+def _children(pid: int) -> list[int]:
+    out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(pid)], capture_output=True,
+                         text=True)
+    return [int(x) for x in out.stdout.split()]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_up_stops_every_child(sig):
+    """``seesaw-rig up`` starts three node processes; SIGINT or SIGTERM leaves none behind."""
+    env = rig_environment()
+    proc = subprocess.Popen([sys.executable, "-m", "seesaw_ros.cli", "up", "--namespace",
+                             namespace()], env=env, stdout=subprocess.PIPE, text=True)
+    line = proc.stdout.readline()
+    assert "rig up" in line and "LOCALHOST" in line
+    kids = _children(proc.pid)
+    assert len(kids) == 3
+    time.sleep(2.0)
+    proc.send_signal(sig)
+    assert proc.wait(timeout=30) == 0
+    assert "rig down" in proc.stdout.read()
+    for pid in kids:
+        assert not os.path.exists(f"/proc/{pid}") or open(f"/proc/{pid}/stat").read().split()[2] == "Z"
+
+
+def test_wind_and_status_commands(tmp_path):
+    """``seesaw-rig wind --wait`` drives an experiment; ``status`` reports the rig."""
+    env = rig_environment()
+    with running_rig(tmp_path) as (rig, _):
+        ns = rig.namespace
+        out = subprocess.run([sys.executable, "-m", "seesaw_ros.cli", "wind", "--namespace", ns,
+                              "--wait", "--kick", "0.001", "staircase", "0.5", "1.5",
+                              "--step", "0.5", "--dwell", "500"],
+                             env=env, capture_output=True, text=True, timeout=120)
+        assert out.returncode == 0, out.stderr
+        assert "level 3/3: U = 1.5 (up)" in out.stdout and "finished" in out.stdout
+        st = subprocess.run([sys.executable, "-m", "seesaw_ros.cli", "status", "--namespace", ns,
+                             "--json"], env=env, capture_output=True, text=True, timeout=60)
+        assert st.returncode == 0, st.stderr
+        report = json.loads(st.stdout)
+        assert {n.rsplit("/", 1)[1] for n in report["nodes"]} == {
+            "seesaw_simulator", "seesaw_wind", "seesaw_analysis"}
+        assert report["simulator"]["state"] == "idle"
+        assert report["simulator"]["u"] == 1.5
+        bad = subprocess.run([sys.executable, "-m", "seesaw_ros.cli", "wind", "--namespace", ns,
+                              "constant", "-- -3"], env=env, capture_output=True, text=True,
+                             timeout=60)
+        assert bad.returncode != 0
