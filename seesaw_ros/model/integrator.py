@@ -20,25 +20,22 @@ OK, DIVERGED = 0, 1
 
 
 @njit(cache=True)
-def wind_at(t, tb, ub):  # pragma: no cover - compiled
-    """U(t) of a piecewise-linear schedule; at a step the later value applies."""
+def wind_at(t, tb, ub, seg):  # pragma: no cover - compiled
+    """(U(t), segment) of a piecewise-linear schedule; at a step the later value applies.
+
+    ``seg`` is a starting guess of the largest index with ``tb[seg] <= t``; times only move
+    forward inside a run, so the search walks forward from it. The value does not depend
+    on the guess.
+    """
     n = tb.shape[0]
     if t < tb[0]:
-        return ub[0]
-    lo = 0
-    hi = n - 1
-    if t >= tb[hi]:
-        return ub[hi]
-    # largest i with tb[i] <= t
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if tb[mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    t0 = tb[lo]
-    t1 = tb[lo + 1]
-    return ub[lo] + (t - t0) / (t1 - t0) * (ub[lo + 1] - ub[lo])
+        return ub[0], 0
+    while seg + 1 < n and tb[seg + 1] <= t:
+        seg += 1
+    if seg + 1 >= n:
+        return ub[n - 1], seg
+    t0 = tb[seg]
+    return ub[seg] + (t - t0) / (tb[seg + 1] - t0) * (ub[seg + 1] - ub[seg]), seg
 
 
 @njit(cache=True)
@@ -55,14 +52,15 @@ def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out): 
     y2 = y[2]
     y3 = y[3]
     step = step0
+    seg = 0
     half = 0.5 * h
     sixth = h / 6.0
     for i in range(n_samples):
         for _ in range(k):
             t = step * h
-            u0 = wind_at(t, tb, ub)
-            um = wind_at(t + half, tb, ub)
-            u1 = wind_at((step + 1) * h, tb, ub)
+            u0, seg = wind_at(t, tb, ub, seg)
+            um, seg = wind_at(t + half, tb, ub, seg)
+            u1, seg = wind_at((step + 1) * h, tb, ub, seg)
             a1, b1 = accelerations(variant, y0, y1, y2, y3, u0, p, cn)
             a2, b2 = accelerations(variant, y0 + half * y1, y1 + half * a1,
                                    y2 + half * y3, y3 + half * b1, um, p, cn)
@@ -91,7 +89,7 @@ def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out): 
         out[i, 2] = y1
         out[i, 3] = y2
         out[i, 4] = y3
-        out[i, 5] = wind_at(t, tb, ub)
+        out[i, 5] = wind_at(t, tb, ub, seg)[0]
         y[0] = y0
         y[1] = y1
         y[2] = y2

@@ -49,7 +49,7 @@ class SimulatorNode(Node):
         variant = self.declare_parameter("variant", "full").value
         opts = {k: self.declare_parameter(k, float(getattr(SimulatorOptions(), k))).value
                 for k in _NUMERIC}
-        self.batch = int(self.declare_parameter("batch_size", 2048).value)
+        self.batch = int(self.declare_parameter("batch_size", 8192).value)
         self.rtf = float(self.declare_parameter("real_time_factor", 0.0).value)
         self.js_period = 1.0 / float(self.declare_parameter("joint_state_rate", 30.0).value)
         self.kick_size = float(self.declare_parameter("kick_size", 0.01).value)
@@ -175,6 +175,14 @@ class SimulatorNode(Node):
         return "running" if self.sim.available() > 0 else "idle"
 
     def _step(self) -> None:
+        # Several batches per timer tick (at most ~20 ms), so the timer's period does not
+        # idle the integrator; services and the schedule are still served between ticks.
+        deadline = time.monotonic() + 0.02
+        while self._advance_once() and time.monotonic() < deadline:
+            pass
+
+    def _advance_once(self) -> bool:
+        """Advance and publish one batch; False when there is nothing to do now."""
         state = self.run_state()
         if state != "running":
             if state == "idle" and not self._end_marked:
@@ -184,13 +192,13 @@ class SimulatorNode(Node):
                 self.sent["state"] += 1
                 self._end_marked = True
             self._report()
-            return
+            return False
         n = min(self.batch, self.sim.available())
         if self.rtf > 0.0:
             target = self._sim_ref + (time.monotonic() - self._wall_ref) * self.rtf
             n = min(n, math.floor((target - self.sim.time) * self.sim.options.sample_rate))
             if n <= 0:
-                return
+                return False
         chunk = self.sim.advance(n)
         if len(chunk.samples):
             self._end_marked = False
@@ -212,8 +220,9 @@ class SimulatorNode(Node):
             self.get_logger().error(f"diverged at tau = {self.sim.time:g}: |psi| > "
                                     f"{self.sim.options.psi_max:g} or non-finite state")
             self._report(force=True)
-        else:
-            self._report()
+            return False
+        self._report()
+        return True
 
     def _publish_clock(self) -> None:
         self.pub_clock.publish(Clock(clock=_stamp(self.sim.time)))

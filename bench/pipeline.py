@@ -1,0 +1,80 @@
+"""Benchmark: the paper's up-then-down experiment through the live rig (three processes).
+
+Q = 1.022, beta2 = 0.028, sweep 3 -> 10 -> 3 step 0.25, dwell 2000 tau, kick 0.001.
+Reports wall time, simulated tau per wall second end to end, delivered state samples
+per second, and the ratio against the simulation core alone on the same schedule.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import time
+
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+os.environ.setdefault("ROS_DOMAIN_ID", str(random.SystemRandom().randint(102, 200)))
+
+from seesaw_ros.launcher import Rig  # noqa: E402
+from seesaw_ros.model.parameters import preset  # noqa: E402
+from seesaw_ros.model.simulator import Simulator  # noqa: E402
+from seesaw_ros.wind.commands import command_schedule, parse_command  # noqa: E402
+
+PROFILE = {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
+           "kick": 0.001}
+
+
+def core_alone() -> tuple[float, float]:
+    """(tau, wall seconds) of the core integrating the same schedule."""
+    cmd = parse_command(json.dumps({"action": "start", "profile": PROFILE}))
+    schedule = command_schedule(cmd, t0=0.0, u_now=0.0)
+    sim = Simulator(preset("paper-q1022"), schedule=schedule)
+    sim.advance(1)
+    sim.reset()
+    t0 = time.perf_counter()
+    sim.run(cmd.profile.duration)
+    return sim.time, time.perf_counter() - t0
+
+
+def pipeline() -> dict:
+    """Run the experiment through the rig and a client that receives every state block."""
+    from std_msgs.msg import Float64MultiArray
+
+    from seesaw_ros.nodes.client import RigClient
+    from seesaw_ros.nodes.common import topic_qos
+
+    wall0 = time.perf_counter()
+    with Rig(parameters={"simulator": {"q": 1.022}}, log_dir="/tmp/seesaw_bench_logs"):
+        with RigClient() as c:
+            got = {"samples": 0}
+            sub = c.node.create_subscription(
+                Float64MultiArray, "state",
+                lambda m: got.__setitem__("samples", got["samples"] + len(m.data) // 6),
+                topic_qos("state"))
+            c.spin_until(lambda: sub.get_publisher_count() > 0, 30.0)
+            ready = time.perf_counter()
+            answer = c.send({"action": "start", "name": "bench", "profile": PROFILE})
+            c.wait_finished(timeout=600)
+            c.spin_until(lambda: len(c.plateaus) >= answer["levels"], 30.0)
+            done = time.perf_counter()
+    return {"startup_s": ready - wall0, "experiment_wall_s": done - ready,
+            "total_wall_s": time.perf_counter() - wall0, "tau": answer["end"],
+            "samples_received": got["samples"], "plateaus": len(c.plateaus),
+            "boundaries": [round(e["u"], 4) for e in c.events if e["type"] == "boundary"]}
+
+
+def main() -> None:
+    """Print the figures."""
+    tau_core, wall_core = core_alone()
+    out = pipeline()
+    out["core_tau_per_s"] = tau_core / wall_core
+    out["pipeline_tau_per_s"] = out["tau"] / out["experiment_wall_s"]
+    out["delivered_samples_per_s"] = out["samples_received"] / out["experiment_wall_s"]
+    out["ratio_pipeline_vs_core"] = out["pipeline_tau_per_s"] / out["core_tau_per_s"]
+    for k, v in out.items():
+        print(f"{k:<26} {v:.6g}" if isinstance(v, float) else f"{k:<26} {v}")
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()
