@@ -108,12 +108,13 @@ class WindNode(Node):
         t = self.now_tau()
         plateaus = self.schedule.plateaus
         level = max((i for i, p in enumerate(plateaus) if p.t0 <= t), default=-1)
-        if level > self.level:
-            self.level = level
-            p = plateaus[level]
+        # Every level is reported once, in order, even when sim time jumped past several.
+        while self.level < level:
+            self.level += 1
+            p = plateaus[self.level]
             self._publish(self.pub_progress, "wind/progress", {
-                "event": "level", "name": self.name, "index": level, "levels": len(plateaus),
-                "u": p.u, "leg": p.leg, "t": t})
+                "event": "level", "name": self.name, "index": self.level,
+                "levels": len(plateaus), "u": p.u, "leg": p.leg, "t": max(t, p.t0)})
         # The simulator stops on its last sample at or before the horizon.
         idle = self.sim_idle_at is not None and self.sim_idle_at >= self.schedule.horizon - 1.0
         if t >= self.schedule.horizon or idle:
