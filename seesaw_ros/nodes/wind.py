@@ -114,7 +114,7 @@ class WindNode(Node):
             p = plateaus[self.level]
             self._publish(self.pub_progress, "wind/progress", {
                 "event": "level", "name": self.name, "index": self.level,
-                "levels": len(plateaus), "u": p.u, "leg": p.leg, "t": max(t, p.t0)})
+                "levels": len(plateaus), "u": p.u, "leg": p.leg, "t": p.t0})
         # The simulator stops on its last sample at or before the horizon.
         idle = self.sim_idle_at is not None and self.sim_idle_at >= self.schedule.horizon - 1.0
         if t >= self.schedule.horizon or idle:
