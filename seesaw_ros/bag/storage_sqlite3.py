@@ -207,6 +207,25 @@ class Sqlite3FileWriter:
             pass
 
 
+def _trim_to_pages(copy: Path) -> None:
+    """Make a cut database file readable up to its last whole page.
+
+    A partial last page would be read as zero-padded garbage, so it is dropped;
+    the header's page count (offset 28) is zeroed, which makes sqlite size the
+    database from the file, so pages past the cut raise an error instead.
+    """
+    with copy.open("r+b") as fh:
+        header = fh.read(100)
+        if len(header) < 100:
+            return
+        page = int.from_bytes(header[16:18], "big")
+        page = 65536 if page == 1 else page
+        size = os.fstat(fh.fileno()).st_size
+        fh.truncate(size - size % page)
+        fh.seek(28)
+        fh.write(bytes(4))
+
+
 class SqliteTopic(NamedTuple):
     """A row of the topics table joined with its message definition."""
 
@@ -247,9 +266,13 @@ class Sqlite3Snapshot:
             wal = self.path.with_name(self.path.name + "-wal")
             if wal.exists():
                 shutil.copyfile(wal, copy.with_name(copy.name + "-wal"))
-            self._conn = sqlite3.connect(copy, isolation_level=None)
-            self._conn.execute("SELECT count(*) FROM sqlite_master").fetchone()
-            names = {r[0] for r in self._conn.execute("SELECT name FROM sqlite_master")}
+            try:
+                names = self._open(copy)
+            except sqlite3.DatabaseError:
+                self._conn.close()  # type: ignore[union-attr]
+                _trim_to_pages(copy)
+                names = self._open(copy)
+                self.problem = f"{self.path}: file is shorter than its header says (truncated)"
         except (OSError, sqlite3.Error) as exc:
             self.__exit__(None, None, None)
             msg = f"{self.path}: not a readable sqlite3 database ({exc})"
@@ -261,6 +284,10 @@ class Sqlite3Snapshot:
         self._has_defs = "message_definitions" in names
         self._has_meta = "metadata" in names
         return self
+
+    def _open(self, copy: Path) -> set[str]:
+        self._conn = sqlite3.connect(copy, isolation_level=None)
+        return {str(r[0]) for r in self._conn.execute("SELECT name FROM sqlite_master")}
 
     def __exit__(self, *_: object) -> None:
         """Close and delete the copy."""
@@ -323,6 +350,11 @@ class Sqlite3Snapshot:
                 "SELECT topic_id, timestamp, data FROM messages ORDER BY id"
             )
             for tid, ts, data in cursor:
-                yield int(tid), int(ts), bytes(data)
+                if not (isinstance(tid, int) and isinstance(ts, int) and isinstance(data, bytes)):
+                    note = f"{self.path}: malformed message row ({tid!r}, {ts!r}); read stopped"
+                    self.problem = f"{self.problem}; {note}" if self.problem else note
+                    return
+                yield tid, ts, data
         except sqlite3.Error as exc:
-            self.problem = f"{self.path}: sqlite3 read stopped: {exc}"
+            note = f"{self.path}: sqlite3 read stopped: {exc}"
+            self.problem = f"{self.problem}; {note}" if self.problem else note

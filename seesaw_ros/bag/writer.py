@@ -37,6 +37,7 @@ cost more than the writing.
 when the file is closed (at `close` or a split), so SIGINT/SIGTERM handlers
 should call `close`.
 """
+
 from __future__ import annotations
 
 import operator

@@ -218,6 +218,32 @@ def test_sqlite3_committed_rows_are_recovered(tmp_path: Path, messages: list[Wri
     assert info.custom_metadata == {"a": "b"}
 
 
+def test_truncated_sqlite3_gives_back_a_prefix(tmp_path: Path) -> None:
+    """A .db3 cut short yields an exact prefix of the messages, longer for later cuts."""
+    messages = list(stream(2000))
+    source = _finished(tmp_path / "src", messages, storage="sqlite3")
+    data = (source / "src_0.db3").read_bytes()
+    counts = []
+    for k, fraction in enumerate((0.2, 0.4, 0.6, 0.8, 0.99)):
+        broken = tmp_path / f"cut{k}"
+        broken.mkdir()
+        (broken / "cut_0.db3").write_bytes(data[: int(len(data) * fraction)])
+        report = recover_bag(broken, tmp_path / f"rec{k}")
+        assert "truncated" in (report.files[0].problem or "")
+        recovered = _read(tmp_path / f"rec{k}")
+        assert recovered == [tuple(m) for m in messages[: len(recovered)]]
+        counts.append(len(recovered))
+    assert 0 < counts[0] < counts[1] < counts[2] < counts[3] < counts[4] < len(messages)
+
+
+def test_single_storage_file_can_be_recovered(tmp_path: Path, messages: list[Written]) -> None:
+    """recover_bag also takes one .mcap file instead of a bag directory."""
+    source = _finished(tmp_path / "src", messages)
+    report = recover_bag(source / "src_0.mcap", tmp_path / "out")
+    assert report.files[0].complete and report.files[0].problem is None
+    assert _read(tmp_path / "out") == [tuple(m) for m in messages]
+
+
 def test_recovery_errors(tmp_path: Path, messages: list[Written]) -> None:
     """Missing source, output inside the source, existing output, and nothing to recover."""
     with pytest.raises(BagError, match="bag to recover does not exist"):
