@@ -24,6 +24,7 @@ from seesaw_ros.errors import SeesawError
 #: Node short names and their modules, in start order. Stopping goes in reverse.
 NODES = {
     "recorder": "seesaw_ros.nodes.recorder",
+    "replay": "seesaw_ros.nodes.replay",
     "analysis": "seesaw_ros.nodes.analysis",
     "wind": "seesaw_ros.nodes.wind",
     "simulator": "seesaw_ros.nodes.simulator",

@@ -48,6 +48,7 @@ STATE_LABELS = ("samples", ",".join(STATE_COLUMNS))
 ESTIMATE_COLUMNS = ("t", "u", "amplitude", "frequency", "growth_rate", "state")
 
 SIMULATOR, WIND, ANALYSIS = "seesaw_simulator", "seesaw_wind", "seesaw_analysis"
+RECORDER = "seesaw_recorder"
 
 TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec("/clock", "rosgraph_msgs/msg/Clock", CLOCK_QOS, SIMULATOR),
@@ -63,6 +64,7 @@ TOPICS: tuple[TopicSpec, ...] = (
               QosSpec(reliable=True, depth=100), ANALYSIS),
     TopicSpec("analysis/plateaus", "std_msgs/msg/String", EVENTS, ANALYSIS),
     TopicSpec("analysis/events", "std_msgs/msg/String", EVENTS, ANALYSIS),
+    TopicSpec("recorder/status", "std_msgs/msg/String", LATCHED, RECORDER),
     TopicSpec("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray",
               QosSpec(reliable=True, depth=100), "*"),
 )

@@ -1,0 +1,201 @@
+"""Recorder node: writes the rig's topics, as received CDR bytes, to a rosbag2 bag.
+
+Record timestamps are sim time (the node clock, fed by ``/clock``). Messages that arrive
+before the first ``/clock`` (latched ones, the first state block) are held and written
+stamped at the first sim time seen, so a bag never contains time-0 stamps from a node
+that had not heard the clock yet.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import re
+import sys
+import threading
+from typing import Any
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from std_msgs.msg import String
+
+from seesaw_ros import __version__
+from seesaw_ros.bag import BagWriter, TopicHandle
+from seesaw_ros.errors import ParameterError
+from seesaw_ros.nodes.common import json_message, qos, run_node
+from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec
+
+_NEVER = {"sec": 2147483647, "nsec": 4294967295}
+
+
+def message_class(msgtype: str) -> type:
+    """The rclpy message class of a ROS type name: ``std_msgs/msg/String`` -> String."""
+    parts = msgtype.split("/")
+    if len(parts) != 3 or parts[1] != "msg":
+        msg = f"message type {msgtype!r} is not of the form 'package/msg/Name'"
+        raise ParameterError(msg)
+    try:
+        return getattr(importlib.import_module(f"{parts[0]}.msg"), parts[2])
+    except (ImportError, AttributeError):
+        msg = f"message type {msgtype!r} is not installed for rclpy"
+        raise ParameterError(msg) from None
+
+
+def bag_qos(spec: QosSpec) -> list[dict[str, Any]]:
+    """The offered-QoS entry of a rig topic in rosbag2 YAML form."""
+    return [{
+        "history": "keep_last", "depth": spec.depth,
+        "reliability": "reliable" if spec.reliable else "best_effort",
+        "durability": "transient_local" if spec.transient_local else "volatile",
+        "deadline": dict(_NEVER), "lifespan": dict(_NEVER), "liveliness": "automatic",
+        "liveliness_lease_duration": dict(_NEVER), "avoid_ros_namespace_conventions": False,
+    }]
+
+
+class RecorderNode(Node):
+    """Subscribes raw to the selected rig topics and writes them to ``output``.
+
+    Publishes per-topic received counts on ``recorder/status`` (latched JSON) every wall
+    second and flushes the bag every 0.5 wall seconds, so a killed recorder loses at most
+    about half a second of data (see `seesaw_ros.bag.writer` for the exact bound).
+    """
+
+    def __init__(self) -> None:
+        super().__init__("seesaw_recorder")
+        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        self.writer: BagWriter | None = None
+        output = str(self.declare_parameter("output", "").value)
+        storage = str(self.declare_parameter("storage", "mcap").value)
+        version = int(self.declare_parameter("version", 9).value)
+        compression = str(self.declare_parameter("compression", "").value)
+        names = list(self.declare_parameter(
+            "topics", Parameter.Type.STRING_ARRAY).value or [t.name for t in TOPICS])
+        regex = str(self.declare_parameter("regex", "").value)
+        exclude = set(self.declare_parameter("exclude", Parameter.Type.STRING_ARRAY).value or ())
+        split_bytes = int(self.declare_parameter("split_max_bytes", 0).value)
+        split_tau = float(self.declare_parameter("split_max_duration", 0.0).value)
+        overwrite = bool(self.declare_parameter("overwrite", False).value)
+        if not output:
+            msg = "parameter 'output' (bag directory) is required"
+            raise ParameterError(msg)
+        if split_bytes < 0 or split_tau < 0:
+            msg = (f"split_max_bytes ({split_bytes}) and split_max_duration ({split_tau:g}) "
+                   "must be >= 0 (0 = no split)")
+            raise ParameterError(msg)
+        try:
+            pattern = re.compile(regex) if regex else None
+        except re.error as exc:
+            msg = f"parameter 'regex' {regex!r} is not a regular expression: {exc}"
+            raise ParameterError(msg) from None
+        specs = self._select(names, pattern, exclude)
+        self.namespace = self.get_namespace()
+        self.writer = BagWriter(
+            output, storage=storage, version=version, compression=compression or None,
+            split_max_bytes=split_bytes or None,
+            split_max_duration_ns=int(round(split_tau * 1e9)) or None, overwrite=overwrite,
+            custom_metadata={"seesaw/namespace": self.namespace,
+                             "seesaw/recorder_version": __version__})
+        self._lock = threading.Lock()
+        self.received: dict[str, int] = {}
+        self._pending: list[tuple[TopicHandle, bytes]] = []
+        self._subs = []
+        for spec in specs:
+            fqn = self.resolve_topic_name(spec.name)
+            handle = self.writer.add_topic(fqn, spec.msgtype, qos=bag_qos(spec.qos))
+            self.received[spec.name] = 0
+            self._subs.append(self.create_subscription(
+                message_class(spec.msgtype), spec.name,
+                lambda data, s=spec, h=handle: self._on_message(s, h, data),
+                qos(spec.qos), raw=True))
+        self.pub_status = self.create_publisher(String, "recorder/status", qos(
+            next(t.qos for t in TOPICS if t.name == "recorder/status")))
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.5, self._flush, clock=wall)
+        self.create_timer(1.0, self._report, clock=wall)
+        self.get_logger().info(f"recording {len(specs)} topics to {output}")
+
+    @staticmethod
+    def _select(names: list[str], pattern: re.Pattern | None, exclude: set[str]) -> list[TopicSpec]:
+        known = {t.name: t for t in TOPICS}
+        specs = []
+        for name in names:
+            if name not in known:
+                msg = (f"topic {name!r} is not a rig topic (known: "
+                       f"{', '.join(sorted(known))})")
+                raise ParameterError(msg)
+            if name in exclude or (pattern is not None and not pattern.search(name)):
+                continue
+            specs.append(known[name])
+        if not specs:
+            msg = f"no topic left to record (topics={names}, regex, exclude={sorted(exclude)})"
+            raise ParameterError(msg)
+        return specs
+
+    def _on_message(self, spec: TopicSpec, handle: TopicHandle, data: bytes) -> None:
+        if self.writer is None or self.writer.closed:
+            return
+        now = self.get_clock().now().nanoseconds
+        with self._lock:
+            self.received[spec.name] += 1
+            if now <= 0:
+                self._pending.append((handle, data))
+            else:
+                for held, held_data in self._pending:
+                    self.writer.write(held, now, held_data)
+                self._pending.clear()
+                self.writer.write(handle, now, data)
+        if spec.name in ("simulator/status", "wind/schedule"):
+            self._metadata(spec.name, data)
+
+    def _metadata(self, name: str, data: bytes) -> None:
+        from rclpy.serialization import deserialize_message
+        try:
+            payload = json.loads(deserialize_message(data, String).data)
+        except ValueError:
+            return
+        assert self.writer is not None
+        if name == "simulator/status":
+            for key in ("params", "variant", "version"):
+                if key in payload:
+                    self.writer.set_custom_metadata(f"seesaw/{key}", json.dumps(payload[key]))
+        else:
+            self.writer.set_custom_metadata("seesaw/wind_schedule", json.dumps(payload))
+
+    def status(self) -> dict[str, Any]:
+        """Counts of received messages per topic, the bag path and what was written."""
+        assert self.writer is not None
+        with self._lock:
+            return {"output": str(self.writer.path), "received": dict(self.received),
+                    "written": self.writer.message_count, "held": len(self._pending),
+                    "t": self.get_clock().now().nanoseconds * 1e-9}
+
+    def _flush(self) -> None:
+        if self.writer is not None and not self.writer.closed:
+            self.writer.flush()
+
+    def _report(self) -> None:
+        if self.writer is not None and not self.writer.closed:
+            self.pub_status.publish(json_message(self.status()))
+
+    def close(self) -> None:
+        """Write out held messages (at time 0 if no clock ever came) and finalize the bag."""
+        if self.writer is None or self.writer.closed:
+            return
+        with self._lock:
+            for held, held_data in self._pending:
+                self.writer.write(held, 0, held_data)
+            self._pending.clear()
+        written = self.writer.close()
+        # The ROS context may be shut down already (SIGINT), so no rosout here.
+        print(f"recorder: closed {written.path} with {written.message_count} messages",
+              file=sys.stderr)
+
+
+def main(args=None) -> int:
+    """Console entry point ``seesaw-recorder``."""
+    return run_node(RecorderNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

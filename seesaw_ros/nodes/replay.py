@@ -1,0 +1,212 @@
+"""Replay node: plays a recorded bag back onto the graph and owns ``/clock`` meanwhile.
+
+Recorded topic names are made relative again by stripping the recording namespace
+(``seesaw/namespace`` in the bag's custom metadata), so a bag recorded in one rig's
+namespace replays into the namespace of this node. The recorded ``/clock`` is not
+replayed; ``/clock`` is regenerated from the record timestamps, published before the
+first message of each new timestamp, so subscribers see sim time as it was recorded.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Iterator
+
+import rclpy
+from rclpy.clock import Clock as RosClock
+from rclpy.clock import ClockType
+from rclpy.duration import Duration
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import SetBool
+
+from seesaw_ros.bag import Bag, BagMessage, open_bag
+from seesaw_ros.errors import ParameterError
+from seesaw_ros.nodes.common import qos, run_node
+from seesaw_ros.nodes.recorder import message_class
+from seesaw_ros.topics import TOPICS, QosSpec
+
+CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
+_DEFAULT_QOS = QosSpec(reliable=True, depth=100)
+# rate 0: wall time per tick, and messages between waits for every subscriber's ack, so a
+# KEEP_LAST writer never overwrites a sample a reliable reader has not yet taken.
+_TICK_S, _ACK_EVERY = 0.02, 50
+
+
+def parse_remaps(remaps: list[str]) -> dict[str, str]:
+    """``['old:=new', ...]`` -> ``{'old': 'new'}``."""
+    out = {}
+    for item in remaps:
+        old, sep, new = item.partition(":=")
+        if not sep or not old or not new:
+            msg = f"remap {item!r} is not of the form 'old:=new'"
+            raise ParameterError(msg)
+        out[old] = new
+    return out
+
+
+def relative_name(recorded: str, namespace: str) -> str:
+    """A recorded topic name relative to the recording namespace (absolute if outside)."""
+    ns = namespace.rstrip("/")
+    if ns and recorded.startswith(ns + "/"):
+        return recorded[len(ns) + 1:]
+    return recorded
+
+
+class ReplayNode(Node):
+    """Publishes the messages of ``bag`` paced by their timestamps, then exits.
+
+    ``rate`` scales playback speed (0: as fast as subscribers take it). ``topics``
+    selects recorded topics by relative or recorded name; ``remap`` renames them
+    (``old:=new``, on relative names). ``start_offset`` (tau) skips the start of the bag.
+    ``wait_for_subscribers`` names topics that must have a subscriber before playback
+    begins. Service ``replay/pause`` (std_srvs/SetBool) pauses and resumes.
+    """
+
+    def __init__(self) -> None:
+        super().__init__("seesaw_replay")
+        # This node is the clock source: its timers must run on wall time.
+        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, False)])
+        self.bag: Bag | None = None
+        path = str(self.declare_parameter("bag", "").value)
+        self.rate = float(self.declare_parameter("rate", 1.0).value)
+        wanted = list(self.declare_parameter("topics", Parameter.Type.STRING_ARRAY).value or ())
+        remaps = parse_remaps(list(
+            self.declare_parameter("remap", Parameter.Type.STRING_ARRAY).value or ()))
+        offset = float(self.declare_parameter("start_offset", 0.0).value)
+        self.loop = bool(self.declare_parameter("loop", False).value)
+        self.wait_for = list(self.declare_parameter(
+            "wait_for_subscribers", Parameter.Type.STRING_ARRAY).value or ())
+        if not path:
+            msg = "parameter 'bag' (bag directory or file) is required"
+            raise ParameterError(msg)
+        if not self.rate >= 0.0:
+            msg = f"parameter 'rate' must be >= 0 (0 = as fast as possible), got {self.rate!r}"
+            raise ParameterError(msg)
+        if not offset >= 0.0:
+            msg = f"parameter 'start_offset' must be >= 0 tau, got {offset!r}"
+            raise ParameterError(msg)
+        self.bag = open_bag(path)
+        namespace = self.bag.custom_metadata.get("seesaw/namespace", "/")
+        specs = {t.name: t.qos for t in TOPICS}
+        self.pubs = {}
+        self.names: dict[str, str] = {}
+        for name, info in self.bag.topics.items():
+            rel = relative_name(name, namespace)
+            if info.msgtype == CLOCK_TYPE:
+                continue
+            if wanted and rel not in wanted and name not in wanted:
+                continue
+            target = remaps.get(rel, rel)
+            self.names[name] = target
+            self.pubs[name] = self.create_publisher(
+                message_class(info.msgtype), target, qos(specs.get(rel, _DEFAULT_QOS)))
+        unknown = sorted(set(wanted) - set(self.names) - {
+            relative_name(n, namespace) for n in self.names})
+        if unknown:
+            msg = f"{path}: no topic {unknown} to replay (topics: {sorted(self.bag.topics)})"
+            raise ParameterError(msg)
+        missing = sorted(set(self.wait_for) - set(self.names.values()))
+        if missing:
+            msg = f"wait_for_subscribers names topics that are not replayed: {missing}"
+            raise ParameterError(msg)
+        start = self.bag.start_ns
+        self.start_ns = None if start is None else start + int(round(offset * 1e9))
+        self.pub_clock = self.create_publisher(Clock, "/clock", qos(
+            next(t.qos for t in TOPICS if t.name == "/clock")))
+        self.create_service(SetBool, "replay/pause", self._on_pause)
+        self.paused = False
+        self.published = 0
+        self.loops = 0
+        self._restart()
+        self.create_timer(0.005, self._tick, clock=RosClock(clock_type=ClockType.STEADY_TIME))
+
+    def _restart(self) -> None:
+        assert self.bag is not None
+        self._iter: Iterator[BagMessage] = self.bag.messages(
+            topics=list(self.pubs), start_ns=self.start_ns)
+        self._next: BagMessage | None = next(self._iter, None)
+        self._t0_ns = self._next.timestamp_ns if self._next is not None else 0
+        self._wall0: float | None = None
+        self._clock_ns = -1
+        self._since_ack = 0
+
+    def _on_pause(self, req, resp):
+        if bool(req.data) != self.paused:
+            self.paused = bool(req.data)
+            if not self.paused and self._wall0 is not None:
+                self._wall0 = time.monotonic() - self._paused_at_elapsed
+            elif self._wall0 is not None:
+                self._paused_at_elapsed = time.monotonic() - self._wall0
+        resp.success = True
+        resp.message = "paused" if self.paused else "resumed"
+        return resp
+
+    def _ready(self) -> bool:
+        by_target = {t: self.pubs[n] for n, t in self.names.items()}
+        return all(by_target[t].get_subscription_count() > 0 for t in self.wait_for)
+
+    def _tick(self) -> None:
+        if self.paused:
+            return
+        if self._wall0 is None:
+            if not self._ready():
+                return
+            self._wall0 = time.monotonic()
+        deadline = time.monotonic() + _TICK_S
+        while self._next is not None:
+            message = self._next
+            if self.rate > 0.0:
+                due = self._wall0 + (message.timestamp_ns - self._t0_ns) * 1e-9 / self.rate
+                if time.monotonic() < due:
+                    return
+            elif time.monotonic() > deadline:
+                return
+            self._publish(message)
+            self._next = next(self._iter, None)
+        self._finish()
+
+    def _publish(self, message: BagMessage) -> None:
+        if message.timestamp_ns > self._clock_ns:
+            self._clock_ns = message.timestamp_ns
+            ns = message.timestamp_ns
+            clock = Clock()
+            clock.clock.sec, clock.clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+            self.pub_clock.publish(clock)
+        self.pubs[message.topic].publish(bytes(message.data))
+        self.published += 1
+        self._since_ack += 1
+        if self.rate == 0.0 and self._since_ack >= _ACK_EVERY:
+            self._wait_acked()
+
+    def _wait_acked(self) -> None:
+        self._since_ack = 0
+        for pub in self.pubs.values():
+            pub.wait_for_all_acked(Duration(seconds=10))
+
+    def _finish(self) -> None:
+        self._wait_acked()
+        self.loops += 1
+        if self.loop:
+            self._restart()
+            return
+        print(f"replay: published {self.published} messages", file=sys.stderr)
+        # Ending the context ends rclpy.spin, and run_node returns 0.
+        rclpy.shutdown()
+
+    def close(self) -> None:
+        """Close the bag."""
+        if self.bag is not None:
+            self.bag.close()
+            self.bag = None
+
+
+def main(args=None) -> int:
+    """Console entry point ``seesaw-replay``."""
+    return run_node(ReplayNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,111 @@
+"""Recorder and replay on the live rig: zero loss, metadata, replay equivalence, bag CLI."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from seesaw_ros.cli import main as cli_main
+
+from .rig import run_experiment, running_rig
+
+pytestmark = pytest.mark.ros
+
+STAIRCASE = {"type": "staircase", "u_start": 0.6, "u_stop": 1.4, "step": 0.4, "dwell": 1500,
+             "kick": 0.001}
+
+
+@pytest.fixture(scope="module")
+def live(tmp_path_factory):
+    """One recorded live run: (tmp dir, bag dir, last simulator status, events, plateaus)."""
+    tmp = tmp_path_factory.mktemp("live")
+    bag = tmp / "bag"
+    with running_rig(tmp, nodes=("recorder", "simulator", "wind", "analysis"),
+                     parameters={"recorder": {"output": str(bag)},
+                                 "simulator": {"variant": "no_absorber"}}) as (_, c):
+        # The recorder must have matched the state publisher before any state flows.
+        assert c.spin_until(lambda: c.node.count_subscribers("state") >= 2, 20.0)
+        run_experiment(c, STAIRCASE)
+        assert c.spin_until(lambda: (c.sim_status or {}).get("state") == "idle", 20.0)
+        # The first 'idle' status goes out just before the end-of-schedule marker block;
+        # the periodic (1 s) status after it has the final counts.
+        first = c.sim_status["sent"]["simulator/status"]
+        assert c.spin_until(lambda: c.sim_status["sent"]["simulator/status"] >= first + 2, 10.0)
+        status = dict(c.sim_status)
+        events, plateaus = list(c.events), list(c.plateaus)
+    return tmp, bag, status, events, plateaus
+
+
+def test_bag_has_every_state_message_and_metadata(live):
+    """Zero loss: the bag holds exactly the simulator's sent['state'] state blocks."""
+    from rosbags.highlevel import AnyReader
+
+    _, bag, status, _, plateaus = live
+    assert plateaus, "the live run produced no plateau"
+    with AnyReader([bag]) as reader:
+        counts = {}
+        stamps = []
+        for conn, t, _ in reader.messages():
+            name = conn.topic.rsplit("/", 1)[-1]
+            counts[name] = counts.get(name, 0) + 1
+            if conn.topic.endswith("/state"):
+                stamps.append(t)
+        topics = {c.topic.split("/", 2)[-1] if c.topic.count("/") > 1 else c.topic
+                  for c in reader.connections}
+    assert counts["state"] == status["sent"]["state"] > 0
+    assert {"simulator/status", "wind/schedule"} <= topics
+    assert min(stamps) > 0  # nothing stamped before the first /clock
+    assert np.all(np.diff(stamps) >= 0)
+    from seesaw_ros.bag import open_bag
+    with open_bag(bag) as b:
+        custom = b.custom_metadata
+    assert json.loads(custom["seesaw/variant"]) == "no_absorber"
+    assert json.loads(custom["seesaw/params"]) == status["params"]
+    assert json.loads(custom["seesaw/version"]) == status["version"]
+    schedule = json.loads(custom["seesaw/wind_schedule"])
+    assert len(schedule["plateaus"]) == 3
+
+
+def test_replay_gives_the_same_analysis(live, tmp_path):
+    """Analysis of the replayed bag (rate 0) equals the live analysis, payload for payload."""
+    _, bag, _, events, plateaus = live
+    # Only the analysis' inputs: the recorded analysis output would be published again.
+    params = {"replay": {"bag": str(bag), "rate": 0.0, "wait_for_subscribers": ["state"],
+                         "topics": ["state", "wind/schedule", "simulator/status"]}}
+    with running_rig(tmp_path, nodes=("analysis", "replay"), parameters=params) as (rig, c):
+        done = c.spin_until(lambda: len(c.plateaus) >= len(plateaus)
+                            and rig.procs["replay"].poll() is not None, 120.0)
+        assert done, (len(c.plateaus), rig.failed())
+        c.spin_until(lambda: len(c.events) >= len(events), 5.0)
+        assert rig.procs["replay"].returncode == 0
+        assert c.plateaus == plateaus
+        assert c.events == events
+
+
+def test_bag_cli_info_export_and_errors(live, tmp_path, capsys):
+    """bag info lists the state topic; export writes every sample; a missing bag is exit 2."""
+    _, bag, status, _, _ = live
+    assert cli_main(["bag", "info", str(bag)]) == 0
+    assert "state" in capsys.readouterr().out
+    out = tmp_path / "state.npz"
+    assert cli_main(["bag", "export", str(bag), "--topic", "state", "--format", "npz",
+                     "--out", str(out)]) == 0
+    capsys.readouterr()
+    with np.load(out) as z:
+        t = z["t"]
+    assert len(t) > 0
+    assert np.all(np.diff(t) > 0)
+    csv = tmp_path / "status.csv"
+    assert cli_main(["bag", "export", str(bag), "--topic", "simulator/status",
+                     "--out", str(csv)]) == 0
+    assert csv.read_text().splitlines()[0].startswith("timestamp_ns")
+    capsys.readouterr()
+    missing = tmp_path / "nope"
+    assert cli_main(["bag", "info", str(missing)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "nope" in err, err
+    assert cli_main(["replay", str(missing)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "nope" in err, err
