@@ -25,6 +25,13 @@ def live(tmp_path_factory):
     with running_rig(tmp, nodes=("recorder", "simulator", "wind", "analysis"),
                      parameters={"recorder": {"output": str(bag)},
                                  "simulator": {"variant": "no_absorber"}}) as (_, c):
+        from std_msgs.msg import String
+
+        from seesaw_ros.nodes.common import topic_qos
+        recorder = []
+        c.node.create_subscription(String, "recorder/status",
+                                   lambda m: recorder.append(json.loads(m.data)),
+                                   topic_qos("recorder/status"))
         # The recorder must have matched the state publisher before any state flows.
         assert c.spin_until(lambda: c.node.count_subscribers("state") >= 2, 20.0)
         run_experiment(c, STAIRCASE)
@@ -35,6 +42,10 @@ def live(tmp_path_factory):
         assert c.spin_until(lambda: c.sim_status["sent"]["simulator/status"] >= first + 2, 10.0)
         status = dict(c.sim_status)
         events, plateaus = list(c.events), list(c.plateaus)
+        sent = status["sent"]["state"]
+        assert c.spin_until(lambda: recorder and recorder[-1]["received"]["state"] >= sent, 10.0)
+        received = recorder[-1]["received"]
+    assert received["state"] == sent, (received, status["sent"])
     return tmp, bag, status, events, plateaus
 
 
@@ -109,3 +120,29 @@ def test_bag_cli_info_export_and_errors(live, tmp_path, capsys):
     assert cli_main(["replay", str(missing)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "nope" in err, err
+
+
+def test_record_and_replay_refuse_bad_input_with_exit_2(live, tmp_path):
+    """An existing bag without --overwrite, a missing bag, bad parameters: exit 2, one line."""
+    import subprocess
+
+    from seesaw_ros.launcher import node_command, rig_environment
+
+    _, bag, _, _, _ = live
+    cases = {
+        "existing bag": (node_command("recorder", parameters={"output": str(bag)}), "exists"),
+        "missing output": (node_command("recorder"), "output"),
+        "unknown topic": (node_command("recorder", parameters={
+            "output": str(tmp_path / "b"), "topics": ["nope"]}), "nope"),
+        "missing bag": (node_command("replay", parameters={"bag": str(tmp_path / "x")}), "x"),
+        "bad rate": (node_command("replay", parameters={"bag": str(bag), "rate": -1.0}),
+                     "rate"),
+    }
+    for what, (cmd, word) in cases.items():
+        proc = subprocess.run(cmd, env=rig_environment(), capture_output=True, text=True,
+                              timeout=60, check=False)
+        errors = [ln for ln in proc.stderr.splitlines() if ln.startswith("error:")]
+        assert proc.returncode == 2, (what, proc.stderr)
+        assert len(errors) == 1 and word in errors[0], (what, proc.stderr)
+        assert "Traceback" not in proc.stderr, (what, proc.stderr)
+    assert not (tmp_path / "b").exists()
