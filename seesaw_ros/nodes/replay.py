@@ -61,8 +61,8 @@ class ReplayNode(Node):
     ``rate`` scales playback speed (0: as fast as subscribers take it). ``topics``
     selects recorded topics by relative or recorded name; ``remap`` renames them
     (``old:=new``, on relative names). ``start_offset`` (tau) skips the start of the bag.
-    ``wait_for_subscribers`` names topics that must have a subscriber before playback
-    begins. Service ``replay/pause`` (std_srvs/SetBool) pauses and resumes.
+    ``wait_for_subscribers`` names topics that must have ``min_subscribers`` subscribers
+    before playback begins. Service ``replay/pause`` (std_srvs/SetBool) pauses and resumes.
     """
 
     def __init__(self) -> None:
@@ -79,6 +79,7 @@ class ReplayNode(Node):
         self.loop = bool(self.declare_parameter("loop", False).value)
         self.wait_for = list(self.declare_parameter(
             "wait_for_subscribers", Parameter.Type.STRING_ARRAY).value or ())
+        self.min_subscribers = int(self.declare_parameter("min_subscribers", 1).value)
         if not path:
             msg = "parameter 'bag' (bag directory or file) is required"
             raise ParameterError(msg)
@@ -146,7 +147,8 @@ class ReplayNode(Node):
 
     def _ready(self) -> bool:
         by_target = {t: self.pubs[n] for n, t in self.names.items()}
-        return all(by_target[t].get_subscription_count() > 0 for t in self.wait_for)
+        return all(by_target[t].get_subscription_count() >= self.min_subscribers
+                   for t in self.wait_for)
 
     def _tick(self) -> None:
         if self.paused:

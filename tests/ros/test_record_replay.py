@@ -146,3 +146,37 @@ def test_record_and_replay_refuse_bad_input_with_exit_2(live, tmp_path):
         assert len(errors) == 1 and word in errors[0], (what, proc.stderr)
         assert "Traceback" not in proc.stderr, (what, proc.stderr)
     assert not (tmp_path / "b").exists()
+
+
+def test_paused_replay_holds_and_resumes_to_the_same_analysis(live, tmp_path):
+    """While replay/pause is set no state block arrives; the resumed run analyses the same."""
+    from std_srvs.srv import SetBool
+
+    _, bag, _, _, plateaus = live
+    params = {"replay": {"bag": str(bag), "rate": 2000.0, "wait_for_subscribers": ["state"],
+                         "min_subscribers": 2,
+                         "topics": ["state", "wind/schedule", "simulator/status"]}}
+    with running_rig(tmp_path, nodes=("analysis", "replay"), parameters=params,
+                     collect_state=True) as (rig, c):
+        pause = c.node.create_client(SetBool, "replay/pause")
+        assert pause.wait_for_service(timeout_sec=20.0)
+
+        def call(value: bool) -> str:
+            future = pause.call_async(SetBool.Request(data=value))
+            assert c.spin_until(future.done, 10.0)
+            assert future.result().success
+            return future.result().message
+
+        assert c.spin_until(lambda: len(c.blocks) >= 1, 30.0)
+        assert call(True) == "paused"
+        c.spin_until(lambda: False, 0.3)  # let blocks already in flight land
+        held = len(c.blocks)
+        c.spin_until(lambda: False, 1.5)
+        # Unpaused, about 1125 tau per block at rate 2000 would bring 2 or more blocks here.
+        assert len(c.blocks) == held
+        assert rig.procs["replay"].poll() is None
+        assert call(False) == "resumed"
+        assert c.spin_until(lambda: rig.procs["replay"].poll() is not None
+                            and len(c.plateaus) >= len(plateaus), 60.0)
+        assert rig.procs["replay"].returncode == 0
+        assert c.plateaus == plateaus
