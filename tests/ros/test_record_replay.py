@@ -180,3 +180,31 @@ def test_paused_replay_holds_and_resumes_to_the_same_analysis(live, tmp_path):
                             and len(c.plateaus) >= len(plateaus), 60.0)
         assert rig.procs["replay"].returncode == 0
         assert c.plateaus == plateaus
+
+
+def test_sqlite3_zstd_split_recording_keeps_every_state_block(tmp_path):
+    """sqlite3 + zstd, split every 1000 tau: several files, together every state block."""
+    from rosbags.highlevel import AnyReader
+
+    bag = tmp_path / "split"
+    params = {"recorder": {"output": str(bag), "storage": "sqlite3", "compression": "zstd",
+                           "split_max_duration": 1000.0, "topics": ["state", "/clock"]},
+              "simulator": {"variant": "no_absorber"}}
+    with running_rig(tmp_path, nodes=("recorder", "simulator", "wind"),
+                     parameters=params) as (_, c):
+        assert c.spin_until(lambda: c.node.count_subscribers("state") >= 1, 20.0)
+        start = len(c.progress)
+        answer = c.send({"action": "start", "name": "split", "profile": STAIRCASE}, timeout=30)
+        assert answer["accepted"], answer
+        c.wait_finished(timeout=120, start=start)
+        assert c.spin_until(lambda: (c.sim_status or {}).get("state") == "idle", 20.0)
+        first = c.sim_status["sent"]["simulator/status"]
+        assert c.spin_until(lambda: c.sim_status["sent"]["simulator/status"] >= first + 2, 10.0)
+        sent = c.sim_status["sent"]["state"]
+    files = sorted(bag.glob("*.db3"))
+    assert len(files) >= 3, files
+    with AnyReader([bag]) as reader:
+        topics = {conn.topic.rsplit("/", 1)[-1] for conn in reader.connections}
+        n = sum(1 for conn, _, _ in reader.messages() if conn.topic.endswith("/state"))
+    assert topics == {"state", "clock"}
+    assert n == sent
