@@ -7,6 +7,7 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64MultiArray, String
@@ -71,7 +72,8 @@ class AnalysisNode(Node):
                      "/diagnostics": 0}
         self._last_diag = 0.0
         self._last_state = self.analyzer.state
-        self.create_timer(1.0, self._diagnostics)
+        # Heartbeat on the wall clock: sim time stands still while the simulator waits.
+        self.create_timer(1.0, self._diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     @property
     def analyzer(self):

@@ -7,10 +7,12 @@ import math
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.clock import Clock, ClockType
 from std_msgs.msg import Float64, String
 
 from seesaw_ros.errors import WindSpecError
-from seesaw_ros.nodes.common import json_message, run_node, topic_qos
+from seesaw_ros.nodes.common import OK_LEVEL, diagnostic, json_message, run_node, topic_qos
 from seesaw_ros.wind.commands import command_schedule, describe, parse_command
 from seesaw_ros.wind.schedule import WindSchedule
 
@@ -47,7 +49,10 @@ class WindNode(Node):
         self.schedule: WindSchedule | None = None
         self.level = -1
         self.finished = True
-        self.sent = {"wind/schedule": 0, "wind/status": 0, "wind/progress": 0}
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
+                                              topic_qos("/diagnostics"))
+        self.sent = {"wind/schedule": 0, "wind/status": 0, "wind/progress": 0, "/diagnostics": 0}
+        self.create_timer(1.0, self._diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if startup:
             self._start(parse_command(startup), source="parameter")  # raises: exit 2
         self.create_timer(0.02, self._progress)
@@ -101,6 +106,15 @@ class WindNode(Node):
                 "event": "started", "name": cmd.name, "t": t0, "u": self.u_applied,
                 "levels": len(schedule.plateaus), "end": end if math.isfinite(end) else None})
         self.get_logger().info(f"{describe(cmd)} at tau = {t0:g}")
+
+    def _diagnostics(self) -> None:
+        running = not self.finished and self.schedule is not None
+        self.sent["/diagnostics"] += 1
+        values = {"experiment": self.name or "", "running": str(running).lower(),
+                  "level": self.level + 1, "u_applied": f"{self.u_applied:.6g}",
+                  **{f"sent/{k}": v for k, v in self.sent.items()}}
+        text = f"running {self.name or '(unnamed)'}" if running else "idle"
+        self.pub_diag.publish(diagnostic(self, level=OK_LEVEL, message=text, values=values))
 
     def _progress(self) -> None:
         if self.finished or self.schedule is None:
