@@ -18,12 +18,13 @@ from typing import Any
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from diagnostic_msgs.msg import DiagnosticArray
 from std_msgs.msg import String
 
 from seesaw_ros import __version__
 from seesaw_ros.bag import BagWriter, TopicHandle
 from seesaw_ros.errors import ParameterError
-from seesaw_ros.nodes.common import json_message, qos, run_node
+from seesaw_ros.nodes.common import OK_LEVEL, diagnostic, json_message, qos, run_node, topic_qos
 from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec
 
 _NEVER = {"sec": 2147483647, "nsec": 4294967295}
@@ -176,7 +177,14 @@ class RecorderNode(Node):
 
     def _report(self) -> None:
         if self.writer is not None and not self.writer.closed:
-            self.pub_status.publish(json_message(self.status()))
+            st = self.status()
+            self.pub_status.publish(json_message(st))
+            if not hasattr(self, "_pub_diag"):
+                self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
+                                                       topic_qos("/diagnostics"))
+            self._pub_diag.publish(diagnostic(self, level=OK_LEVEL, message="recording",
+                                              values={"written": st["written"],
+                                                      "held": st["held"]}))
 
     def close(self) -> None:
         """Write out held messages (at time 0 if no clock ever came) and finalize the bag."""

@@ -23,7 +23,7 @@ def test_two_identical_runs_record_identical_state(tmp_path):
     """The same experiment twice gives bit-identical state samples, whatever the timing."""
     runs = []
     for i in range(2):
-        params = {"simulator": {"q": 1.022, "batch_size": 500 + 1500 * i}}
+        params = {"simulator": {"q": 1.022, "batch_size": 4096 * (i + 1)}}
         with running_rig(tmp_path / str(i), parameters=params, collect_state=True) as (_, c):
             answer = run_experiment(c, SWEEP)
             c.spin_until(lambda: False, 0.5)
