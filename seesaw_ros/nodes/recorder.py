@@ -164,11 +164,15 @@ class RecorderNode(Node):
             self.writer.set_custom_metadata("seesaw/wind_schedule", json.dumps(payload))
 
     def status(self) -> dict[str, Any]:
-        """Counts of received messages per topic, the bag path and what was written."""
+        """Received messages per topic, the bag path, messages written and flushed.
+
+        ``flushed`` counts the messages a `recover_bag` restores after a SIGKILL.
+        """
         assert self.writer is not None
         with self._lock:
             return {"output": str(self.writer.path), "received": dict(self.received),
-                    "written": self.writer.message_count, "held": len(self._pending),
+                    "written": self.writer.message_count,
+                    "flushed": self.writer.flushed_message_count, "held": len(self._pending),
                     "t": self.get_clock().now().nanoseconds * 1e-9}
 
     def _flush(self) -> None:
