@@ -20,7 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from seesaw_ros.analysis.growth import fit_growth_rate
+from seesaw_ros.analysis.growth import log_slope
 from seesaw_ros.analysis.settings import AnalysisSettings
 
 
@@ -93,5 +93,4 @@ class Envelope:
             self._p.popleft()
         if len(self._t) < self._s.min_fit_cycles:
             return EnvelopeSample(peak, math.nan)
-        fit = fit_growth_rate(np.array(self._t), np.array(self._p))
-        return EnvelopeSample(peak, fit.slope)
+        return EnvelopeSample(peak, log_slope(self._t, self._p))

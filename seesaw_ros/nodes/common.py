@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import array
 import json
 import os
 import sys
@@ -50,13 +51,18 @@ def state_message(samples: np.ndarray) -> Float64MultiArray:
         MultiArrayDimension(label=STATE_LABELS[0], size=n, stride=n * m),
         MultiArrayDimension(label=STATE_LABELS[1], size=m, stride=m),
     ]
-    msg.data = np.ascontiguousarray(samples, dtype=np.float64).ravel()
+    # array.array from raw bytes: rclpy's setter would otherwise convert element by element.
+    data = array.array("d")
+    data.frombytes(np.ascontiguousarray(samples, dtype=np.float64).tobytes())
+    msg.data = data
     return msg
 
 
 def state_samples(msg: Float64MultiArray) -> np.ndarray:
     """Rows of (t, psi, psi', w, w', U) from a state block."""
-    data = np.asarray(msg.data, dtype=np.float64)
+    raw = msg.data
+    data = (np.frombuffer(raw, dtype=np.float64) if isinstance(raw, array.array)
+            else np.asarray(raw, dtype=np.float64))
     cols = msg.layout.dim[1].size if len(msg.layout.dim) > 1 else 6
     return data.reshape(-1, cols)
 

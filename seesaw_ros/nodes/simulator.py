@@ -57,6 +57,9 @@ class SimulatorNode(Node):
         self._check_loop(self.batch, self.rtf, self.js_period, self.kick_size)
         self.sim = Simulator(self.params, variant=variant,
                              options=SimulatorOptions(**opts), initial=initial)
+        # Load the compiled kernel now (about 1 s from numba's cache), not on the first batch.
+        Simulator(self.params, variant=variant, options=self.sim.options,
+                  schedule=WindSchedule.constant(0.0)).advance(1)
         self.paused = False
         self.sent = {"state": 0, "/clock": 0, "joint_states": 0, "wind/applied": 0,
                      "simulator/status": 0, "/diagnostics": 0}
