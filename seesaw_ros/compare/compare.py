@@ -1,0 +1,500 @@
+"""What a recorded run measured against what the linear and asymptotic theories predict.
+
+Three tables per run:
+
+1. amplitudes of the galloping plateaus against the slow-flow amplitude A(U) of (3.43)
+   (A0 of (3.44) without absorber) and against A0; only 'saturated' plateaus (a limit
+   cycle reached) are compared, a 'nonlinear' one is still moving;
+2. growth rates of the 'linear' plateaus against max Re(lambda) of the linearization and
+   against the slow-flow rate -(eps/2) a(U) of (3.42);
+3. located stability boundaries against the nearest linear boundary of the same kind and
+   against the asymptotic critical wind (which predicts one onset and no
+   re-stabilization).
+
+A boundary located by 'plateau_sigma_interp' agrees when it is within ``boundary_u`` of
+theory. One located by 'amplitude_collapse' is only bracketed (galloping was lost
+somewhere between two plateaus, possibly late: the cycle decays slowly), so it agrees
+when the theory's boundary lies in its bracket widened by ``boundary_u``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from seesaw_ros.compare.load import RunData
+from seesaw_ros.errors import TheoryError
+from seesaw_ros.model.parameters import ModelParameters
+from seesaw_ros.theory import asymptotic
+from seesaw_ros.theory.linear import (
+    DESTABILIZING, RESTABILIZING, Boundary, check_variant, growth_rates, stability_boundaries,
+)
+
+THEORIES = ("linear", "asymptotic")
+AGREES, DISAGREES, UNTESTED = "agrees", "disagrees", "untested"
+_KIND_DIRECTION = {"onset": DESTABILIZING, "restabilization": RESTABILIZING}
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """When a measurement counts as agreeing with a prediction.
+
+    Attributes:
+        boundary_u: largest |U_measured - U_theory| of a boundary.
+        sigma_rel: relative tolerance of a growth rate ...
+        sigma_abs: ... or this absolute one in 1/tau, whichever is larger (rates near a
+            boundary are near 0, where a relative tolerance means nothing).
+        amplitude_rel: relative tolerance of a saturated amplitude.
+    """
+
+    boundary_u: float = 0.1
+    sigma_rel: float = 0.10
+    sigma_abs: float = 1e-5
+    amplitude_rel: float = 0.02
+
+    def __post_init__(self) -> None:
+        for name, v in asdict(self).items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0 \
+                    or not math.isfinite(v):
+                msg = f"tolerance {name!r} = {v!r} must be a finite number > 0"
+                raise TheoryError(msg)
+
+    def sigma_ok(self, measured: float, theory: float) -> bool:
+        """Whether a measured rate agrees with a predicted one."""
+        return abs(measured - theory) <= max(self.sigma_rel * abs(theory), self.sigma_abs)
+
+    def describe(self) -> str:
+        """The tolerances in words."""
+        return (f"boundaries within ±{self.boundary_u:g} in U, growth rates within "
+                f"{100 * self.sigma_rel:g} % or {self.sigma_abs:g} /tau, saturated amplitudes "
+                f"within {100 * self.amplitude_rel:g} %")
+
+
+class AmplitudeRow(NamedTuple):
+    """A galloping plateau's amplitude against the slow flow.
+
+    Attributes:
+        u: plateau wind. leg: 'up', 'down' or 'flat'. regime: the plateau's regime.
+        amplitude: measured steady amplitude of psi. amplitude_std: its spread.
+        theory: A(U) of (3.43), or A0 without absorber (NaN: the slow flow has no cycle).
+        a0: A0(U) of (3.44), the amplitude without absorber.
+        rel_diff: amplitude / theory - 1. rel_diff_a0: amplitude / a0 - 1.
+        compared: whether the plateau is saturated, hence compared.
+        agrees: |rel_diff| <= amplitude_rel (None when not compared).
+    """
+
+    u: float
+    leg: str
+    regime: str
+    amplitude: float
+    amplitude_std: float
+    theory: float
+    a0: float
+    rel_diff: float
+    rel_diff_a0: float
+    compared: bool
+    agrees: bool | None
+
+
+class GrowthRow(NamedTuple):
+    """A linear plateau's growth rate against both theories (rates in 1/tau).
+
+    Attributes:
+        u: plateau wind. leg: its leg. sigma: measured rate. sigma_stderr: its error.
+        n_cycles: cycles fitted. linear: max Re(lambda). diff_linear: sigma - linear.
+        agrees_linear: within tolerance. slow_flow: -(eps/2) a(U) of (3.42).
+        diff_slow_flow: sigma - slow_flow. agrees_slow_flow: within tolerance.
+    """
+
+    u: float
+    leg: str
+    sigma: float
+    sigma_stderr: float
+    n_cycles: int
+    linear: float
+    diff_linear: float
+    agrees_linear: bool
+    slow_flow: float
+    diff_slow_flow: float
+    agrees_slow_flow: bool
+
+
+class BoundaryRow(NamedTuple):
+    """A located boundary against the theories.
+
+    Attributes:
+        u: estimated wind. direction: leg it was found on. kind: 'onset' or
+        'restabilization'. method: how it was located. u_lo, u_hi: its bracket.
+        u_stderr: standard error (NaN for 'amplitude_collapse').
+        linear_u: nearest linear boundary of the same kind (NaN: none of that kind).
+        diff_linear: u - linear_u. agrees_linear: see the module docstring.
+        asymptotic_u: the asymptotic critical wind for an onset, NaN for a
+            re-stabilization (the slow flow has none). diff_asymptotic: u - asymptotic_u.
+        agrees_asymptotic: as for linear; False for any re-stabilization.
+    """
+
+    u: float
+    direction: str
+    kind: str
+    method: str
+    u_lo: float
+    u_hi: float
+    u_stderr: float
+    linear_u: float
+    diff_linear: float
+    agrees_linear: bool
+    asymptotic_u: float
+    diff_asymptotic: float
+    agrees_asymptotic: bool
+
+
+class Verdict(NamedTuple):
+    """Whether one theory agrees with one run (or all runs).
+
+    Attributes:
+        theory: 'linear' or 'asymptotic'.
+        status: 'agrees', 'disagrees' or 'untested' (nothing to compare).
+        summary: one sentence with the numbers.
+        details: one line per failed check, then notes.
+    """
+
+    theory: str
+    status: str
+    summary: str
+    details: tuple[str, ...]
+
+
+class TheoryCurves(NamedTuple):
+    """Predictions for one run's parameters and variant.
+
+    Attributes:
+        boundaries: linear stability boundaries up to ``u_max``.
+        critical_u: the asymptotic critical wind (1 without absorber).
+        u_max: upper end of the boundary scan.
+    """
+
+    boundaries: tuple[Boundary, ...]
+    critical_u: float
+    u_max: float
+
+
+class RunComparison(NamedTuple):
+    """One run's tables and verdicts."""
+
+    run: RunData
+    theory: TheoryCurves
+    amplitudes: tuple[AmplitudeRow, ...]
+    growth: tuple[GrowthRow, ...]
+    boundaries: tuple[BoundaryRow, ...]
+    verdicts: dict[str, Verdict]
+
+
+# --- the predictions -------------------------------------------------------------------
+
+def has_absorber(variant: str) -> bool:
+    """Whether the variant has the absorber (TheoryError on an unknown variant)."""
+    return check_variant(variant)
+
+
+def linear_sigma(p: ModelParameters, variant: str, u: float | np.ndarray) -> np.ndarray:
+    """max Re(lambda) of the linearization at ``u`` (1/tau)."""
+    return np.asarray(growth_rates(p, u, variant=variant).sigma, dtype=float)
+
+
+def slow_flow_sigma(p: ModelParameters, variant: str, u: float | np.ndarray) -> np.ndarray:
+    """Linear rate of the slow flow (3.42), -(eps/2) a(U) (1/tau).
+
+    Without absorber the eta3 term is absent, so it is -(eps/2) beta1 (1 - U).
+    """
+    if has_absorber(variant):
+        return np.asarray(asymptotic.slow_flow_growth_rate(p, u), dtype=float)
+    return -0.5 * p.eps * p.beta1 * (1.0 - np.asarray(u, dtype=float))
+
+
+def asymptotic_amplitude(p: ModelParameters, variant: str, u: float | np.ndarray
+                         ) -> np.ndarray:
+    """A(U) of (3.43) with absorber, A0(U) of (3.44) without; NaN where none exists."""
+    if has_absorber(variant):
+        return np.asarray(asymptotic.amplitude(p, u), dtype=float)
+    return np.asarray(asymptotic.amplitude_no_absorber(p, u), dtype=float)
+
+
+def asymptotic_critical_u(p: ModelParameters, variant: str) -> float:
+    """Critical wind of the slow flow: after (3.42) with absorber, 1 without."""
+    return asymptotic.critical_u(p) if has_absorber(variant) else 1.0
+
+
+def _wind_range(run: RunData) -> tuple[float, float]:
+    us = [pl.u for pl in run.plateaus] or [float(run.rows[:, 5].min()),
+                                            float(run.rows[:, 5].max())]
+    return min(us), max(us)
+
+
+def theory_curves(run: RunData) -> TheoryCurves:
+    """Linear boundaries (up to 1 above the run's highest wind) and the critical wind."""
+    u_max = max(_wind_range(run)[1] + 1.0, 2.0)
+    return TheoryCurves(stability_boundaries(run.params, u_max=u_max, variant=run.variant),
+                        asymptotic_critical_u(run.params, run.variant), u_max)
+
+
+# --- the tables ------------------------------------------------------------------------
+
+def _f(x: float | np.ndarray) -> float:
+    return float(np.asarray(x))
+
+
+def _ratio(a: float, b: float) -> float:
+    return a / b - 1.0 if math.isfinite(a) and math.isfinite(b) and b > 0 else math.nan
+
+
+def amplitude_rows(run: RunData, tol: Tolerances) -> tuple[AmplitudeRow, ...]:
+    """Saturated and nonlinear plateaus against A(U) and A0(U)."""
+    out = []
+    for pl in run.plateaus:
+        if pl.regime not in ("saturated", "nonlinear") or pl.u <= 0:
+            continue
+        th = _f(asymptotic_amplitude(run.params, run.variant, pl.u))
+        a0 = _f(asymptotic.amplitude_no_absorber(run.params, pl.u))
+        rel = _ratio(pl.amplitude, th)
+        compared = pl.regime == "saturated" and math.isfinite(pl.amplitude)
+        agrees = (math.isfinite(rel) and abs(rel) <= tol.amplitude_rel) if compared else None
+        out.append(AmplitudeRow(pl.u, pl.leg, pl.regime, pl.amplitude, pl.amplitude_std, th,
+                                a0, rel, _ratio(pl.amplitude, a0), compared, agrees))
+    return tuple(out)
+
+
+def growth_rows(run: RunData, tol: Tolerances) -> tuple[GrowthRow, ...]:
+    """Linear-regime plateaus with a measured rate against both theories."""
+    out = []
+    for pl in run.plateaus:
+        if pl.regime != "linear" or not math.isfinite(pl.growth_rate):
+            continue
+        lin = _f(linear_sigma(run.params, run.variant, pl.u))
+        slow = _f(slow_flow_sigma(run.params, run.variant, pl.u))
+        s = pl.growth_rate
+        out.append(GrowthRow(pl.u, pl.leg, s, pl.growth_rate_stderr, pl.n_cycles, lin, s - lin,
+                             tol.sigma_ok(s, lin), slow, s - slow, tol.sigma_ok(s, slow)))
+    return tuple(out)
+
+
+def _bracket_ok(b_u: float, method: str, lo: float, hi: float, th: float,
+                tol: Tolerances) -> bool:
+    if not math.isfinite(th):
+        return False
+    if method == "amplitude_collapse":
+        return lo - tol.boundary_u <= th <= hi + tol.boundary_u
+    return abs(b_u - th) <= tol.boundary_u
+
+
+def boundary_rows(run: RunData, theory: TheoryCurves, tol: Tolerances
+                  ) -> tuple[BoundaryRow, ...]:
+    """Located boundaries against the nearest linear one of the same kind and U_crit."""
+    out = []
+    for b in run.boundaries:
+        same = [t.u for t in theory.boundaries if t.direction == _KIND_DIRECTION.get(b.kind)]
+        lin = min(same, key=lambda x: abs(x - b.u)) if same else math.nan
+        asym = theory.critical_u if b.kind == "onset" else math.nan
+        out.append(BoundaryRow(
+            b.u, b.direction, b.kind, b.method, b.u_lo, b.u_hi, b.u_stderr, lin, b.u - lin,
+            _bracket_ok(b.u, b.method, b.u_lo, b.u_hi, lin, tol), asym, b.u - asym,
+            _bracket_ok(b.u, b.method, b.u_lo, b.u_hi, asym, tol)))
+    return tuple(out)
+
+
+# --- the verdicts ----------------------------------------------------------------------
+
+def _g(x: float, fmt: str = ".4g") -> str:
+    return "n/a" if x is None or not math.isfinite(x) else format(x, fmt)
+
+
+def _where(u: float, leg: str) -> str:
+    return f"U={u:g} ({leg})"
+
+
+def _legs(run: RunData) -> list[tuple[str, float, float]]:
+    """(leg, lowest U, highest U) of each run of same-direction plateaus."""
+    legs: list[tuple[str, float, float]] = []
+    prev = None
+    for pl in run.plateaus:
+        if pl.leg in ("up", "down"):
+            if legs and legs[-1][0] == pl.leg:
+                name, lo, hi = legs[-1]
+                legs[-1] = (name, min(lo, pl.u), max(hi, pl.u))
+            else:
+                start = prev if prev is not None else pl.u
+                legs.append((pl.leg, min(start, pl.u), max(start, pl.u)))
+        prev = pl.u
+    return legs
+
+
+def _unlocated(run: RunData, theory: TheoryCurves, rows: Sequence[BoundaryRow],
+               tol: Tolerances) -> list[str]:
+    notes = []
+    for leg, lo, hi in _legs(run):
+        for t in theory.boundaries:
+            if not lo < t.u < hi:
+                continue
+            found = any(r.direction == leg and _bracket_ok(r.u, r.method, r.u_lo, r.u_hi, t.u, tol)
+                        for r in rows)
+            if not found:
+                notes.append(f"note: the linear {t.direction} boundary U={t.u:.4f} lies inside "
+                             f"the {leg} leg (U {lo:g}..{hi:g}) but no boundary was located "
+                             "there (under a limit cycle the trivial state is not observed)")
+    return notes
+
+
+def _status(failures: Sequence[str], checked: int) -> str:
+    if failures:
+        return DISAGREES
+    return AGREES if checked else UNTESTED
+
+
+def _boundary_line(r: BoundaryRow, theory_u: float, name: str) -> str:
+    loc = (f"U={r.u:.4f}" if r.method == "plateau_sigma_interp"
+           else f"U in [{r.u_lo:g}, {r.u_hi:g}] (amplitude collapse)")
+    return (f"{r.kind} on the {r.direction} leg at {loc}; {name} "
+            f"{'has none of that kind' if not math.isfinite(theory_u) else f'U={theory_u:.4f}'}")
+
+
+def linear_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[BoundaryRow],
+                   rows_g: Sequence[GrowthRow], tol: Tolerances) -> Verdict:
+    """Linear theory: every located boundary and every linear growth rate."""
+    fails = [_boundary_line(r, r.linear_u, "linear theory") for r in rows_b
+             if not r.agrees_linear]
+    fails += [f"growth rate at {_where(r.u, r.leg)}: measured {r.sigma:.4g} /tau, linear "
+              f"theory {r.linear:.4g} /tau (difference {r.diff_linear:.2g})"
+              for r in rows_g if not r.agrees_linear]
+    checked = len(rows_b) + len(rows_g)
+    status = _status(fails, checked)
+    worst_b = max(rows_b, key=lambda r: abs(r.diff_linear) if r.method == "plateau_sigma_interp"
+                  else -1.0, default=None)
+    worst_g = max(rows_g, key=lambda r: abs(r.diff_linear), default=None)
+    parts = []
+    if rows_b:
+        ok = sum(r.agrees_linear for r in rows_b)
+        s = f"{ok} of {len(rows_b)} located boundaries agree"
+        if worst_b is not None and worst_b.method == "plateau_sigma_interp":
+            s += (f" (largest |dU| of the interpolated ones {abs(worst_b.diff_linear):.3g} at "
+                  f"U={worst_b.u:.4f} vs {worst_b.linear_u:.4f})")
+        parts.append(s)
+    if rows_g:
+        ok = sum(r.agrees_linear for r in rows_g)
+        parts.append(f"{ok} of {len(rows_g)} linear growth rates agree (largest |dsigma| "
+                     f"{abs(worst_g.diff_linear):.2g} /tau at U={worst_g.u:g})")
+    lead = {AGREES: "linear theory agrees", DISAGREES: "linear theory disagrees",
+            UNTESTED: "linear theory untested (no linear plateau or boundary)"}[status]
+    summary = lead + (": " + "; ".join(parts) if parts else "")
+    return Verdict("linear", status, summary,
+                   tuple(fails) + tuple(_unlocated(run, theory, rows_b, tol)))
+
+
+def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[BoundaryRow],
+                       rows_g: Sequence[GrowthRow], rows_a: Sequence[AmplitudeRow],
+                       tol: Tolerances) -> Verdict:
+    """Slow flow: the onset, no re-stabilization, linear rates and saturated amplitudes."""
+    fails: list[str] = []
+    parts: list[str] = []
+    checked = 0
+    uc = theory.critical_u
+    lin_first = next((t.u for t in theory.boundaries if t.direction == DESTABILIZING), math.nan)
+    onsets = sorted((r for r in rows_b if r.kind == "onset"),
+                    key=lambda r: (r.method != "plateau_sigma_interp", r.u))
+    lo, hi = _wind_range(run)
+    if onsets:
+        first = min(onsets, key=lambda r: r.u if r.method == "plateau_sigma_interp" else r.u_hi)
+        checked += 1
+        where = (f"U={first.u:.4f}" if first.method == "plateau_sigma_interp"
+                 else f"U in [{first.u_lo:g}, {first.u_hi:g}]")
+        text = (f"asymptotic theory predicts onset at U={uc:.4f}; the simulation loses "
+                f"stability at {where} (linear theory {_g(lin_first, '.4f')})")
+        if first.agrees_asymptotic:
+            parts.append(f"onset U={uc:.4f} vs measured {where}")
+        else:
+            fails.append(text)
+    elif lo < uc < hi:
+        checked += 1
+        fails.append(f"asymptotic theory predicts onset at U={uc:.4f}, inside the run's winds "
+                     f"{lo:g}..{hi:g}, but no onset was located")
+    restab = [r for r in rows_b if r.kind == "restabilization"]
+    if restab:
+        checked += 1
+        us = ", ".join(f"{r.u:.4f} ({r.direction})" for r in restab)
+        lin_r = [t.u for t in theory.boundaries if t.direction == RESTABILIZING]
+        fails.append(f"the simulation re-stabilizes at U={us} (linear theory "
+                     f"{', '.join(f'{u:.4f}' for u in lin_r) or 'none'}); the asymptotic "
+                     "theory has no re-stabilization")
+    if rows_g:
+        checked += len(rows_g)
+        bad = [r for r in rows_g if not r.agrees_slow_flow]
+        worst = max(rows_g, key=lambda r: abs(r.diff_slow_flow))
+        if bad:
+            fails.append(f"{len(bad)} of {len(rows_g)} linear growth rates differ from the "
+                         f"slow-flow rate -(eps/2)a(U) beyond tolerance; worst at "
+                         f"{_where(worst.u, worst.leg)}: measured {worst.sigma:.4g} /tau, "
+                         f"slow flow {worst.slow_flow:.4g} /tau (linear theory "
+                         f"{worst.linear:.4g})")
+        else:
+            parts.append(f"{len(rows_g)} growth rates within tolerance (largest |dsigma| "
+                         f"{abs(worst.diff_slow_flow):.2g} /tau)")
+    compared = [r for r in rows_a if r.compared]
+    if compared:
+        checked += len(compared)
+        label = "A(U) (3.43)" if has_absorber(run.variant) else "A0(U) (3.44)"
+        bad = [r for r in compared if not r.agrees]
+        none = [r for r in bad if not math.isfinite(r.theory)]
+        off = [r for r in bad if math.isfinite(r.theory)]
+        if none:
+            fails.append(f"the simulation saturates at U={', '.join(f'{r.u:g}' for r in none)} "
+                         f"where {label} has no limit cycle")
+        if off:
+            w = max(off, key=lambda r: abs(r.rel_diff))
+            fails.append(f"{len(off)} of {len(compared)} saturated amplitudes differ from "
+                         f"{label} by more than {100 * tol.amplitude_rel:g} %; worst at "
+                         f"{_where(w.u, w.leg)}: measured {w.amplitude:.4f}, theory "
+                         f"{w.theory:.4f} ({100 * w.rel_diff:+.1f} %)")
+        if not bad:
+            w = max(compared, key=lambda r: abs(r.rel_diff))
+            parts.append(f"{len(compared)} saturated amplitudes within "
+                         f"{100 * tol.amplitude_rel:g} % of {label} (largest "
+                         f"{100 * abs(w.rel_diff):.2f} % at U={w.u:g})")
+    status = _status(fails, checked)
+    if status == AGREES:
+        summary = "asymptotic theory agrees: " + "; ".join(parts)
+    elif status == DISAGREES:
+        summary = "asymptotic theory disagrees: " + fails[0]
+    else:
+        summary = "asymptotic theory untested (nothing in the run's range to compare)"
+    return Verdict("asymptotic", status, summary, tuple(fails) + tuple(
+        f"agrees: {p}" for p in parts))
+
+
+def compare_run(run: RunData, *, tolerances: Tolerances | None = None) -> RunComparison:
+    """The three tables and both verdicts for one run.
+
+    Raises:
+        TheoryError: the run's variant is unknown or its parameters break the theory.
+    """
+    tol = tolerances or Tolerances()
+    theory = theory_curves(run)
+    rows_a = amplitude_rows(run, tol)
+    rows_g = growth_rows(run, tol)
+    rows_b = boundary_rows(run, theory, tol)
+    verdicts = {
+        "linear": linear_verdict(run, theory, rows_b, rows_g, tol),
+        "asymptotic": asymptotic_verdict(run, theory, rows_b, rows_g, rows_a, tol),
+    }
+    return RunComparison(run, theory, rows_a, rows_g, rows_b, verdicts)
+
+
+def overall_verdict(theory: str, comparisons: Sequence[RunComparison]) -> Verdict:
+    """One theory's verdict over several runs: disagrees if any run disagrees."""
+    vs = [(c.run.name, c.verdicts[theory]) for c in comparisons]
+    statuses = {v.status for _, v in vs}
+    status = DISAGREES if DISAGREES in statuses else AGREES if AGREES in statuses else UNTESTED
+    summary = " | ".join(f"{name}: {v.summary}" for name, v in vs)
+    details = tuple(f"{name}: {d}" for name, v in vs for d in v.details)
+    return Verdict(theory, status, summary, details)
