@@ -1,0 +1,45 @@
+"""``seesaw-rig figures``: the paper's Figures 2(a)-5 as CSV data and PNG plots."""
+
+from __future__ import annotations
+
+import argparse
+
+from seesaw_ros.cli.options import model_parameters
+from seesaw_ros.model.parameters import PRESETS
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the sub-command."""
+    p = sub.add_parser("figures", help="regenerate the paper's Figures 2-5 (CSV, PNG, "
+                                       "figures.json) from the theory and the rig's core")
+    g = p.add_argument_group("model")
+    g.add_argument("--preset", default="paper", choices=sorted(PRESETS), help="parameter preset (default: paper)")
+    g.add_argument("--params", metavar="FILE", help="YAML or JSON parameter file")
+    g.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a parameter other than Q and beta2, which each figure "
+                        "sets as in the paper")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    p.add_argument("--quick", action="store_true",
+                   help="fewer simulated winds, shorter runs and a coarser Fig. 2(b) grid")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Write the figures and print what was written."""
+    from seesaw_ros.report.figures import QUICK, FigureSettings, write_figures
+
+    report = write_figures(args.out, params=model_parameters(args),
+                           settings=QUICK if args.quick else FigureSettings())
+    s = report.summary
+    o, q1 = s["optimum"], s["q1"]
+    bounds = ", ".join(f"{b['u']:.3f}" for b in s["boundaries_q1022"]["eigenvalues"])
+    onset = q1["simulated_onset"]["full"]
+    print(f"wrote {len(report.files)} files to {args.out} in {report.wall_seconds:.1f} s")
+    print(f"  optimum: U = {o['u']:.4f} at Q = {o['q']:.4f}, beta2 = {o['beta2']:.4f}, "
+          f"Omega = {o['omega']:.4f}")
+    print(f"  paper point (Q, beta2) = (1.021, 0.028): U = {s['paper_point']['u_first']:.4f}")
+    print(f"  boundaries at (1.022, 0.028): {bounds}")
+    print(f"  Q = 1: first instability {q1['first_instability']:.3f}, asymptotic critical "
+          f"U {q1['asymptotic_critical_u']:.3f}, simulated onset between "
+          f"{onset['u_last_at_rest']} and {onset['u_first_galloping']}")
+    return 0

@@ -1,0 +1,5 @@
+"""Reports: the paper's figures regenerated from the theory and the rig, and comparisons.
+
+- :mod:`~seesaw_ros.report.figures`: data and plots of the paper's Figures 2-5;
+- :mod:`~seesaw_ros.report.plotting`: the shared headless (Agg) plot style.
+"""

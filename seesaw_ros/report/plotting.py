@@ -1,0 +1,68 @@
+"""Shared plot style for report figures: headless (Agg) matplotlib, no pyplot state.
+
+Figures are built on :class:`matplotlib.figure.Figure` with an Agg canvas attached, so
+plotting never opens a window, never needs a display and leaves no global figure behind.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+#: Line colours in drawing order (colour-blind safe, Okabe-Ito).
+COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
+
+_STYLE = {
+    "font.size": 10.0,
+    "axes.titlesize": 11.0,
+    "axes.labelsize": 10.0,
+    "legend.fontsize": 8.5,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "lines.linewidth": 1.6,
+}
+
+
+@contextmanager
+def style() -> Iterator[None]:
+    """Apply the report style to every artist created inside the block."""
+    with matplotlib.rc_context(_STYLE):
+        yield
+
+
+def figure(nrows: int = 1, ncols: int = 1, *, width: float = 7.5, height: float = 4.8,
+           sharex: bool = False, height_ratios: tuple[float, ...] | None = None
+           ) -> tuple[Figure, list]:
+    """A new figure and its axes, as a flat list; draw on it inside :func:`style`.
+
+    Args:
+        nrows: rows of axes.
+        ncols: columns of axes.
+        width: figure width in inches (at the 150 dpi of :func:`save`).
+        height: figure height in inches.
+        sharex: share the x axis between all axes.
+        height_ratios: relative heights of the rows.
+    """
+    with style():
+        fig = Figure(figsize=(width, height), layout="constrained")
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(nrows, ncols, sharex=sharex, squeeze=False,
+                            gridspec_kw=None if height_ratios is None
+                            else {"height_ratios": list(height_ratios)})
+    return fig, list(axes.flat)
+
+
+def save(fig: Figure, path: str | Path, *, dpi: int = 150) -> Path:
+    """Write ``fig`` as a PNG to ``path`` (parent directories must exist); return the path."""
+    out = Path(path)
+    with style():
+        fig.savefig(out, dpi=dpi, format="png")
+    return out
