@@ -44,7 +44,8 @@ def pipeline() -> dict:
     from seesaw_ros.nodes.common import topic_qos
 
     wall0 = time.perf_counter()
-    with Rig(parameters={"simulator": {"q": 1.022}}, log_dir="/tmp/seesaw_bench_logs"):
+    with Rig(parameters={"simulator": {"q": 1.022}}, log_dir="/tmp/seesaw_bench_logs",
+             extra_state_subscribers=1):
         with RigClient() as c:
             got = {"samples": 0}
             sub = c.node.create_subscription(

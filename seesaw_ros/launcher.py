@@ -30,6 +30,8 @@ NODES = {
     "simulator": "seesaw_ros.nodes.simulator",
 }
 DEFAULT_NODES = ("simulator", "wind", "analysis")
+#: Nodes that subscribe to the simulator's state stream.
+STATE_CONSUMERS = ("analysis", "recorder")
 
 
 class LaunchError(SeesawError):
@@ -111,6 +113,8 @@ class Rig:
         params_file: a ROS ``--params-file`` passed to every node.
         parameters: per-node ROS parameters, ``{'simulator': {'q': 1.022}}``.
         log_dir: write each node's output to ``<log_dir>/<node>.log`` instead of inheriting.
+        extra_state_subscribers: state subscribers outside the rig (a test, a tool) the
+            simulator must see matched before it starts.
     """
 
     nodes: Sequence[str] = DEFAULT_NODES
@@ -120,6 +124,7 @@ class Rig:
     parameters: Mapping[str, Mapping[str, object]] = field(default_factory=dict)
     log_dir: str | Path | None = None
     domain_id: int | None = None
+    extra_state_subscribers: int = 0
     procs: dict[str, subprocess.Popen] = field(default_factory=dict, init=False)
     _logs: list[IO] = field(default_factory=list, init=False)
 
@@ -131,9 +136,15 @@ class Rig:
         if unknown:
             msg = f"unknown node(s) {', '.join(sorted(unknown))} (known: {', '.join(NODES)})"
             raise LaunchError(msg)
+        # The simulator holds its first sample until every state consumer started here
+        # (and any the caller announces) is matched.
+        consumers = sum(n in order for n in STATE_CONSUMERS) + self.extra_state_subscribers
         for name in order:
+            params = dict(self.parameters.get(name) or {})
+            if name == "simulator":
+                params.setdefault("min_state_subscribers", consumers)
             cmd = node_command(name, namespace=self.namespace, params_file=self.params_file,
-                               parameters=self.parameters.get(name))
+                               parameters=params)
             out: IO | None = None
             if self.log_dir is not None:
                 Path(self.log_dir).mkdir(parents=True, exist_ok=True)

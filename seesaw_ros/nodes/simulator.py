@@ -54,6 +54,9 @@ class SimulatorNode(Node):
         self.js_period = 1.0 / float(self.declare_parameter("joint_state_rate", 30.0).value)
         self.kick_size = float(self.declare_parameter("kick_size", 0.01).value)
         initial = parse_state(self.declare_parameter("initial", "").value)
+        # Integrate only once this many subscribers are matched on 'state', so nothing
+        # published is lost to discovery still in progress (the launcher sets it).
+        self.min_subscribers = int(self.declare_parameter("min_state_subscribers", 0).value)
         self._check_loop(self.batch, self.rtf, self.js_period, self.kick_size)
         self.sim = Simulator(self.params, variant=variant,
                              options=SimulatorOptions(**opts), initial=initial)
@@ -117,6 +120,8 @@ class SimulatorNode(Node):
             if jsr <= 0.0:
                 raise ParameterError(f"parameter 'joint_state_rate' = {jsr!r} must be > 0")
             self._check_loop(batch, rtf, 1.0 / jsr, kick)
+            if "min_state_subscribers" in values:
+                self.min_subscribers = int(values["min_state_subscribers"])
             for name in _NUMERIC + ("preset", "params_file", "initial"):
                 if name in values:
                     raise ParameterError(f"parameter {name!r} can only be set at start-up")
@@ -173,7 +178,8 @@ class SimulatorNode(Node):
             return "diverged"
         if self.paused:
             return "paused"
-        if self.sim.schedule is None:
+        if self.sim.schedule is None or (
+                self.pub_state.get_subscription_count() < self.min_subscribers):
             return "waiting"
         return "running" if self.sim.available() > 0 else "idle"
 

@@ -28,7 +28,8 @@ def running_rig(tmp_path, *, nodes=("simulator", "wind", "analysis"), parameters
     from std_msgs.msg import Float64MultiArray
 
     ns = namespace()
-    rig = Rig(nodes=nodes, namespace=ns, parameters=parameters or {}, log_dir=tmp_path / "logs")
+    rig = Rig(nodes=nodes, namespace=ns, parameters=parameters or {}, log_dir=tmp_path / "logs",
+              extra_state_subscribers=int(collect_state))
     rig.start()
     try:
         with RigClient(ns) as client:
