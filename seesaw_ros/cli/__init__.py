@@ -11,7 +11,7 @@ from seesaw_ros import __version__
 from seesaw_ros.errors import SeesawError
 
 #: Sub-command modules; each defines ``register(subparsers)`` and sets ``func`` on its parser.
-COMMANDS = ("simulate", "theory", "rig", "bag", "experiment", "demo", "figures")
+COMMANDS = ("simulate", "theory", "rig", "bag", "experiment", "demo", "figures", "compare")
 
 
 def build_parser() -> argparse.ArgumentParser:

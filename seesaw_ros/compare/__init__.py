@@ -15,6 +15,7 @@ from seesaw_ros.compare.compare import (
     RunComparison, Tolerances, Verdict, compare_run, overall_verdict,
 )
 from seesaw_ros.compare.load import CrossCheck, RunData, load_run
+from seesaw_ros.compare.report import compare_bags
 
 __all__ = [
     "CrossCheck",
@@ -22,6 +23,7 @@ __all__ = [
     "RunData",
     "Tolerances",
     "Verdict",
+    "compare_bags",
     "compare_run",
     "load_run",
     "overall_verdict",
