@@ -18,6 +18,7 @@ from typing import Any
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import HistoryPolicy, QoSProfile
 from diagnostic_msgs.msg import DiagnosticArray
 from std_msgs.msg import String
 
@@ -52,6 +53,20 @@ def bag_qos(spec: QosSpec) -> list[dict[str, Any]]:
         "deadline": dict(_NEVER), "lifespan": dict(_NEVER), "liveliness": "automatic",
         "liveliness_lease_duration": dict(_NEVER), "avoid_ros_namespace_conventions": False,
     }]
+
+
+def reader_qos(spec: QosSpec) -> QoSProfile:
+    """The recorder's subscription QoS: the topic's, but with KEEP_ALL history.
+
+    A reliable KEEP_LAST writer may drop a sample once its reader has acknowledged it,
+    and the reader acknowledges when the sample enters its own history. With the
+    topic's depth on the reader side a burst larger than that depth, arriving while
+    the recorder is busy writing, would overwrite unread samples; KEEP_ALL keeps every
+    sample until the recorder's callback has taken it (memory grows instead).
+    """
+    profile = qos(spec)
+    profile.history = HistoryPolicy.KEEP_ALL
+    return profile
 
 
 class RecorderNode(Node):
@@ -108,7 +123,7 @@ class RecorderNode(Node):
             self._subs.append(self.create_subscription(
                 message_class(spec.msgtype), spec.name,
                 lambda data, s=spec, h=handle: self._on_message(s, h, data),
-                qos(spec.qos), raw=True))
+                reader_qos(spec.qos), raw=True))
         self.pub_status = self.create_publisher(String, "recorder/status", qos(
             next(t.qos for t in TOPICS if t.name == "recorder/status")))
         wall = Clock(clock_type=ClockType.STEADY_TIME)
