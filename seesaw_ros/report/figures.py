@@ -74,8 +74,9 @@ _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 #: Simulated amplitudes below this (psi units) count as decayed to the trivial state.
 DECAYED = 1e-4
 #: A cycle is settled when its amplitude changed by less than this fraction between the
-#: last two windows.
-SETTLED_RTOL = 1e-3
+#: last two windows. Near onset the approach to the cycle is slow (rate about 2 sigma);
+#: a run still decaying at |sigma| > 2.5e-6 per tau changes by more over 2000 tau.
+SETTLED_RTOL = 5e-3
 
 
 class Table(NamedTuple):
@@ -195,7 +196,7 @@ class FigureSettings:
     beta2s: tuple[float, ...] = (0.01, 0.02, 0.028, 0.04, 0.06)
     q_range: tuple[float, float] = (0.95, 1.08)
     q_step: float = 2.5e-4
-    beta2_range: tuple[float, float] = (0.004, 0.08)
+    beta2_range: tuple[float, float] = (0.006, 0.08)
     beta2_step: float = 0.002
     n_q_coarse: int = 66
     ratio_qs: tuple[float, ...] = (0.98, 0.99, 1.0, 1.01, 1.02)
@@ -220,7 +221,7 @@ class FigureSettings:
 
 
 #: Fewer simulated winds and coarser Figure 2(b) grid, for tests and previews.
-QUICK = FigureSettings(beta2_step=0.004, n_q_coarse=27,
+QUICK = FigureSettings(beta2_range=(0.008, 0.08), beta2_step=0.004, n_q_coarse=27,
                        sim_winds=(2.0, 4.0, 5.0, 5.5, 6.0, 8.0, 10.0, 11.0, 12.0),
                        duration=20000.0)
 
@@ -229,6 +230,12 @@ def _grid(lo: float, hi: float, step: float) -> np.ndarray:
     """lo, lo + step, ... <= hi, rounded so that grid values print as typed (1.021)."""
     n = int(math.floor((hi - lo) / step + 1e-9)) + 1
     return np.round(lo + step * np.arange(n), 10)
+
+
+def _with_onsets(grid: np.ndarray, onsets: Sequence[float]) -> np.ndarray:
+    """``grid`` plus points crowding each onset from above, where sqrt(U - U_c) is steep."""
+    near = [c * (1.0 + np.logspace(-10, -1, 40)) for c in onsets]
+    return np.unique(np.concatenate([grid, *near]))
 
 
 def _tuned(p: ModelParameters, q: float, beta2: float) -> ModelParameters:
@@ -304,6 +311,9 @@ def optimum_projection(p: ModelParameters, *, beta2_grid: np.ndarray,
 
     The optimum over (Q, beta2) is :func:`seesaw_ros.theory.optimum.optimal_tuning` in the
     same box; ``paper_point`` is the first instability at the paper's (1.021, 0.028).
+    For beta2 below about 0.005 the first instability has spikes narrower than 1e-6 in Q
+    (at beta2 = 0.004: 5.31 at one Q, 3.34 within 2.5e-5 of it), which a search may or may
+    not land on; the default range of :class:`FigureSettings` starts above them.
     """
     rows = []
     for b in beta2_grid:
@@ -445,6 +455,13 @@ def _beta2_label(b: float) -> str:
     return f"$\\beta_2$ = {b:g}"
 
 
+def _break_at_jumps(x: np.ndarray, y: np.ndarray, *, jump: float = 0.5
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """Insert NaN where y jumps by more than ``jump``, so a drop is not drawn as a line."""
+    cut = np.nonzero(np.abs(np.diff(y)) > jump)[0] + 1
+    return np.insert(x.astype(float), cut, np.nan), np.insert(y.astype(float), cut, np.nan)
+
+
 def plot_critical_wind_vs_tuning(data: TuningBranches, *, u_top: float = 16.0):
     """Figure 2(a): U(Q) branches as dots, the first instability as a line per beta2."""
     with plotting.style():
@@ -454,10 +471,11 @@ def plot_critical_wind_vs_tuning(data: TuningBranches, *, u_top: float = 16.0):
         for i, b in enumerate(data.beta2s):
             c = plotting.COLORS[i % len(plotting.COLORS)]
             m = bcol == b
-            ax.plot(data.branches.column(Q)[m], data.branches.column(U)[m], ".", ms=1.6,
-                    color=c, alpha=0.45)
+            ax.plot(data.branches.column(Q)[m], data.branches.column(U)[m], ".", ms=2.2,
+                    color=c, alpha=0.5)
             f = fcol == b
-            ax.plot(data.first.column(Q)[f], data.first.column("U_first (dimensionless wind)")[f],
+            ax.plot(*_break_at_jumps(data.first.column(Q)[f],
+                                     data.first.column("U_first (dimensionless wind)")[f]),
                     "-", color=c, label=_beta2_label(b))
         ax.plot([], [], ".", color="0.4", ms=5,
                 label="every boundary branch, (3.27) at the roots of (3.28)")
@@ -467,9 +485,10 @@ def plot_critical_wind_vs_tuning(data: TuningBranches, *, u_top: float = 16.0):
         ax.set_ylabel("critical wind U (1 = onset without absorber)")
         ax.set_ylim(0.0, u_top)
         ax.set_xlim(float(data.first.column(Q).min()), float(data.first.column(Q).max()))
-        ax.set_title("Fig. 2(a): linear stability boundaries vs tuning Q\n"
-                     "lines: first instability; dots: all boundary branches "
-                     "($\\eta_3$ = 0.33, $\\beta_1$ = 1.285, $\\epsilon$ = 1.33e-3, $c_1$ = -3)")
+        ax.set_title("Fig. 2(a): critical wind U vs absorber tuning Q (linear analysis)\n"
+                     "lines: first instability; dots: every boundary branch\n"
+                     "($\\eta_3$ = 0.33, $\\beta_1$ = 1.285, $\\epsilon$ = 1.33e-3, "
+                     "$c_1$ = -3)", fontsize=10)
         ax.legend(loc="upper left", ncols=2)
     return fig
 
@@ -514,12 +533,16 @@ def plot_periodic_frequencies(data: Table, *, beta2: float, marks: Sequence[Boun
             ax.plot([q_mark], [m.omega_sq], "ko", ms=5, mfc="none")
             ax.annotate(f"$\\Omega_{i + 1}^2$ = {m.omega_sq:.4f} (paper {PAPER_OMEGA_SQ_Q1022[i]:g})"
                         f", U = {m.u:.3f}", (q_mark, m.omega_sq),
-                        xytext=(8, -4 + 6 * (i - 1)), textcoords="offset points", fontsize=8)
+                        xytext=(8, -10 if i == 0 else -3), textcoords="offset points", fontsize=8)
         ax.set_xlabel("absorber tuning Q")
         ax.set_ylabel("$\\Omega^2$ of the periodic solution (3.28)")
-        ax.set_title(f"Fig. 3(a): squared frequency of the periodic solutions, "
-                     f"$\\beta_2$ = {beta2:g}\nthree roots (three boundaries) near "
-                     f"Q = {q_mark:g}")
+        qs, counts = np.unique(q, return_counts=True)
+        three = qs[counts >= 3]
+        where = (f"three roots (three boundaries) for {three.min():.4f} <= Q <= "
+                 f"{three.max():.4f}" if three.size else "no Q with three roots")
+        ax.set_title(f"Fig. 3(a): squared frequency $\\Omega^2$ of the periodic solutions "
+                     f"of (3.21)-(3.22), $\\beta_2$ = {beta2:g}\n{where}; "
+                     f"circles: Q = {q_mark:g}")
         ax.legend(loc="upper left")
     return fig
 
@@ -552,6 +575,7 @@ def plot_stability_diagram(data: StabilityDiagram):
         axz.set_ylim(-0.25 * top, 0.25 * top)
         axz.set_xlabel("wind U")
         ax.set_xlim(float(u[0]), float(u[-1]))
+        ax.set_xlabel("wind U")
         ax.legend(loc="upper left")
         paper = ", ".join(f"{x:g}" for x in PAPER_BOUNDARIES_Q1022)
         ax.set_title(f"Fig. 3(b): stability of the trivial solution, "
@@ -567,7 +591,7 @@ def plot_amplitude_ratios(data: Table, *, qs: Sequence[float], beta2: float):
     with plotting.style():
         fig, (ax,) = plotting.figure(height=4.8)
         for i, q in enumerate(qs):
-            ax.plot(u, data.column(ratio_header(q)), color=plotting.COLORS[i % 7],
+            ax.plot(u, data.column(ratio_header(q)), color=plotting.sequential(i, len(qs)),
                     label=f"Q = {q:g}")
         ax.set_xlabel("wind U")
         ax.set_ylabel("amplitude ratio A/A$_0$, (3.45)")
@@ -579,15 +603,21 @@ def plot_amplitude_ratios(data: Table, *, qs: Sequence[float], beta2: float):
     return fig
 
 
+def amplitude_at(theory: Table, u: float) -> float:
+    """(3.43) of a Figure 5 theory table at wind ``u``, interpolated linearly."""
+    return float(np.interp(u, theory.column(U),
+                           theory.column("A with absorber (3.43) (psi amplitude)")))
+
+
 def plot_amplitude_comparison(data: AmplitudeComparison, *, q: float, beta2: float):
     """Figure 5: asymptotic A and A0 against U with the simulated steady amplitudes."""
     th, sim = data.theory, data.simulation
     u = th.column(U)
+    a0 = th.column("A0 without absorber (3.44) (psi amplitude)")
     full = next(o for o in data.onsets if o.variant == "full")
     with plotting.style():
-        fig, (ax,) = plotting.figure(height=5.4)
-        ax.plot(u, th.column("A0 without absorber (3.44) (psi amplitude)"),
-                color=plotting.COLORS[0], label="A$_0$ without absorber, asymptotic (3.44)")
+        fig, (ax,) = plotting.figure(height=6.2)
+        ax.plot(u, a0, color=plotting.COLORS[0], label="A$_0$ without absorber, asymptotic (3.44)")
         ax.plot(u, th.column("A with absorber (3.43) (psi amplitude)"),
                 color=plotting.COLORS[1], label="A with absorber, asymptotic (3.43)")
         us = sim.column(U)
@@ -596,41 +626,49 @@ def plot_amplitude_comparison(data: AmplitudeComparison, *, q: float, beta2: flo
                 ("full", plotting.COLORS[1], "o", "simulated, with absorber (full model)")):
             a = sim.column(f"A {tag} (psi amplitude, last window)")
             st = sim.column(f"state {tag}")
-            ok = st == "galloping"
-            ax.plot(us[ok], a[ok], marker, color=color, mfc="none", ms=5.5,
-                    label=f"{name}: settled cycle")
-            dec = st == "decayed"
-            ax.plot(us[dec], np.zeros(int(dec.sum())), marker, color=color, ms=4.0,
-                    alpha=0.6, label=f"{name}: decayed to rest")
+            ok, dec = st == "galloping", st == "decayed"
             other = ~(ok | dec)
+            if np.any(ok):
+                ax.plot(us[ok], a[ok], marker, color=color, mfc="none", ms=5.5,
+                        label=f"{name}: settled cycle")
+            if np.any(dec):
+                ax.plot(us[dec], np.zeros(int(dec.sum())), marker, color=color, ms=4.0,
+                        alpha=0.6, label=f"{name}: decayed to rest (drawn at 0)")
             if np.any(other):
                 ax.plot(us[other], np.nan_to_num(a[other]), "x", color=color, ms=6,
-                        label=f"{name}: not settled")
-        ax.axvline(full.linear_u, color="0.25", ls="--", lw=1.0)
-        ax.axvline(full.asymptotic_u, color=plotting.COLORS[1], ls=":", lw=1.2)
-        ax.axvline(1.0, color=plotting.COLORS[0], ls=":", lw=1.0)
-        ymax = 1.08 * float(np.nanmax(np.r_[th.column("A0 without absorber (3.44) "
-                                                     "(psi amplitude)"), 0.5]))
-        ax.text(full.linear_u + 0.08, 0.97 * ymax, f"linear first\ninstability\n"
-                f"U = {full.linear_u:.3f}", fontsize=8, va="top")
-        ax.text(full.asymptotic_u - 0.08, 0.97 * ymax, f"asymptotic\ncritical\n"
-                f"U = {full.asymptotic_u:.2f}", fontsize=8, va="top", ha="right")
+                        label=f"{name}: not settled (amplitude still changing)")
+        ymax = 1.08 * float(np.nanmax(np.r_[a0, 0.5]))
+        for x, color, ls, text, side in (
+                (1.0, plotting.COLORS[0], ":", "U = 1: onset without absorber", -1),
+                (full.linear_u, "0.25", "--", f"linear first instability U = {full.linear_u:.3f}",
+                 -1),
+                (full.asymptotic_u, plotting.COLORS[1], ":",
+                 f"asymptotic critical U = {full.asymptotic_u:.2f}", -1)):
+            ax.axvline(x, color=color, ls=ls, lw=1.1)
+            ax.text(x + side * 0.07, 0.36 * ymax, text, rotation=90, fontsize=8,
+                    ha="right" if side < 0 else "left", va="center", color=color)
+        a_full = sim.column("A full (psi amplitude, last window)")
+        top_u = float(us[-1])
+        ratio = float(a_full[-1] / amplitude_at(th, top_u))
         if full.u_galloping is not None:
-            ax.annotate(f"the simulation gallops from U = {full.u_galloping:g}\n"
-                        f"(at rest at U = {full.u_quiet:g}), well below the\n"
-                        f"asymptotic {full.asymptotic_u:.2f}: (3.43) misses the first "
-                        "instability", (full.u_galloping, 0.3 * ymax),
-                        xytext=(6.2, 0.16 * ymax), fontsize=8,
-                        arrowprops={"arrowstyle": "->", "color": "0.3"})
+            quiet = "none" if full.u_quiet is None else f"{full.u_quiet:g}"
+            ax.text(6.0, 0.015 * ymax,
+                    f"simulated onset: at rest at U = {quiet},\n"
+                    f"galloping from U = {full.u_galloping:g}: far below\n"
+                    f"the asymptotic {full.asymptotic_u:.2f}, which misses\n"
+                    "the first instability of the linear analysis;\n"
+                    f"at U = {top_u:g} the simulated amplitude is {ratio:.1f} x (3.43)",
+                    fontsize=8, va="bottom",
+                    bbox={"boxstyle": "round", "fc": "white", "ec": "0.6", "alpha": 0.9})
         ax.set_ylim(-0.02, ymax)
         ax.set_xlim(0.0, float(u[-1]))
         ax.set_xlabel("wind U (1 = galloping onset without absorber)")
         ax.set_ylabel("steady amplitude of $\\psi$ (scaled)")
         ax.set_title(f"Fig. 5: amplitude with and without absorber, Q = {q:g}, "
-                     f"$\\beta_2$ = {beta2:g}\nsimulations: {data.duration:g} $\\tau$ from "
-                     f"$\\psi$ = {data.initial[0]:g}, amplitude over the last "
-                     f"{data.window:g} $\\tau$")
-        ax.legend(loc="center left", bbox_to_anchor=(0.0, 0.52), fontsize=7.5)
+                     f"$\\beta_2$ = {beta2:g}\nrig simulations: {data.duration:g} $\\tau$ "
+                     f"at constant U from $\\psi$ = {data.initial[0]:g}, amplitude over the "
+                     f"last {data.window:g} $\\tau$")
+        fig.legend(loc="outside lower center", ncols=2, fontsize=7.8)
     return fig
 
 
@@ -650,6 +688,22 @@ def _boundary(b: Boundary) -> dict[str, Any]:
 
 def _json_number(v: float | None) -> float | None:
     return None if v is None or not math.isfinite(v) else float(v)
+
+
+def _sim_vs_asymptotic(p: ModelParameters, sim: Table) -> dict[str, Any]:
+    """Simulated against asymptotic amplitudes: the highest wind, and the worst A0 match."""
+    u = sim.column(U)
+    a_full = sim.column("A full (psi amplitude, last window)")
+    a_none = sim.column("A no absorber (psi amplitude, last window)")
+    ok = (sim.column("state no absorber") == "galloping") & (u > 1.0)
+    dev = np.abs(a_none[ok] / np.asarray(amplitude_no_absorber(p, u[ok])) - 1.0)
+    top = float(u[-1])
+    return {"u": top, "simulated_full": _json_number(float(a_full[-1])),
+            "asymptotic_3_43": _json_number(float(amplitude(p, top))),
+            "simulated_no_absorber": _json_number(float(a_none[-1])),
+            "asymptotic_3_44": _json_number(float(amplitude_no_absorber(p, top))),
+            "no_absorber_max_relative_deviation_from_3_44":
+                _json_number(float(dev.max())) if dev.size else None}
 
 
 def write_figures(out: str | Path, *, params: ModelParameters | None = None,
@@ -704,13 +758,15 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
               plotting.save(plot_stability_diagram(fig3b), root / "fig3b.png")]
 
     p45 = _tuned(base, 1.0, paper_b2)
-    u4 = np.round(np.linspace(1.0, 40.0, 1561), 10)[1:]
+    u4 = _with_onsets(np.round(np.linspace(1.0, 40.0, 1561), 10)[1:],
+                      [critical_u(_tuned(base, q, paper_b2)) for q in s.ratio_qs])
     fig4 = amplitude_ratios(p45, qs=s.ratio_qs, u_grid=u4)
     files += [fig4.write_csv(root / "fig4.csv"),
               plotting.save(plot_amplitude_ratios(fig4, qs=s.ratio_qs, beta2=paper_b2),
                             root / "fig4.png")]
 
-    u5 = np.round(np.linspace(0.0, 12.0, 1201), 10)[1:]
+    u5 = _with_onsets(np.round(np.linspace(0.0, 12.0, 1201), 10)[1:],
+                      [1.0, critical_u(p45)])
     fig5 = amplitude_comparison(p45, u_grid=u5, winds=s.sim_winds, duration=s.duration,
                                 window=s.window, initial=s.initial)
     files += [fig5.theory.write_csv(root / "fig5_asymptotic.csv"),
@@ -746,7 +802,8 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
                             "asymptotic_critical_u": x.asymptotic_u}
                 for x in fig5.onsets},
             "simulation": {"duration_tau": s.duration, "window_tau": s.window,
-                           "initial": list(s.initial), "winds": list(s.sim_winds)}},
+                           "initial": list(s.initial), "winds": list(s.sim_winds)},
+            "simulated_vs_asymptotic": _sim_vs_asymptotic(p45, fig5.simulation)},
     }
     wall = time.perf_counter() - start
     summary["wall_seconds"] = wall

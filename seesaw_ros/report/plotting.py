@@ -38,6 +38,11 @@ def style() -> Iterator[None]:
         yield
 
 
+def sequential(i: int, n: int) -> tuple[float, float, float, float]:
+    """Colour ``i`` of ``n`` ordered curves (viridis, dark to light)."""
+    return matplotlib.colormaps["viridis"](0.9 * i / max(n - 1, 1))
+
+
 def figure(nrows: int = 1, ncols: int = 1, *, width: float = 7.5, height: float = 4.8,
            sharex: bool = False, height_ratios: tuple[float, ...] | None = None
            ) -> tuple[Figure, list]:
