@@ -29,7 +29,7 @@ from seesaw_ros.wind.commands import command_schedule, parse_command
 
 STATE = "std_msgs/msg/Float64MultiArray"
 STRING = "std_msgs/msg/String"
-BLOCK = 400
+BLOCK = 8192  # the simulator node's default batch_size
 
 NO_ABSORBER_STAIRCASE = {"type": "staircase", "u_start": 0.5, "u_stop": 2.0, "step": 0.1,
                          "dwell": 4000, "kick": 0.001}
