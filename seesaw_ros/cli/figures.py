@@ -13,7 +13,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("figures", help="regenerate the paper's Figures 2-5 (CSV, PNG, "
                                        "figures.json) from the theory and the rig's core")
     g = p.add_argument_group("model")
-    g.add_argument("--preset", default="paper", choices=sorted(PRESETS), help="parameter preset (default: paper)")
+    g.add_argument("--preset", default="paper", choices=sorted(PRESETS),
+                   help="parameter preset (default: paper)")
     g.add_argument("--params", metavar="FILE", help="YAML or JSON parameter file")
     g.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a parameter other than Q and beta2, which each figure "

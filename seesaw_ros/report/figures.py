@@ -531,8 +531,10 @@ def plot_periodic_frequencies(data: Table, *, beta2: float, marks: Sequence[Boun
         ax.axvline(q_mark, color="0.3", ls="--", lw=1.0)
         for i, m in enumerate(marks):
             ax.plot([q_mark], [m.omega_sq], "ko", ms=5, mfc="none")
-            ax.annotate(f"$\\Omega_{i + 1}^2$ = {m.omega_sq:.4f} (paper {PAPER_OMEGA_SQ_Q1022[i]:g})"
-                        f", U = {m.u:.3f}", (q_mark, m.omega_sq),
+            paper = PAPER_OMEGA_SQ_Q1022[i] if i < len(PAPER_OMEGA_SQ_Q1022) else None
+            label = f"$\\Omega_{i + 1}^2$ = {m.omega_sq:.4f}" + (
+                f" (paper {paper:g})" if paper is not None else "") + f", U = {m.u:.3f}"
+            ax.annotate(label, (q_mark, m.omega_sq),
                         xytext=(8, -10 if i == 0 else -3), textcoords="offset points", fontsize=8)
         ax.set_xlabel("absorber tuning Q")
         ax.set_ylabel("$\\Omega^2$ of the periodic solution (3.28)")

@@ -1,0 +1,183 @@
+"""``seesaw-rig figures``: the CSV data against the paper's numbers, and the PNGs."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import struct
+
+import numpy as np
+import pytest
+
+from seesaw_ros.cli import main
+from seesaw_ros.errors import ParameterError
+from seesaw_ros.model.parameters import preset
+from seesaw_ros.report.figures import (
+    QUICK,
+    FigureSettings,
+    Table,
+    write_figures,
+)
+from seesaw_ros.theory.asymptotic import amplitude_no_absorber
+
+PNGS = ("fig2a.png", "fig2b.png", "fig3a.png", "fig3b.png", "fig4.png", "fig5.png")
+
+
+@pytest.fixture(scope="module")
+def out(tmp_path_factory):
+    """One quick run of the command; every test reads its files."""
+    d = tmp_path_factory.mktemp("figures")
+    assert main(["figures", "--out", str(d), "--quick"]) == 0
+    return d
+
+
+def rows(path):
+    with path.open(newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def col(table, header, *, where=None):
+    return np.array([float(r[header]) for r in table if where is None or where(r)])
+
+
+def test_paper_point_first_instability(out):
+    """At the paper's (Q, beta2) = (1.021, 0.028) the first instability is 8.375 (abs 0.01)."""
+    t = rows(out / "fig2a_first_instability.csv")
+    u = col(t, "U_first (dimensionless wind)",
+            where=lambda r: float(r["Q (absorber tuning)"]) == 1.021
+            and float(r["beta2 (absorber damping)"]) == 0.028)
+    assert u.size == 1
+    assert u[0] == pytest.approx(8.375, abs=0.01)
+    assert json.loads((out / "figures.json").read_text())["paper_point"]["u_first"] \
+        == pytest.approx(u[0], rel=1e-9)
+
+
+def test_first_instability_is_the_lowest_branch(out):
+    """Every Fig. 2(a) first instability is the lowest harmonic-balance boundary (abs 1e-6)."""
+    first = rows(out / "fig2a_first_instability.csv")
+    branches = rows(out / "fig2a_branches.csv")
+    lowest: dict[tuple[str, str], float] = {}
+    for r in branches:
+        k = (r["beta2 (absorber damping)"], r["Q (absorber tuning)"])
+        lowest[k] = min(lowest.get(k, math.inf), float(r["U (dimensionless wind)"]))
+    for r in first[::25]:
+        k = (r["beta2 (absorber damping)"], r["Q (absorber tuning)"])
+        assert float(r["U_first (dimensionless wind)"]) == pytest.approx(lowest[k], abs=1e-6)
+
+
+def test_optimum_projection(out):
+    """The Fig. 2(b) maximum is in 8.37-8.42 at Q in 1.021-1.022, as figures.json says."""
+    t = rows(out / "fig2b.csv")
+    u = col(t, "U_first_max (dimensionless wind)")
+    q = col(t, "Q_best (absorber tuning)")
+    b = col(t, "beta2 (absorber damping)")
+    i = int(np.argmax(u))
+    assert 8.37 <= u[i] <= 8.42
+    assert 1.021 <= q[i] <= 1.022
+    assert 0.026 <= b[i] <= 0.032
+    opt = json.loads((out / "figures.json").read_text())["optimum"]
+    assert 8.37 <= opt["u"] <= 8.42
+    assert 1.021 <= opt["q"] <= 1.022
+    assert opt["u"] >= u.max() - 1e-6
+    assert opt["omega"] == pytest.approx(1.029, abs=0.001)
+
+
+def test_boundaries_at_q1022(out):
+    """Both routes give U1, U2, U3 = 4.048, 5.953, 8.507 (abs 0.002), Omega^2 = the paper's
+    1.005, 1.018, 1.06 labels (abs 0.001)."""
+    t = rows(out / "fig3b_boundaries.csv")
+    for route in ("eigenvalues", "harmonic balance"):
+        sel = [r for r in t if r["route"] == route]
+        u = [float(r["U (dimensionless wind)"]) for r in sel]
+        s = [float(r["Omega^2 (rad^2 per tau^2)"]) for r in sel]
+        assert u == pytest.approx([4.048, 5.953, 8.507], abs=0.002)
+        assert s == pytest.approx([1.005, 1.018, 1.06], abs=0.001)
+        assert [r["direction"] for r in sel] == ["destabilizing", "restabilizing",
+                                                  "destabilizing"]
+    f3a = rows(out / "fig3a.csv")
+    s = col(f3a, "Omega^2 (rad^2 per tau^2)",
+            where=lambda r: float(r["Q (absorber tuning)"]) == 1.022)
+    assert sorted(s) == pytest.approx([1.005, 1.018, 1.06], abs=0.001)
+
+
+def test_stability_diagram_signs(out):
+    """max Re(lambda) of Fig. 3(b) is < 0 on (0, U1) and (U2, U3), > 0 on (U1, U2) and > U3."""
+    t = rows(out / "fig3b.csv")
+    u = col(t, "U (dimensionless wind)")
+    s = col(t, "max Re lambda (per tau)")
+    for lo, hi, sign in ((0.0, 4.04, -1), (4.06, 5.94, 1), (5.97, 8.49, -1), (8.52, 12.0, 1)):
+        m = (u > lo) & (u < hi)
+        assert m.sum() > 10
+        assert np.all(np.sign(s[m]) == sign)
+
+
+def test_asymptotic_critical_wind(out):
+    """(3.43) exists from U = 10.17 (abs 0.01); the linear first instability at Q = 1 is 5.463."""
+    q1 = json.loads((out / "figures.json").read_text())["q1"]
+    assert q1["asymptotic_critical_u"] == pytest.approx(10.17, abs=0.01)
+    assert q1["first_instability"] == pytest.approx(5.463, abs=0.001)
+    t = rows(out / "fig5_asymptotic.csv")
+    u = col(t, "U (dimensionless wind)")
+    a = col(t, "A with absorber (3.43) (psi amplitude)")
+    assert np.all(np.isnan(a[u < 10.16]))
+    assert np.all(np.isfinite(a[u > 10.18]) & (a[u > 10.18] > 0.0))
+    ratio = rows(out / "fig4.csv")
+    u4 = col(ratio, "U (dimensionless wind)")
+    r1 = col(ratio, "A/A0 at Q=1")
+    assert np.all(np.isnan(r1[u4 < 10.16]))
+    above = r1[u4 > 10.18]
+    assert np.all((above > 0.0) & (above < 1.0))
+
+
+def test_simulated_onset_is_the_linear_one(out):
+    """The full model rests below and gallops above the linear 5.463, far below 10.17;
+    without absorber the simulated amplitude is (3.44) within 2 %."""
+    sim = json.loads((out / "figures.json").read_text())["q1"]["simulated_onset"]
+    full = sim["full"]
+    assert full["u_last_at_rest"] < 5.463 < full["u_first_galloping"] < 10.17 - 2.0
+    assert sim["no_absorber"]["u_first_galloping"] == min(QUICK.sim_winds)
+    t = rows(out / "fig5_simulation.csv")
+    u = col(t, "U (dimensionless wind)")
+    a0 = col(t, "A no absorber (psi amplitude, last window)")
+    ref = amplitude_no_absorber(preset("paper"), u)
+    assert a0 == pytest.approx(ref, rel=0.02)
+    states = [r["state full"] for r in t]
+    assert states[list(u).index(5.0)] == "decayed"
+    assert states[list(u).index(6.0)] == "galloping"
+
+
+def png_size(path):
+    head = path.read_bytes()[:24]
+    assert head[:8] == b"\x89PNG\r\n\x1a\n" and head[12:16] == b"IHDR"
+    return struct.unpack(">II", head[16:24])
+
+
+@pytest.mark.parametrize("name", PNGS)
+def test_png_is_a_sensible_image(out, name):
+    """Each PNG has a valid header, is wider and taller than 300 px and larger than 10 kB."""
+    w, h = png_size(out / name)
+    assert w > 300 and h > 300
+    assert (out / name).stat().st_size > 10_000
+
+
+def test_output_that_is_a_file_is_rejected(tmp_path):
+    """A --out naming an existing file is a ParameterError (exit 2 from the CLI)."""
+    f = tmp_path / "taken"
+    f.write_text("x")
+    with pytest.raises(ParameterError, match="not a directory"):
+        write_figures(f)
+    assert main(["figures", "--out", str(f)]) == 2
+
+
+def test_settings_are_checked():
+    """A simulation window longer than half the run is rejected, naming the setting."""
+    with pytest.raises(ParameterError, match="'window'"):
+        FigureSettings(duration=1000.0, window=600.0)
+
+
+def test_table_column_names_the_missing_header():
+    """Asking a Table for an unknown column names it and lists the known ones."""
+    t = Table(("a",), (np.zeros(2),))
+    with pytest.raises(KeyError, match="'b'.*columns: a"):
+        t.column("b")
