@@ -3,12 +3,42 @@
 from __future__ import annotations
 
 import argparse
+import json
+import shlex
+import shutil
 import subprocess
 import sys
+import time
+from pathlib import Path
+from typing import Any, NamedTuple
 
+from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
-from seesaw_ros.errors import BagError
-from seesaw_ros.launcher import node_command, rig_environment
+from seesaw_ros.errors import BagError, ExperimentError
+from seesaw_ros.launcher import Rig, node_command, rig_environment
+
+
+class ExampleBag(NamedTuple):
+    """One example bag of ``bag make-examples``: what the rig runs to record it."""
+
+    name: str
+    simulator: dict[str, Any]
+    profile: dict[str, Any]
+
+
+#: The example bags under ``bags/``. Unpaced (real_time_factor 0) the simulator sends
+#: few large state blocks (8192 samples), so a whole experiment fits in the state queue
+#: depth (1000 blocks) and neither recorder nor analysis can lose one; paced runs send
+#: about a thousand small blocks per wall second, more than a Python reader keeps up with.
+EXAMPLES = (
+    ExampleBag("no-absorber", {"variant": "no_absorber", "real_time_factor": 0.0},
+               {"type": "staircase", "u_start": 0.5, "u_stop": 2.0, "step": 0.1,
+                "dwell": 4000, "kick": 0.001}),
+    ExampleBag("restabilization", {"preset": "paper-q1022", "real_time_factor": 0.0},
+               {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
+                "kick": 0.001}),
+)
+EXAMPLE_NAMESPACE = "/seesaw_example"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -59,6 +89,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     rcv.add_argument("out")
     rcv.add_argument("--overwrite", action="store_true")
     rcv.set_defaults(func=cmd_recover)
+    mk = kinds.add_parser("make-examples",
+                          help="record the example bags with the live rig (MCAP + zstd)")
+    mk.add_argument("--out", required=True, help="directory to hold one bag per example")
+    mk.add_argument("--only", nargs="+", choices=[e.name for e in EXAMPLES],
+                    help="record only these examples")
+    mk.add_argument("--timeout", type=float, default=300.0,
+                    help="wall seconds allowed per experiment (default: %(default)s)")
+    mk.set_defaults(func=cmd_make_examples)
 
 
 def _run(cmd: list[str], *, network: bool) -> int:
@@ -103,9 +141,84 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    """Print the bag summary."""
+    """Print the bag summary, then the recorded experiment and analysis results."""
     print(bag_info(args.bag).format())
+    print(experiment_summary(args.bag))
     return 0
+
+
+def _recorded_json(path: str, topic: str) -> list[dict]:
+    """Every JSON payload of a std_msgs/String rig topic in the bag (empty if absent)."""
+    with open_bag(path, allow_empty=True) as bag:
+        ns = bag.custom_metadata.get("seesaw/namespace", "/").rstrip("/")
+        name = next((n for n in (f"{ns}/{topic}", topic) if n in bag.topics), None)
+        if name is None:
+            return []
+        out = []
+        for message in bag.messages(topics=[name]):
+            try:
+                out.append(json.loads(bag.deserialize(message).data))
+            except ValueError:
+                continue
+        return out
+
+
+def _fmt(value: object) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def experiment_summary(path: str) -> str:
+    """Text: recorded parameters and variant, the wind experiment, analysis events.
+
+    Parameters and variant come from the custom metadata (or the last recorded
+    ``simulator/status``), the experiment from ``wind/schedule`` and ``wind/progress``,
+    and the analysis results from ``analysis/events`` and ``analysis/plateaus``.
+    """
+    with open_bag(path, allow_empty=True) as bag:
+        custom = bag.custom_metadata
+    lines = []
+    status = _recorded_json(path, "simulator/status")
+    params = json.loads(custom["seesaw/params"]) if "seesaw/params" in custom else (
+        status[-1].get("params") if status else None)
+    variant = json.loads(custom["seesaw/variant"]) if "seesaw/variant" in custom else (
+        status[-1].get("variant") if status else None)
+    lines.append(f"Model:        variant {variant or '-'}")
+    if params:
+        lines.append("Parameters:   " + ", ".join(f"{k}={_fmt(v)}" for k, v in params.items()))
+    if "seesaw/command" in custom:
+        lines.append(f"Recorded by:  {custom['seesaw/command']}")
+    started = [p for p in _recorded_json(path, "wind/progress") if p.get("event") == "started"]
+    for p in started:
+        profile = p.get("profile")
+        text = json.dumps(profile, separators=(",", ":")) if isinstance(profile, dict) else ""
+        lines.append(f"Experiment:   {p.get('name') or '(unnamed)'} at tau={_fmt(p.get('t'))}"
+                     f" {p.get('description') or text}".rstrip())
+    schedules = _recorded_json(path, "wind/schedule")
+    if schedules:
+        sched = schedules[-1]
+        plateaus = sched.get("plateaus", [])
+        lines.append(f"Schedule:     {len(plateaus)} plateaus, tau "
+                     f"{_fmt(float(sched['times'][0]))}..{_fmt(float(sched['times'][-1]))}, "
+                     f"U {_fmt(min(sched['values']))}..{_fmt(max(sched['values']))}")
+    events = _recorded_json(path, "analysis/events")
+    plateau_reports = _recorded_json(path, "analysis/plateaus")
+    if not events and not plateau_reports:
+        lines.append("Analysis:     no analysis/events or analysis/plateaus recorded")
+        return "\n".join(lines)
+    kinds: dict[str, int] = {}
+    for e in events:
+        kinds[e.get("type", "?")] = kinds.get(e.get("type", "?"), 0) + 1
+    lines.append(f"Analysis:     {len(events)} events ("
+                 + ", ".join(f"{k}: {n}" for k, n in sorted(kinds.items()))
+                 + f"), {len(plateau_reports)} plateau reports")
+    for e in events:
+        if e.get("type") == "transition":
+            lines.append(f"  transition {e.get('previous')} -> {e.get('kind')} at "
+                         f"U={_fmt(e.get('u'))}, tau={_fmt(e.get('t'))}")
+        elif e.get("type") == "boundary":
+            lines.append(f"  boundary {e.get('kind')} U={_fmt(e.get('u'))} "
+                         f"({e.get('method')}, {e.get('direction')} leg)")
+    return "\n".join(lines)
 
 
 def resolve_topic(path: str, topic: str) -> tuple[str, str]:
@@ -137,4 +250,76 @@ def cmd_recover(args: argparse.Namespace) -> int:
     print(f"{report.out_path}: recovered {report.message_count} messages "
           f"({', '.join(f'{k}: {v}' for k, v in sorted(report.counts.items()))})",
           file=sys.stdout)
+    return 0
+
+
+def _ros_string(text: str) -> str:
+    """A ROS ``-p`` value that YAML reads back as exactly `text`."""
+    return "'" + text.replace("'", "''") + "'"
+
+
+def record_example(example: ExampleBag, out: Path, *, command: str, timeout: float) -> Path:
+    """Run recorder, simulator, wind and analysis; record `example` into ``out/<name>``.
+
+    Raises:
+        BagError: The bag exists already.
+        ExperimentError: The experiment was refused or did not finish in `timeout`.
+
+    """
+    from seesaw_ros.nodes.client import RigClient, RigClientError
+
+    bag = out / example.name
+    if bag.exists():
+        msg = f"{bag}: exists; remove it first (example bags are never overwritten)"
+        raise BagError(msg)
+    log_dir = out / f".{example.name}.logs"
+    rig = Rig(nodes=("recorder", "simulator", "wind", "analysis"), namespace=EXAMPLE_NAMESPACE,
+              parameters={"recorder": {"output": str(bag), "compression": "zstd",
+                                       "command_line": _ros_string(command)},
+                          "simulator": example.simulator},
+              log_dir=log_dir)
+    rig.start()
+    try:
+        with RigClient(EXAMPLE_NAMESPACE) as c:
+            if not c.spin_until(lambda: c.node.count_subscribers("state") >= 2, 30.0):
+                msg = f"{example.name}: recorder and analysis did not subscribe to state"
+                raise ExperimentError(msg)
+            start = len(c.progress)
+            answer = c.send({"action": "start", "name": example.name,
+                             "profile": example.profile}, timeout=30)
+            if not answer.get("accepted"):
+                msg = f"{example.name}: the wind node refused the experiment: {answer}"
+                raise ExperimentError(msg)
+            try:
+                c.wait_finished(timeout=timeout, start=start)
+            except RigClientError as exc:
+                msg = f"{example.name}: {exc}"
+                raise ExperimentError(msg) from None
+            c.spin_until(lambda: len(c.plateaus) >= answer["levels"], 30.0)
+            # The end-of-schedule marker reaches the recorder; one more status after it.
+            c.spin_until(lambda: False, 2.0)
+    finally:
+        codes = rig.stop()
+    if any(code != 0 for code in codes.values()):
+        msg = f"{example.name}: rig nodes exited with {codes}; logs in {log_dir}"
+        raise ExperimentError(msg)
+    shutil.rmtree(log_dir, ignore_errors=True)
+    return bag
+
+
+def cmd_make_examples(args: argparse.Namespace) -> int:
+    """Record the example bags with the live rig, then print their size and counts."""
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    command = shlex.join(["seesaw-rig", *sys.argv[1:]]) if sys.argv[1:] else (
+        f"seesaw-rig bag make-examples --out {shlex.quote(args.out)}")
+    for example in EXAMPLES:
+        if args.only and example.name not in args.only:
+            continue
+        t0 = time.monotonic()
+        bag = record_example(example, out, command=f"{command} (seesaw_ros {__version__})",
+                             timeout=args.timeout)
+        info = bag_info(bag)
+        print(f"{bag}: {info.size_bytes / 1e6:.2f} MB, {info.message_count} messages, "
+              f"{info.duration_ns / 1e9:g} tau, recorded in {time.monotonic() - t0:.1f} s")
     return 0

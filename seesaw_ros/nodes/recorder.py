@@ -92,6 +92,8 @@ class RecorderNode(Node):
         split_bytes = int(self.declare_parameter("split_max_bytes", 0).value)
         split_tau = float(self.declare_parameter("split_max_duration", 0.0).value)
         overwrite = bool(self.declare_parameter("overwrite", False).value)
+        # Provenance: the command that asked for this recording (seesaw/command).
+        command = str(self.declare_parameter("command_line", "").value)
         if not output:
             msg = "parameter 'output' (bag directory) is required"
             raise ParameterError(msg)
@@ -111,7 +113,8 @@ class RecorderNode(Node):
             split_max_bytes=split_bytes or None,
             split_max_duration_ns=int(round(split_tau * 1e9)) or None, overwrite=overwrite,
             custom_metadata={"seesaw/namespace": self.namespace,
-                             "seesaw/recorder_version": __version__})
+                             "seesaw/recorder_version": __version__,
+                             **({"seesaw/command": command} if command else {})})
         self._lock = threading.Lock()
         self.received: dict[str, int] = {}
         self._pending: list[tuple[TopicHandle, bytes]] = []
