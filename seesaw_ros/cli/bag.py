@@ -69,6 +69,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     rep.add_argument("--remap", nargs="+", default=[], metavar="OLD:=NEW")
     rep.add_argument("--start-offset", type=float, default=0.0, help="tau to skip at the start")
     rep.add_argument("--loop", action="store_true")
+    rep.add_argument("--progress", type=float, default=1.0, metavar="SECONDS",
+                     help="print tau, %% of the bag and messages sent every SECONDS of wall "
+                          "time; 0: quiet (default: %(default)s)")
     rep.add_argument("--network", action="store_true")
     rep.set_defaults(func=cmd_replay)
 
@@ -131,7 +134,8 @@ def cmd_replay(args: argparse.Namespace) -> int:
     """Run the replay node in the foreground; returns when the bag is played."""
     open_bag(args.bag).close()  # a bad bag is a one-line error here, not in the child
     params: dict[str, object] = {"bag": args.bag, "rate": float(args.rate),
-                                 "start_offset": float(args.start_offset), "loop": args.loop}
+                                 "start_offset": float(args.start_offset), "loop": args.loop,
+                                 "progress": float(args.progress)}
     if args.topics:
         params["topics"] = args.topics
     if args.remap:

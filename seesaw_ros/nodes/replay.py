@@ -5,6 +5,13 @@ Recorded topic names are made relative again by stripping the recording namespac
 namespace replays into the namespace of this node. The recorded ``/clock`` is not
 replayed; ``/clock`` is regenerated from the record timestamps, published before the
 first message of each new timestamp, so subscribers see sim time as it was recorded.
+
+With parameter ``progress`` > 0 the node prints one progress line to stdout every
+``progress`` wall seconds (``seesaw-rig replay`` passes it through to the terminal)::
+
+    replay: tau 1234.5 (41.2 % of the bag), 310 messages sent, 3.0 s
+
+Progress is printed, not published, so the replay adds no topic to the rig's contract.
 """
 
 from __future__ import annotations
@@ -63,6 +70,7 @@ class ReplayNode(Node):
     (``old:=new``, on relative names). ``start_offset`` (tau) skips the start of the bag.
     ``wait_for_subscribers`` names topics that must have ``min_subscribers`` subscribers
     before playback begins. Service ``replay/pause`` (std_srvs/SetBool) pauses and resumes.
+    ``progress`` (wall seconds, 0: none) is the period of the stdout progress lines.
     """
 
     def __init__(self) -> None:
@@ -80,11 +88,15 @@ class ReplayNode(Node):
         self.wait_for = list(self.declare_parameter(
             "wait_for_subscribers", Parameter.Type.STRING_ARRAY).value or ())
         self.min_subscribers = int(self.declare_parameter("min_subscribers", 1).value)
+        progress = float(self.declare_parameter("progress", 0.0).value)
         if not path:
             msg = "parameter 'bag' (bag directory or file) is required"
             raise ParameterError(msg)
         if not self.rate >= 0.0:
             msg = f"parameter 'rate' must be >= 0 (0 = as fast as possible), got {self.rate!r}"
+            raise ParameterError(msg)
+        if not progress >= 0.0:
+            msg = f"parameter 'progress' must be >= 0 wall seconds (0 = none), got {progress!r}"
             raise ParameterError(msg)
         if not offset >= 0.0:
             msg = f"parameter 'start_offset' must be >= 0 tau, got {offset!r}"
@@ -122,7 +134,11 @@ class ReplayNode(Node):
         self.published = 0
         self.loops = 0
         self._restart()
-        self.create_timer(0.005, self._tick, clock=RosClock(clock_type=ClockType.STEADY_TIME))
+        steady = RosClock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.005, self._tick, clock=steady)
+        self.progress = progress
+        if progress > 0.0:
+            self.create_timer(progress, self._report, clock=steady)
 
     def _restart(self) -> None:
         assert self.bag is not None
@@ -183,6 +199,23 @@ class ReplayNode(Node):
         if self.rate == 0.0 and self._since_ack >= _ACK_EVERY:
             self._wait_acked()
 
+    def progress_line(self) -> str:
+        """Where playback is: tau of the last message sent, % of the bag's span, count."""
+        assert self.bag is not None
+        start, end = self.bag.start_ns or 0, self.bag.end_ns or 0
+        at = max(self._clock_ns, start)
+        share = 100.0 * (at - start) / (end - start) if end > start else 100.0
+        if self._wall0 is None:
+            state = "waiting for subscribers" if not self.paused else "paused"
+        else:
+            state = "paused" if self.paused else f"{time.monotonic() - self._wall0:.1f} s"
+        loop = f", loop {self.loops + 1}" if self.loop else ""
+        return (f"replay: tau {at * 1e-9:.6g} ({share:.1f} % of the bag), "
+                f"{self.published} messages sent{loop}, {state}")
+
+    def _report(self) -> None:
+        print(self.progress_line(), flush=True)
+
     def _wait_acked(self) -> None:
         self._since_ack = 0
         for pub in self.pubs.values():
@@ -194,6 +227,8 @@ class ReplayNode(Node):
         if self.loop:
             self._restart()
             return
+        if self.progress > 0.0:
+            self._report()
         print(f"replay: published {self.published} messages", file=sys.stderr)
         # Ending the context ends rclpy.spin, and run_node returns 0.
         rclpy.shutdown()
