@@ -1,9 +1,10 @@
-"""Bag I/O throughput: bare rosbags Writer vs BagWriter, and read loops.
+"""Bag I/O throughput: bare rosbags Writer vs BagWriter, read loops, the live rig.
 
 Run from the repository root::
 
-    python bench/bags.py                 # all core benchmarks
-    python bench/bags.py --only write    # names containing 'write'
+    python bench/bags.py                 # core benchmarks, then the live-rig figures
+    python bench/bags.py --only write    # core benchmarks whose names contain 'write'
+    python bench/bags.py --no-rig        # core benchmarks only (no ROS needed)
 
 Workloads are realistic rig traffic, serialized once up front so only bag
 I/O is timed:
@@ -14,13 +15,32 @@ I/O is timed:
   (about 100 B each).
 
 Each benchmark is a function ``(workload, workdir) -> Result`` registered in
-`BENCHMARKS`; the ROS recorder and replay benchmarks can be added the same way.
-Numbers are wall-clock on this machine and vary with disk and load.
+`BENCHMARKS`.
+
+The live-rig figures (`rig_figures`) run real node processes over localhost DDS:
+
+- ``recorder``: recorder + simulator + wind (`seesaw_ros.launcher.Rig`) record the
+  paper's Q = 1.022 sweep (U 3 -> 10 -> 3, step 0.25, dwell 2000 tau, kick 0.001) at
+  ``real_time_factor`` 0. Messages and bytes (bag files on disk) are the bag's, over
+  the experiment's wall time (start command sent -> ``finished`` on ``wind/progress``).
+  Zero loss is checked: the bag's state count equals the simulator's ``sent['state']``.
+  This is the rate the whole rig sustains, simulator included; the recorder's own
+  ceiling is nearer the ``write BagWriter`` core figures.
+- ``replay``: the replay node (rate 0, state only) into a plain rclpy subscriber in
+  this process that deserializes every block and counts its samples; timed from the
+  first block received to the last (that first block is not counted), median of runs.
+- ``export``: `export_state` of that bag's state topic to NPZ and to CSV; bytes and
+  MB/s are the output file's.
+
+Numbers are wall-clock on this machine and vary with disk and load. The table is
+followed by one JSON line with every figure.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import shutil
 import sys
 import tempfile
@@ -36,8 +56,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from seesaw_ros.bag import BagWriter, open_bag, serialize
+from seesaw_ros.bag import BagWriter, export_state, open_bag, serialize
 from seesaw_ros.bag.typestore import typestore
+
+#: The paper's restabilization experiment (Q = 1.022), as in ``bag make-examples``.
+PAPER_SWEEP = {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
+               "kick": 0.001}
+PAPER_SIMULATOR = {"preset": "paper-q1022", "real_time_factor": 0.0}
+#: Replay goal: state samples per wall second delivered to one rclpy subscriber.
+REPLAY_TARGET_SAMPLES_PER_S = 1e6
 
 
 class Message(NamedTuple):
@@ -203,6 +230,223 @@ BENCHMARKS: dict[str, Callable[[Workload, Path], float]] = {
 }
 
 
+class Figure(NamedTuple):
+    """One live-rig figure: what moved, how much, in how many wall seconds."""
+
+    name: str
+    messages: int
+    samples: int
+    nbytes: int
+    seconds: float
+    note: str = ""
+
+    @property
+    def messages_per_s(self) -> float:
+        return self.messages / self.seconds
+
+    @property
+    def samples_per_s(self) -> float:
+        return self.samples / self.seconds
+
+    @property
+    def mb_per_s(self) -> float:
+        return self.nbytes / self.seconds / 1e6
+
+    def to_dict(self) -> dict[str, object]:
+        return {"name": self.name, "messages": self.messages, "samples": self.samples,
+                "bytes": self.nbytes, "seconds": round(self.seconds, 4),
+                "messages_per_s": round(self.messages_per_s, 1),
+                "samples_per_s": round(self.samples_per_s, 1),
+                "mb_per_s": round(self.mb_per_s, 3), "note": self.note}
+
+
+class RigBenchError(RuntimeError):
+    """The live rig did not do what a figure needs (so there is no honest figure)."""
+
+
+def _namespace(tag: str) -> str:
+    return f"/bench_{tag}_{os.getpid()}"
+
+
+def _bag_bytes(bag: Path) -> int:
+    return sum(p.stat().st_size for p in bag.iterdir() if p.is_file())
+
+
+def _state_counts(bag: Path) -> tuple[str, int, int]:
+    """(recorded state topic, state messages, state samples) of a rig bag."""
+    with open_bag(bag) as b:
+        name = next(n for n, t in b.topics.items()
+                    if n.rsplit("/", 1)[-1] == "state" and t.msgtype.endswith("Float64MultiArray"))
+        messages = samples = 0
+        for message in b.messages(topics=[name]):
+            messages += 1
+            samples += int(b.deserialize(message).layout.dim[0].size)
+    return name, messages, samples
+
+
+def record_figure(workdir: Path, *, compression: str = "", timeout: float = 600.0) -> Figure:
+    """Recorder throughput on the paper sweep, with zero loss checked; bag at workdir/rec."""
+    from seesaw_ros.launcher import Rig
+    from seesaw_ros.nodes.client import RigClient
+
+    bag = workdir / "rec"
+    ns = _namespace("rec")
+    recorder: dict[str, object] = {"output": str(bag)}
+    if compression:
+        recorder["compression"] = compression
+    rig = Rig(nodes=("recorder", "simulator", "wind"), namespace=ns,
+              parameters={"recorder": recorder, "simulator": PAPER_SIMULATOR},
+              log_dir=workdir / "rec_logs")
+    rig.start()
+    try:
+        with RigClient(ns, name="seesaw_bench_client") as c:
+            from std_msgs.msg import String
+
+            from seesaw_ros.nodes.common import topic_qos
+            rec: list[dict] = []
+            c.node.create_subscription(String, "recorder/status",
+                                       lambda m: rec.append(json.loads(m.data)),
+                                       topic_qos("recorder/status"))
+            if not c.spin_until(lambda: c.node.count_subscribers("state") >= 1, 30.0):
+                raise RigBenchError("the recorder did not subscribe to state")
+            start = len(c.progress)
+            t0 = time.perf_counter()
+            answer = c.send({"action": "start", "name": "bench", "profile": PAPER_SWEEP},
+                            timeout=30)
+            if not answer.get("accepted"):
+                raise RigBenchError(f"the wind node refused the sweep: {answer}")
+            c.wait_finished(timeout=timeout, start=start)
+            wall = time.perf_counter() - t0
+            if not c.spin_until(lambda: (c.sim_status or {}).get("state") == "idle", 30.0):
+                raise RigBenchError(f"the simulator did not go idle: {c.sim_status}")
+            # The first 'idle' status precedes the end-of-schedule block; wait for 2 more.
+            first = c.sim_status["sent"]["simulator/status"]
+            c.spin_until(lambda: c.sim_status["sent"]["simulator/status"] >= first + 2, 10.0)
+            sent = int(c.sim_status["sent"]["state"])
+            c.spin_until(lambda: bool(rec) and rec[-1]["received"]["state"] >= sent, 30.0)
+    finally:
+        codes = rig.stop()
+    if any(code != 0 for code in codes.values()):
+        raise RigBenchError(f"rig nodes exited with {codes}; logs in {workdir / 'rec_logs'}")
+    _, state_messages, state_samples = _state_counts(bag)
+    if state_messages != sent:
+        msg = f"recorder lost state blocks: bag has {state_messages}, simulator sent {sent}"
+        raise RigBenchError(msg)
+    with open_bag(bag) as b:
+        total = b.message_count
+    return Figure(f"recorder live rig mcap{' ' + compression if compression else ''}", total,
+                  state_samples, _bag_bytes(bag), wall,
+                  f"zero loss: {state_messages} state blocks in bag == sent")
+
+
+def replay_figure(bag: Path, workdir: Path, *, timeout: float = 300.0) -> Figure:
+    """Replay rate 0 of the bag's state topic into one rclpy subscriber in this process."""
+    os.environ.update(_rig_env())
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from std_msgs.msg import Float64MultiArray
+
+    from seesaw_ros.launcher import Rig
+    from seesaw_ros.nodes.common import topic_qos
+
+    _, want_messages, want_samples = _state_counts(bag)
+    ns = _namespace("replay")
+    context = rclpy.Context()
+    rclpy.init(context=context, args=[])
+    node = rclpy.create_node("seesaw_bench_sink", namespace=ns, context=context,
+                             start_parameter_services=False)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    got = {"messages": 0, "samples": 0, "bytes": 0, "first": 0.0, "last": 0.0,
+           "first_samples": 0}
+
+    def on_state(msg: Float64MultiArray) -> None:
+        now = time.perf_counter()
+        n = int(msg.layout.dim[0].size)
+        if got["messages"] == 0:
+            got["first"], got["first_samples"] = now, n
+        got["messages"] += 1
+        got["samples"] += n
+        got["bytes"] += 8 * len(msg.data)
+        got["last"] = now
+
+    node.create_subscription(Float64MultiArray, "state", on_state, topic_qos("state"))
+    rig = Rig(nodes=("replay",), namespace=ns, log_dir=workdir / "replay_logs",
+              parameters={"replay": {"bag": str(bag), "rate": 0.0, "topics": ["state"],
+                                     "wait_for_subscribers": ["state"]}})
+    rig.start()
+    try:
+        deadline = time.monotonic() + timeout
+        while got["messages"] < want_messages and time.monotonic() < deadline:
+            if rig.procs["replay"].poll() is not None and got["messages"] < want_messages:
+                # Exited: take what is still queued, then stop waiting.
+                executor.spin_once(timeout_sec=0.5)
+                if rig.procs["replay"].poll() is not None:
+                    break
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        codes = rig.stop()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+    if got["messages"] != want_messages or got["samples"] != want_samples:
+        msg = (f"replay delivered {got['messages']}/{want_messages} blocks, "
+               f"{got['samples']}/{want_samples} samples (replay exit {codes})")
+        raise RigBenchError(msg)
+    # Timed from the first block's arrival: that block's samples are not in the interval.
+    seconds = got["last"] - got["first"]
+    if want_messages < 2 or seconds <= 0:
+        raise RigBenchError(f"too few state blocks ({want_messages}) to time a replay")
+    return Figure("replay rate 0 -> rclpy subscriber", got["messages"] - 1,
+                  got["samples"] - got["first_samples"], got["bytes"], seconds,
+                  f"all {want_messages} blocks / {want_samples} samples received")
+
+
+def _rig_env() -> dict[str, str]:
+    from seesaw_ros.launcher import rig_environment
+
+    return rig_environment()
+
+
+def export_figures(bag: Path, workdir: Path, *, repeats: int) -> list[Figure]:
+    """`export_state` of the bag's state topic to NPZ and to CSV, best of `repeats`."""
+    name, messages, samples = _state_counts(bag)
+    figures = []
+    for fmt in ("npz", "csv"):
+        best = float("inf")
+        size = 0
+        for _ in range(repeats):
+            out = workdir / f"state.{fmt}"
+            start = time.perf_counter()
+            result = export_state(bag, name, out=out, fmt=fmt)
+            best = min(best, time.perf_counter() - start)
+            if result.rows != samples:
+                msg = f"export {fmt} wrote {result.rows} rows, the bag has {samples} samples"
+                raise RigBenchError(msg)
+            size = out.stat().st_size
+            out.unlink()
+        figures.append(Figure(f"bag export state -> {fmt}", messages, samples, size, best,
+                              f"{size / 1e6:.1f} MB file"))
+    return figures
+
+
+def rig_figures(*, repeats: int, compression: str = "") -> list[Figure]:
+    """Recorder, replay and export figures on one live-rig recording of the paper sweep."""
+    workdir = Path(tempfile.mkdtemp(prefix="seesaw_bench_rig_"))
+    try:
+        rec = record_figure(workdir, compression=compression)
+        bag = workdir / "rec"
+        # A replay of this bag lasts a fraction of a second: the median of several runs.
+        replays = sorted((replay_figure(bag, workdir) for _ in range(max(repeats, 3))),
+                         key=lambda f: f.samples_per_s)
+        replay = replays[len(replays) // 2]
+        replay = replay._replace(note=f"{replay.note}; median of {len(replays)} runs "
+                                      f"({replays[0].samples_per_s:.3g}.."
+                                      f"{replays[-1].samples_per_s:.3g} samples/s)")
+        return [rec, replay, *export_figures(bag, workdir, repeats=repeats)]
+    finally:
+        shutil.rmtree(workdir, ignore_errors=True)
+
 def run(names: list[str], workloads: list[Workload], *, repeats: int) -> list[Result]:
     """Best of `repeats` runs of each benchmark on each workload, in fresh directories."""
     results = []
@@ -222,21 +466,46 @@ def run(names: list[str], workloads: list[Workload], *, repeats: int) -> list[Re
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Parse options, run, print a table."""
+    """Parse options, run, print a table of core results, then the rig figures and JSON."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="", help="run benchmarks whose name contains this")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--blocks", type=int, default=2000, help="state blocks (24.7 KB each)")
     parser.add_argument("--small", type=int, default=100_000, help="small messages")
+    parser.add_argument("--no-rig", action="store_true",
+                        help="skip the live-rig recorder/replay/export figures")
+    parser.add_argument("--rig-compression", choices=("", "zstd"), default="",
+                        help="recorder compression for the live-rig run (default: none)")
     args = parser.parse_args(argv)
     names = [n for n in BENCHMARKS if args.only in n]
     workloads = [state_workload(args.blocks), small_workload(args.small)]
     print(f"{'benchmark':<42} {'workload':<8} {'msgs':>8} {'s':>8} {'msg/s':>10} {'MB/s':>8}")
-    for r in run(names, workloads, repeats=args.repeats):
+    results = run(names, workloads, repeats=args.repeats)
+    for r in results:
         print(
             f"{r.benchmark:<42} {r.workload:<8} {r.messages:>8} {r.seconds:>8.3f} "
             f"{r.messages_per_s:>10.0f} {r.mb_per_s:>8.1f}"
         )
+    figures = [] if args.no_rig else rig_figures(repeats=args.repeats,
+                                                 compression=args.rig_compression)
+    if figures:
+        print()
+        print(f"{'live rig (paper Q=1.022 sweep)':<36} {'msgs':>7} {'samples':>9} {'s':>7} "
+              f"{'msg/s':>9} {'samples/s':>11} {'MB/s':>7}  note")
+        for f in figures:
+            print(f"{f.name:<36} {f.messages:>7} {f.samples:>9} {f.seconds:>7.3f} "
+                  f"{f.messages_per_s:>9.0f} {f.samples_per_s:>11.0f} {f.mb_per_s:>7.1f}  "
+                  f"{f.note}")
+        replay = next(f for f in figures if f.name.startswith("replay"))
+        verdict = "meets" if replay.samples_per_s >= REPLAY_TARGET_SAMPLES_PER_S else "misses"
+        print(f"replay {verdict} the {REPLAY_TARGET_SAMPLES_PER_S:.0e} samples/s goal "
+              f"({replay.samples_per_s:.3g} samples/s)")
+    print(json.dumps({
+        "core": [{"benchmark": r.benchmark, "workload": r.workload, "messages": r.messages,
+                  "seconds": round(r.seconds, 4), "messages_per_s": round(r.messages_per_s, 1),
+                  "mb_per_s": round(r.mb_per_s, 3)} for r in results],
+        "rig": [f.to_dict() for f in figures],
+    }, separators=(",", ":")))
 
 
 if __name__ == "__main__":
