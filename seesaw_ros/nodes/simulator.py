@@ -146,7 +146,7 @@ class SimulatorNode(Node):
             return
         self.sim.set_schedule(schedule)
         self._wall_ref, self._sim_ref = time.monotonic(), self.sim.time
-        self._report(force=True)
+        self._report()
 
     def _on_reset(self, _req, resp):
         self.sim.reset(time=self.sim.time)
@@ -181,7 +181,10 @@ class SimulatorNode(Node):
         if self.sim.schedule is None or (
                 self.pub_state.get_subscription_count() < self.min_subscribers):
             return "waiting"
-        return "running" if self.sim.available() > 0 else "idle"
+        if self.sim.available() > 0:
+            return "running"
+        # At the horizon of a rolling schedule more will come: wait; at a final one: done.
+        return "idle" if self.sim.schedule.final else "waiting"
 
     def _step(self) -> None:
         # Several batches per timer tick (at most ~20 ms), so the timer's period does not

@@ -9,9 +9,10 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
+from rosgraph_msgs.msg import Clock as RosClock
 from std_msgs.msg import Float64, String
 
-from seesaw_ros.errors import WindSpecError
+from seesaw_ros.errors import ParameterError, WindSpecError
 from seesaw_ros.nodes.common import OK_LEVEL, diagnostic, json_message, run_node, topic_qos
 from seesaw_ros.wind.commands import command_schedule, describe, parse_command
 from seesaw_ros.wind.schedule import WindSchedule
@@ -23,15 +24,23 @@ class WindNode(Node):
     Commands arrive as JSON on ``wind/command`` (schema: msgs_docs/wind_command_schema.md)
     or at start-up in the ``experiment`` parameter. A valid command starts at the current
     sim time from the wind currently applied; an invalid one is answered on
-    ``wind/status`` with the reason and leaves the running experiment untouched. The
-    schedule's horizon is the experiment's end, so the simulator idles when it is done
-    (a ``constant`` profile has no end).
+    ``wind/status`` with the reason and leaves the running experiment untouched.
+
+    The published schedule is known only ``lookahead`` tau beyond the last ``/clock``
+    (and never beyond the experiment's end, where the simulator then idles). A new
+    command therefore starts exactly at the published horizon, which the simulator has not
+    passed yet, and is spliced onto the old schedule there: nothing already integrated
+    changes and no kick is lost.
     """
 
     def __init__(self) -> None:
         super().__init__("seesaw_wind")
         self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
         startup = self.declare_parameter("experiment", "").value
+        self.lookahead = float(self.declare_parameter("lookahead", 20000.0).value)
+        if not (math.isfinite(self.lookahead) and self.lookahead > 0):
+            msg = f"parameter 'lookahead' = {self.lookahead!r} is out of range (allowed: > 0)"
+            raise ParameterError(msg)
         self.pub_schedule = self.create_publisher(String, "wind/schedule",
                                                   topic_qos("wind/schedule"))
         self.pub_status = self.create_publisher(String, "wind/status", topic_qos("wind/status"))
@@ -43,6 +52,10 @@ class WindNode(Node):
                                  topic_qos("wind/applied"))
         self.create_subscription(String, "simulator/status", self._on_sim_status,
                                  topic_qos("simulator/status"))
+        self.create_subscription(RosClock, "/clock", self._on_clock, topic_qos("/clock"))
+        self.clock = 0.0
+        self.end = math.inf
+        self.horizon = -math.inf
         self.sim_idle_at: float | None = None
         self.u_applied = 0.0
         self.name: str | None = None
@@ -81,30 +94,46 @@ class WindNode(Node):
                 "running": self.name, "command": msg.data[:500]})
             self.get_logger().warning(f"rejected wind command: {exc}")
 
+    def _on_clock(self, msg: RosClock) -> None:
+        self.clock = msg.clock.sec + msg.clock.nanosec * 1e-9
+        if self.schedule is not None and self.horizon < self.end and (
+                self.clock + 0.5 * self.lookahead > self.horizon):
+            self._publish_schedule()
+
+    def _publish_schedule(self) -> None:
+        self.horizon = min(self.end, max(self.clock, self.horizon) + self.lookahead)
+        final = self.horizon >= self.end
+        self._publish(self.pub_schedule, "wind/schedule",
+                      self.schedule.with_horizon(self.horizon, final=final).to_dict())
+
     def _start(self, cmd, *, source: str) -> None:
-        t0 = self.now_tau()
+        # Start where the simulator cannot have been yet: the published horizon.
+        t0 = max(self.now_tau(), self.clock,
+                 self.horizon if math.isfinite(self.horizon) else -math.inf)
         running = None if self.finished else (self.name or "")
-        schedule = command_schedule(cmd, t0=t0, u_now=self.u_applied, running=running)
-        end = schedule.end if cmd.action == "stop" else t0 + cmd.profile.duration
-        if math.isfinite(end):
-            schedule = WindSchedule(schedule.times, schedule.values, kicks=schedule.kicks,
-                                    plateaus=schedule.plateaus, horizon=max(end, schedule.end))
+        u_now = self.u_applied if self.schedule is None else float(self.schedule.at(t0))
+        new = command_schedule(cmd, t0=t0, u_now=u_now, running=running)
+        end = new.end if cmd.action == "stop" else t0 + cmd.profile.duration
         if not self.finished and self.name is not None:
             self._publish(self.pub_progress, "wind/progress", {
                 "event": "replaced" if cmd.action == "start" else "stopped",
-                "name": self.name, "t": t0, "u": self.u_applied})
-        self.schedule, self.level = schedule, -1
+                "name": self.name, "t": t0, "u": u_now})
+        self.schedule = new if self.schedule is None else self.schedule.splice(new, t0)
+        self.end = max(end, new.end) if math.isfinite(end) else math.inf
+        self.level = -1
         self.name = cmd.name if cmd.action == "start" else None
         self.finished = cmd.action == "stop"
-        self._publish(self.pub_schedule, "wind/schedule", schedule.to_dict())
+        self._publish_schedule()
         self._publish(self.pub_status, "wind/status", {
             "accepted": True, "action": cmd.action, "name": cmd.name, "t": t0,
-            "source": source, "summary": describe(cmd), "end": end if math.isfinite(end) else None,
-            "levels": len(schedule.plateaus)})
+            "source": source, "summary": describe(cmd),
+            "end": self.end if math.isfinite(self.end) else None,
+            "levels": len(new.plateaus)})
         if cmd.action == "start":
             self._publish(self.pub_progress, "wind/progress", {
-                "event": "started", "name": cmd.name, "t": t0, "u": self.u_applied,
-                "levels": len(schedule.plateaus), "end": end if math.isfinite(end) else None})
+                "event": "started", "name": cmd.name, "t": t0, "u": u_now,
+                "levels": len(new.plateaus),
+                "end": self.end if math.isfinite(self.end) else None})
         self.get_logger().info(f"{describe(cmd)} at tau = {t0:g}")
 
     def _diagnostics(self) -> None:
@@ -129,9 +158,9 @@ class WindNode(Node):
             self._publish(self.pub_progress, "wind/progress", {
                 "event": "level", "name": self.name, "index": self.level,
                 "levels": len(plateaus), "u": p.u, "leg": p.leg, "t": p.t0})
-        # The simulator stops on its last sample at or before the horizon.
-        idle = self.sim_idle_at is not None and self.sim_idle_at >= self.schedule.horizon - 1.0
-        if t >= self.schedule.horizon or idle:
+        # The simulator stops on its last sample at or before the end.
+        idle = self.sim_idle_at is not None and self.sim_idle_at >= self.end - 1.0
+        if t >= self.end or idle:
             self.finished = True
             self._publish(self.pub_progress, "wind/progress", {
                 "event": "finished", "name": self.name, "t": t, "u": self.u_applied})

@@ -33,8 +33,9 @@ class WindSchedule:
     """U(t) through breakpoints, linear in between, held at the last value afterwards.
 
     Two breakpoints at the same time make a step: the later value applies from that time on.
-    ``horizon`` is the time up to which the schedule is authoritative; a simulator must not
-    integrate past it (it waits for more schedule). ``math.inf`` means final.
+    ``horizon`` is the time up to which the schedule is authoritative (breakpoints beyond it
+    are a preview that may still change); a simulator must not integrate past it, it waits
+    for more schedule. ``math.inf`` means final.
 
     Attributes:
         times: breakpoint times, non-decreasing, finite, >= 0.
@@ -42,6 +43,8 @@ class WindSchedule:
         kicks: velocity impulses, sorted by time.
         plateaus: constant-wind intervals, as declared by the profile that built this.
         horizon: how far the schedule is known.
+        final: whether the run ends at ``horizon`` (True) or more schedule will follow
+            (False: a simulator at the horizon waits instead of finishing its run).
     """
 
     times: tuple[float, ...]
@@ -49,6 +52,7 @@ class WindSchedule:
     kicks: tuple[Kick, ...] = ()
     plateaus: tuple[Plateau, ...] = ()
     horizon: float = math.inf
+    final: bool = True
     _t: np.ndarray = field(init=False, repr=False, compare=False)
     _u: np.ndarray = field(init=False, repr=False, compare=False)
 
@@ -68,9 +72,9 @@ class WindSchedule:
         if np.any(u < 0.0):
             msg = f"wind U must be >= 0, got {float(u.min())!r}"
             raise WindSpecError(msg)
-        if math.isnan(self.horizon) or self.horizon < t[-1]:
-            msg = (f"wind schedule horizon {float(self.horizon)!r} is before its last breakpoint "
-                   f"{float(t[-1])!r}")
+        if math.isnan(self.horizon) or self.horizon < t[0]:
+            msg = (f"wind schedule horizon {float(self.horizon)!r} is before its first "
+                   f"breakpoint {float(t[0])!r}")
             raise WindSpecError(msg)
         object.__setattr__(self, "times", tuple(float(x) for x in t))
         object.__setattr__(self, "values", tuple(float(x) for x in u))
@@ -121,6 +125,7 @@ class WindSchedule:
             "plateaus": [[p.t0, None if math.isinf(p.t1) else p.t1, p.u, p.leg]
                          for p in self.plateaus],
             "horizon": None if math.isinf(self.horizon) else self.horizon,
+            "final": self.final,
         }
 
     @classmethod
@@ -135,7 +140,32 @@ class WindSchedule:
                                        str(leg))
                                for a, b, u, leg in d.get("plateaus", ())),
                 horizon=math.inf if horizon is None else float(horizon),
+                final=bool(d.get("final", True)),
             )
         except (KeyError, TypeError, ValueError) as exc:
             msg = f"malformed wind schedule: {exc}"
             raise WindSpecError(msg) from None
+
+    def splice(self, new: WindSchedule, at: float) -> WindSchedule:
+        """This schedule up to ``at``, then ``new`` (whose first breakpoint must be ``at``).
+
+        What a simulator may already have integrated (times before ``at``) is unchanged;
+        the plateaus are those of ``new``.
+        """
+        if new.times[0] != at:
+            msg = f"spliced schedule must start at {at!r}, starts at {new.times[0]!r}"
+            raise WindSpecError(msg)
+        keep = [i for i, t in enumerate(self.times) if t < at]
+        return WindSchedule(
+            tuple(self.times[i] for i in keep) + new.times,
+            tuple(self.values[i] for i in keep) + new.values,
+            kicks=tuple(k for k in self.kicks if k.t < at) + new.kicks,
+            plateaus=new.plateaus,
+            horizon=new.horizon,
+            final=new.final,
+        )
+
+    def with_horizon(self, horizon: float, *, final: bool = True) -> WindSchedule:
+        """The same schedule known up to ``horizon``."""
+        return WindSchedule(self.times, self.values, kicks=self.kicks, plateaus=self.plateaus,
+                            horizon=horizon, final=final)

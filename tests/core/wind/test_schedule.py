@@ -70,7 +70,7 @@ def test_constant() -> None:
     ((-1.0, 1.0), (1.0, 1.0), math.inf, "non-decreasing"),
     ((0.0, 2.0, 1.0), (1.0, 1.0, 1.0), math.inf, "non-decreasing"),
     ((0.0, 1.0), (1.0, -0.5), math.inf, r"U must be >= 0, got -0\.5"),
-    ((0.0, 5.0), (1.0, 1.0), 4.0, "horizon 4.0 is before its last breakpoint"),
+    ((1.0, 5.0), (1.0, 1.0), 0.5, "horizon 0.5 is before its first breakpoint 1.0"),
     ((0.0, 5.0), (1.0, 1.0), math.nan, "horizon nan"),
 ])
 def test_rejects_malformed(times: tuple, values: tuple, horizon: float, match: str) -> None:
@@ -95,3 +95,21 @@ def test_from_dict_rejects_malformed(d: dict) -> None:
     """A missing key or a short kick record is a WindSpecError, not a KeyError."""
     with pytest.raises(WindSpecError, match="malformed wind schedule"):
         WindSchedule.from_dict(d)
+
+
+def test_splice_keeps_the_past_and_takes_the_new_future() -> None:
+    """splice(new, at): the old breakpoints and kicks before ``at``, then the new schedule."""
+    old = WindSchedule((0.0, 100.0), (1.0, 3.0), kicks=(Kick(0.0, 0.1), Kick(80.0, 0.2)),
+                       horizon=40.0)
+    new = WindSchedule((50.0, 60.0), (float(old.at(50.0)), 5.0), kicks=(Kick(50.0, 0.3),))
+    s = old.splice(new, 50.0)
+    assert s.times == (0.0, 50.0, 60.0) and s.values == (1.0, 2.0, 5.0)
+    assert [k.t for k in s.kicks] == [0.0, 50.0]
+    ts = [0.0, 10.0, 49.9, 50.0, 55.0, 70.0]
+    assert [s.at(t) for t in ts[:3]] == [old.at(t) for t in ts[:3]]
+    assert s.at(55.0) == pytest.approx(3.5, rel=1e-15) and s.at(70.0) == 5.0
+    assert s.horizon == math.inf and old.with_horizon(90.0).horizon == 90.0
+    rolling = old.with_horizon(90.0, final=False)
+    assert WindSchedule.from_dict(rolling.to_dict()) == rolling and not rolling.final
+    with pytest.raises(WindSpecError, match="must start at 45.0, starts at 50.0"):
+        old.splice(new, 45.0)
