@@ -130,3 +130,26 @@ def test_wind_and_status_commands(tmp_path):
                               "constant", "-- -3"], env=env, capture_output=True, text=True,
                              timeout=60)
         assert bad.returncode != 0
+
+
+def test_a_command_after_an_open_ended_wind_starts_on_time_with_its_kick(tmp_path):
+    """A staircase sent while a constant wind runs starts at its reported time, kick included."""
+    params = {"simulator": {"variant": "no_absorber"}}
+    with running_rig(tmp_path, parameters=params, collect_state=True) as (_, c):
+        assert c.send({"action": "start", "profile": {"type": "constant", "u": 0.5}})["accepted"]
+        assert c.spin_until(lambda: len(samples(c)) > 80000, 30.0)  # well past 10^4 tau
+        answer = c.send({"action": "start", "profile": {
+            "type": "staircase", "levels": [1.5], "dwell": 500, "kick": 0.01}})
+        assert answer["accepted"]
+        t0 = answer["t"]
+        c.wait_finished(timeout=60)
+        c.spin_until(lambda: False, 0.5)
+        rows = samples(c)
+        assert np.all(np.diff(rows[:, 0]) > 0)
+        before, after = rows[rows[:, 0] < t0], rows[rows[:, 0] >= t0]
+        assert np.all(before[:, 5] == 0.5) and np.all(after[:, 5] == 1.5)
+        assert after[-1, 0] == pytest.approx(t0 + 500.0, abs=1e-9)
+        # The kick acts at t0: the sample stamped t0 closes the interval before it, the next
+        # one carries psi' ~ 0.01 (the state was exactly at rest until then).
+        assert np.all(before[:, 1:5] == 0.0) and np.all(after[0, 1:5] == 0.0)
+        assert after[1, 2] == pytest.approx(0.01, rel=0.01)
