@@ -54,19 +54,19 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec("/clock", "rosgraph_msgs/msg/Clock", CLOCK_QOS, SIMULATOR),
     TopicSpec("state", "std_msgs/msg/Float64MultiArray", STATE_QOS, SIMULATOR),
     TopicSpec("joint_states", "sensor_msgs/msg/JointState", QosSpec(reliable=False), SIMULATOR),
-    TopicSpec("wind/applied", "std_msgs/msg/Float64", QosSpec(reliable=True, depth=100),
+    TopicSpec("wind/applied", "std_msgs/msg/Float64", QosSpec(reliable=True, depth=1000),
               SIMULATOR),
     TopicSpec("simulator/status", "std_msgs/msg/String", LATCHED, SIMULATOR),
     TopicSpec("wind/schedule", "std_msgs/msg/String", LATCHED, WIND),
     TopicSpec("wind/status", "std_msgs/msg/String", EVENTS, WIND),
     TopicSpec("wind/progress", "std_msgs/msg/String", EVENTS, WIND),
     TopicSpec("analysis/estimate", "std_msgs/msg/Float64MultiArray",
-              QosSpec(reliable=True, depth=100), ANALYSIS),
+              QosSpec(reliable=True, depth=1000), ANALYSIS),
     TopicSpec("analysis/plateaus", "std_msgs/msg/String", EVENTS, ANALYSIS),
     TopicSpec("analysis/events", "std_msgs/msg/String", EVENTS, ANALYSIS),
     TopicSpec("recorder/status", "std_msgs/msg/String", LATCHED, RECORDER),
     TopicSpec("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray",
-              QosSpec(reliable=True, depth=100), "*"),
+              QosSpec(reliable=True, depth=1000), "*"),
 )
 
 #: Topics the rig subscribes to (commands), with the node that listens.
