@@ -18,7 +18,6 @@ import math
 from collections import deque
 from typing import NamedTuple
 
-import numpy as np
 
 from seesaw_ros.analysis.growth import log_slope
 from seesaw_ros.analysis.settings import AnalysisSettings

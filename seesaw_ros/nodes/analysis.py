@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -15,6 +14,7 @@ from std_msgs.msg import Float64MultiArray, String
 from seesaw_ros.analysis import (
     AnalysisSettings, BoundaryEstimate, OnsetEvent, OnsetState, PlateauReport,
 )
+from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.nodes.common import (
@@ -24,22 +24,6 @@ from seesaw_ros.nodes.common import (
 
 #: Numeric codes of the onset states in ``analysis/estimate`` (column ``state``).
 STATE_CODES = {s: i for i, s in enumerate(OnsetState)}
-
-
-def _clean(x: object) -> object:
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, OnsetState):
-        return x.value
-    return x
-
-
-def output_payload(rec: OnsetEvent | PlateauReport | BoundaryEstimate) -> dict:
-    """JSON-ready form of an analysis record (NaN becomes null)."""
-    d = {k: _clean(v) for k, v in rec._asdict().items()}
-    d["type"] = {OnsetEvent: "transition", PlateauReport: "plateau",
-                 BoundaryEstimate: "boundary"}[type(rec)]
-    return d
 
 
 class AnalysisNode(Node):
@@ -112,10 +96,10 @@ class AnalysisNode(Node):
     def _publish(self, outputs) -> None:
         for rec in outputs:
             if isinstance(rec, PlateauReport):
-                self.pub_plateaus.publish(json_message(output_payload(rec)))
+                self.pub_plateaus.publish(json_message(record_payload(rec)))
                 self.sent["analysis/plateaus"] += 1
             elif isinstance(rec, (OnsetEvent, BoundaryEstimate)):
-                self.pub_events.publish(json_message(output_payload(rec)))
+                self.pub_events.publish(json_message(record_payload(rec)))
                 self.sent["analysis/events"] += 1
                 if isinstance(rec, OnsetEvent):
                     self.get_logger().info(f"{rec.previous.value} -> {rec.kind.value} at "

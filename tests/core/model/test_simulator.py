@@ -8,7 +8,7 @@ import pytest
 from seesaw_ros.errors import ParameterError, SimulationError
 from seesaw_ros.model.parameters import preset
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
-from seesaw_ros.wind.schedule import Kick, Plateau, WindSchedule
+from seesaw_ros.wind.schedule import Kick, WindSchedule
 
 P = preset("paper").replace(Q=1.022)
 SWEEP = WindSchedule((0, 500, 500, 1500, 2500), (3.0, 3.0, 5.0, 9.0, 9.0),

@@ -17,7 +17,6 @@ from seesaw_ros.errors import WindSpecError
 from seesaw_ros.wind.profiles import (
     KICK_MAX,
     MAX_CSV_BYTES,
-    MAX_DURATION,
     MAX_LEVELS,
     U_MAX,
     Constant,
