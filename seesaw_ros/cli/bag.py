@@ -130,16 +130,30 @@ def cmd_record(args: argparse.Namespace) -> int:
     return _run(cmd, network=args.network)
 
 
+def replay_parameters(bag: str, *, rate: float = 1.0, topics: list[str] | None = None,
+                      remap: list[str] | None = None, start_offset: float = 0.0,
+                      loop: bool = False, progress: float = 0.0) -> dict[str, object]:
+    """The replay node's ROS parameters for these options.
+
+    ``-p`` values are YAML: ``[state:=state2]`` does not parse, so each remap (and topic)
+    is passed as a quoted YAML string.
+    """
+    params: dict[str, object] = {"bag": bag, "rate": float(rate),
+                                 "start_offset": float(start_offset), "loop": loop,
+                                 "progress": float(progress)}
+    if topics:
+        params["topics"] = [_ros_string(t) for t in topics]
+    if remap:
+        params["remap"] = [_ros_string(r) for r in remap]
+    return params
+
+
 def cmd_replay(args: argparse.Namespace) -> int:
     """Run the replay node in the foreground; returns when the bag is played."""
     open_bag(args.bag).close()  # a bad bag is a one-line error here, not in the child
-    params: dict[str, object] = {"bag": args.bag, "rate": float(args.rate),
-                                 "start_offset": float(args.start_offset), "loop": args.loop,
-                                 "progress": float(args.progress)}
-    if args.topics:
-        params["topics"] = args.topics
-    if args.remap:
-        params["remap"] = args.remap
+    params = replay_parameters(args.bag, rate=args.rate, topics=args.topics, remap=args.remap,
+                               start_offset=args.start_offset, loop=args.loop,
+                               progress=args.progress)
     cmd = node_command("replay", namespace=args.namespace, parameters=params)
     return _run(cmd, network=args.network)
 
