@@ -1,0 +1,258 @@
+"""Run a named experiment end to end on the live rig, then compare the bag with theory.
+
+:func:`run_experiment` starts recorder, simulator, wind and analysis as separate node
+processes in a namespace of their own (localhost-only discovery), drives the wind through
+``wind/command``, waits until the experiment ended, every plateau was reported and the
+recorder holds every state block, stops the nodes (each must exit 0) and runs
+:func:`~seesaw_ros.compare.compare_bags` on the bag. rclpy is imported inside the
+function only, so this module imports without ROS.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import time
+import uuid
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from seesaw_ros.errors import ExperimentError
+from seesaw_ros.experiments.spec import ExperimentSpec
+from seesaw_ros.launcher import Rig
+
+RIG_NODES = ("recorder", "simulator", "wind", "analysis")
+#: Nodes of the rig that subscribe to ``state`` (the simulator waits for them).
+STATE_SUBSCRIBERS = 2
+BAG_DIR, COMPARE_DIR, LOG_DIR, RESULT_FILE = "bag", "compare", "logs", "experiment.json"
+#: Wall seconds allowed for discovery, for the last plateau report, for the recorder to
+#: catch up, each.
+STARTUP_TIMEOUT = 30.0
+SETTLE_TIMEOUT = 30.0
+
+
+def fresh_namespace(name: str) -> str:
+    """A namespace no other rig on this machine uses: ``/exp_<name>_<pid>_<random>``."""
+    safe = "".join(c if c.isalnum() else "_" for c in name)
+    return f"/exp_{safe}_{os.getpid()}_{uuid.uuid4().hex[:6]}"
+
+
+def rig_parameters(spec: ExperimentSpec, *, bag: Path, command: str = "") -> dict[str, dict]:
+    """Per-node ROS parameters of the experiment's rig.
+
+    The simulator gets every model field explicitly (not only the preset), so a tuned or
+    overridden parameter set runs exactly as resolved; the analysis node gets every
+    setting, so the live analysis and :func:`compare_bags` use the same numbers.
+    """
+    model: dict[str, Any] = {k: (list(map(float, v)) if k == "cn" else float(v))
+                             for k, v in spec.params.to_dict().items()}
+    recorder: dict[str, Any] = {"output": str(bag), "storage": spec.storage}
+    if spec.compression:
+        recorder["compression"] = spec.compression
+    if command:
+        recorder["command_line"] = "'" + command.replace("'", "''") + "'"
+    return {
+        "simulator": {"preset": spec.preset, "variant": spec.variant, **model},
+        "analysis": spec.analysis.to_dict(),
+        "recorder": recorder,
+    }
+
+
+def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
+                   on_progress: Callable[[dict], None] | None = None,
+                   timeout: float = 600.0, overwrite: bool = False,
+                   command: str = "") -> dict[str, Any]:
+    """Run ``spec`` on the live rig, record it to ``out_dir/bag``, compare it with theory.
+
+    Args:
+        spec: the experiment.
+        out_dir: run directory; gets ``bag/``, ``compare/`` (report.md, compare.json,
+            PNGs), ``logs/`` (one log per node) and ``experiment.json`` (the result).
+        on_progress: called with each ``wind/progress`` event (dicts with 'event' =
+            'started', 'level', 'finished'; a 'level' has 'index', 'levels', 'u', 'leg').
+        timeout: wall seconds the experiment itself may take.
+        overwrite: replace an existing run directory's bag and comparison.
+        command: provenance stored in the bag (``seesaw/command``).
+
+    Returns:
+        JSON-ready result: ``bag``, ``onsets``, ``plateaus``, ``theory``, ``verdict``,
+        ``report``, ``plots``, ``live`` (the analysis node's events and plateaus as
+        received), ``cross_check``, ``exit_codes``, ``wall_seconds`` and ``timings``.
+
+    Raises:
+        ExperimentError: the bag exists, a node failed or exited non-zero, the wind node
+            refused the experiment, or it did not finish in time.
+        BagError, TheoryError: from the comparison.
+    """
+    from seesaw_ros.compare import compare_bags
+
+    out = Path(out_dir)
+    bag = out / BAG_DIR
+    compare_dir = out / COMPARE_DIR
+    if bag.exists() or compare_dir.exists():
+        if not overwrite:
+            msg = f"{out}: holds a previous run ({BAG_DIR}/ or {COMPARE_DIR}/); use overwrite"
+            raise ExperimentError(msg)
+        shutil.rmtree(bag, ignore_errors=True)
+        shutil.rmtree(compare_dir, ignore_errors=True)
+    out.mkdir(parents=True, exist_ok=True)
+    log_dir = out / LOG_DIR
+    namespace = fresh_namespace(spec.name)
+
+    t_start = time.perf_counter()
+    rig = Rig(nodes=RIG_NODES, namespace=namespace, log_dir=log_dir,
+              parameters=rig_parameters(spec, bag=bag, command=command))
+    live: dict[str, Any] = {}
+    timings: dict[str, float] = {}
+    rig.start()
+    try:
+        live = _drive(spec, rig, namespace, on_progress=on_progress, timeout=timeout,
+                      timings=timings, t_start=t_start, log_dir=log_dir)
+    finally:
+        t_stop = time.perf_counter()
+        codes = rig.stop()
+        timings["shutdown"] = time.perf_counter() - t_stop
+    bad = {n: c for n, c in codes.items() if c != 0}
+    if bad:
+        msg = f"{spec.name}: rig node(s) exited with {bad}; logs in {log_dir}"
+        raise ExperimentError(msg)
+
+    t_cmp = time.perf_counter()
+    doc = compare_bags([bag], out_dir=compare_dir, settings=spec.analysis)
+    timings["compare"] = time.perf_counter() - t_cmp
+    wall = time.perf_counter() - t_start
+    result = _result(spec, doc, live=live, bag=bag, namespace=namespace, codes=codes,
+                     timings=timings, wall=wall)
+    (out / RESULT_FILE).write_text(json.dumps(result, indent=1, allow_nan=False) + "\n",
+                                   encoding="utf-8")
+    return result
+
+
+def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
+           on_progress: Callable[[dict], None] | None, timeout: float,
+           timings: dict[str, float], t_start: float, log_dir: Path) -> dict[str, Any]:
+    """Send the experiment, follow it to its end; returns what the client received."""
+    # The in-process client discovers localhost-only, like the node processes.
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    from std_msgs.msg import String
+
+    from seesaw_ros.nodes.client import RigClient, RigClientError
+    from seesaw_ros.nodes.common import topic_qos
+
+    def alive() -> None:
+        failed = rig.failed()
+        if failed:
+            msg = f"{spec.name}: rig node(s) exited early with {failed}; logs in {log_dir}"
+            raise ExperimentError(msg)
+
+    with RigClient(namespace, name="seesaw_experiment") as c:
+        recorder: list[dict] = []
+        c.node.create_subscription(String, "recorder/status",
+                                   lambda m: recorder.append(json.loads(m.data)),
+                                   topic_qos("recorder/status"))
+
+        def wait(done: Callable[[], bool], seconds: float, what: str) -> None:
+            deadline = time.monotonic() + seconds
+            while not c.spin_until(done, min(0.5, max(0.0, deadline - time.monotonic()))):
+                alive()
+                if time.monotonic() >= deadline:
+                    msg = f"{spec.name}: {what} within {seconds:g} s; logs in {log_dir}"
+                    raise ExperimentError(msg)
+
+        wait(lambda: c.node.count_subscribers("state") >= STATE_SUBSCRIBERS,
+             STARTUP_TIMEOUT, "recorder and analysis did not subscribe to state")
+        try:
+            c.wait_for_wind_node(STARTUP_TIMEOUT)
+        except RigClientError as exc:
+            raise ExperimentError(f"{spec.name}: {exc}") from None
+        timings["startup"] = time.perf_counter() - t_start
+
+        t_exp = time.perf_counter()
+        start = len(c.progress)
+        try:
+            answer = c.send(spec.command(), timeout=STARTUP_TIMEOUT)
+        except RigClientError as exc:
+            raise ExperimentError(f"{spec.name}: {exc}") from None
+        if not answer.get("accepted"):
+            msg = f"{spec.name}: the wind node refused the experiment: {answer}"
+            raise ExperimentError(msg)
+        levels = int(answer["levels"])
+        end = answer["end"]
+        shown = start
+        finished: dict | None = None
+
+        def progressed() -> bool:
+            nonlocal shown, finished
+            while shown < len(c.progress):
+                ev = c.progress[shown]
+                shown += 1
+                if on_progress is not None:
+                    on_progress(ev)
+                if ev.get("event") in ("finished", "stopped", "replaced"):
+                    finished = ev
+                    return True
+            return False
+
+        wait(progressed, timeout, "the experiment did not finish")
+        assert finished is not None  # noqa: S101 - set by progressed()
+        if finished["event"] != "finished":
+            msg = f"{spec.name}: the experiment was {finished['event']} by another command"
+            raise ExperimentError(msg)
+        if c.sim_status and c.sim_status.get("state") == "diverged":
+            msg = f"{spec.name}: the simulation diverged at tau = {c.sim_status['t']:g}"
+            raise ExperimentError(msg)
+        wait(lambda: len(c.plateaus) >= levels, SETTLE_TIMEOUT,
+             f"the analysis did not report all {levels} plateaus "
+             f"(got {len(c.plateaus)})")
+        timings["experiment"] = time.perf_counter() - t_exp
+
+        # The recorder must hold every state block (end marker included) and every
+        # analysis output before the nodes are stopped. A simulator status sent after the
+        # end counts its final blocks.
+        seen_status = c.sim_status
+
+        def recorded() -> bool:
+            st = c.sim_status
+            if st is None or st is seen_status or st.get("state") == "running" or not recorder:
+                return False
+            got = recorder[-1]["received"]
+            return (got.get("state", 0) >= st["sent"]["state"]
+                    and got.get("analysis/plateaus", 0) >= len(c.plateaus)
+                    and got.get("analysis/events", 0) >= len(c.events))
+
+        wait(recorded, SETTLE_TIMEOUT, "the recorder did not receive every state block")
+        timings["settle"] = time.perf_counter() - t_exp - timings["experiment"]
+        return {"events": list(c.events), "plateaus": list(c.plateaus), "levels": levels,
+                "end": end, "sim_status": c.sim_status, "recorder": recorder[-1]}
+
+
+def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], bag: Path,
+            namespace: str, codes: dict[str, int], timings: dict[str, float],
+            wall: float) -> dict[str, Any]:
+    def strip(row: dict[str, Any]) -> dict[str, Any]:
+        return {k: v for k, v in row.items() if k != "bag"}
+
+    bag_doc = doc["bags"][0]
+    return {
+        "experiment": spec.to_dict(),
+        "namespace": namespace,
+        "bag": str(bag),
+        "onsets": [strip(r) for r in doc["onsets"]],
+        "plateaus": [strip(r) for r in doc["plateaus"]],
+        "transitions": [strip(r) for r in doc["transitions"]],
+        "theory": {"boundaries": [strip(b) for b in doc["theory"]["boundaries"]],
+                   "asymptotic_critical_u":
+                       doc["theory"]["per_bag"][bag_doc["name"]]["critical_u"]},
+        "verdict": doc["verdict"],
+        "cross_check": bag_doc["cross_check"],
+        "report": doc["report"],
+        "plots": doc["plots"],
+        "live": {"events": live["events"], "plateaus": live["plateaus"]},
+        "levels": live["levels"],
+        "tau": live["end"],
+        "exit_codes": codes,
+        "wall_seconds": wall,
+        "timings": timings,
+    }
