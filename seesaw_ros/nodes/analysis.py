@@ -109,11 +109,8 @@ class AnalysisNode(Node):
                                            f"({rec.method}, {rec.direction} leg)")
 
     def close(self) -> None:
-        """Flush the last plateau on shutdown."""
-        try:
-            self._publish(self.stream.finish())
-        except Exception:  # noqa: BLE001 - shutting down; the context may be gone
-            pass
+        """Publish the last plateau of an unfinished run on shutdown."""
+        self._publish(self.stream.finish())
 
     def _diagnostics(self) -> None:
         state = self.analyzer.state

@@ -5,6 +5,7 @@ from __future__ import annotations
 import array
 import json
 import os
+import signal
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -16,8 +17,9 @@ import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
 from rclpy.exceptions import ParameterException  # noqa: E402
-from rclpy.executors import ExternalShutdownException  # noqa: E402
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
 from rclpy.qos import (  # noqa: E402
     DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
 )
@@ -93,25 +95,41 @@ OK_LEVEL, WARN_LEVEL, ERROR_LEVEL = 0, 1, 2
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
     """Init rclpy, build the node, spin until Ctrl-C or SIGTERM, shut down cleanly.
 
-    A :class:`~seesaw_ros.errors.SeesawError` while building the node (a bad parameter)
-    prints the reason and returns 2.
+    The signals only set a flag, so no callback is cut short, and the node's ``close()``
+    (if any) still runs with a live context: it can publish its last results before the
+    node is destroyed. A :class:`~seesaw_ros.errors.SeesawError` or a ROS parameter error
+    while building the node (a bad parameter) prints the reason and returns 2.
     """
-    rclpy.init(args=list(sys.argv if args is None else args))
+    rclpy.init(args=list(sys.argv if args is None else args),
+               signal_handler_options=SignalHandlerOptions.NO)
+    stop = {"now": False}
+
+    def on_signal(_signum: int, _frame: object) -> None:
+        stop["now"] = True
+
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     node = None
+    executor = SingleThreadedExecutor()
     try:
         node = factory()
-        rclpy.spin(node)
+        executor.add_node(node)
+        while not stop["now"] and rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)
     except (SeesawError, ParameterException) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except ExternalShutdownException:
         pass
     finally:
         if node is not None:
             close = getattr(node, "close", None)
             if close is not None:
                 close()
+            executor.remove_node(node)
             node.destroy_node()
+        executor.shutdown()
         if rclpy.ok():
             rclpy.shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return 0

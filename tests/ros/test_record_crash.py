@@ -64,7 +64,8 @@ def _stop_recorder(rig: Rig, client, statuses: list[dict],
     """Signal the recorder mid-run; (exit code, its last status before the signal)."""
     proc = rig.procs["recorder"]
     assert proc.poll() is None
-    assert (client.sim_status or {}).get("state") == "running", client.sim_status
+    assert client.spin_until(lambda: (client.sim_status or {}).get("state") == "running",
+                             10.0), client.sim_status
     last = statuses[-1]
     proc.send_signal(sig)
     code = proc.wait(timeout=30)
