@@ -193,11 +193,18 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
                 if ev.get("event") in ("finished", "stopped", "replaced"):
                     finished = ev
                     return True
+            # The simulator idle at the end of the final schedule also ends it, should the
+            # wind node's 'finished' not come (the result says which one ended it).
+            st = c.sim_status
+            if (end is not None and st is not None and st.get("state") == "idle"
+                    and st["t"] >= end - 1.0):
+                finished = {"event": "idle", "t": st["t"]}
+                return True
             return False
 
         wait(progressed, timeout, "the experiment did not finish")
         assert finished is not None  # noqa: S101 - set by progressed()
-        if finished["event"] != "finished":
+        if finished["event"] not in ("finished", "idle"):
             msg = f"{spec.name}: the experiment was {finished['event']} by another command"
             raise ExperimentError(msg)
         if c.sim_status and c.sim_status.get("state") == "diverged":
@@ -225,7 +232,8 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         wait(recorded, SETTLE_TIMEOUT, "the recorder did not receive every state block")
         timings["settle"] = time.perf_counter() - t_exp - timings["experiment"]
         return {"events": list(c.events), "plateaus": list(c.plateaus), "levels": levels,
-                "end": end, "sim_status": c.sim_status, "recorder": recorder[-1]}
+                "end": end, "ended_by": "wind" if finished["event"] == "finished" else
+                "simulator", "sim_status": c.sim_status, "recorder": recorder[-1]}
 
 
 def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], bag: Path,
@@ -252,6 +260,7 @@ def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], 
         "live": {"events": live["events"], "plateaus": live["plateaus"]},
         "levels": live["levels"],
         "tau": live["end"],
+        "ended_by": live["ended_by"],
         "exit_codes": codes,
         "wall_seconds": wall,
         "timings": timings,
