@@ -136,13 +136,15 @@ class Rig:
         if unknown:
             msg = f"unknown node(s) {', '.join(sorted(unknown))} (known: {', '.join(NODES)})"
             raise LaunchError(msg)
-        # The simulator holds its first sample until every state consumer started here
-        # (and any the caller announces) is matched.
+        # The simulator holds its first sample until every consumer started here (and any
+        # state subscriber the caller announces) is matched.
         consumers = sum(n in order for n in STATE_CONSUMERS) + self.extra_state_subscribers
         for name in order:
             params = dict(self.parameters.get(name) or {})
             if name == "simulator":
                 params.setdefault("min_state_subscribers", consumers)
+                params.setdefault("min_applied_subscribers",
+                                  sum(n in order for n in ("wind", "recorder")))
             cmd = node_command(name, namespace=self.namespace, params_file=self.params_file,
                                parameters=params)
             out: IO | None = None

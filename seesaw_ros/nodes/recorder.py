@@ -1,9 +1,10 @@
 """Recorder node: writes the rig's topics, as received CDR bytes, to a rosbag2 bag.
 
-Record timestamps are sim time (the node clock, fed by ``/clock``). Messages that arrive
-before the first ``/clock`` (latched ones, the first state block) are held and written
-stamped at the first sim time seen, so a bag never contains time-0 stamps from a node
-that had not heard the clock yet.
+Record timestamps are sim time. A state block is stamped with the time of its last
+sample, read from its CDR bytes, so its stamp does not depend on when it arrived. Other
+messages get the node clock (fed by ``/clock``); those that arrive before the first
+``/clock`` (latched ones) are held and written stamped at the first sim time seen, so a
+bag never contains time-0 stamps from a node that had not heard the clock yet.
 """
 
 from __future__ import annotations
@@ -15,17 +16,20 @@ import sys
 import threading
 from typing import Any
 
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile
-from diagnostic_msgs.msg import DiagnosticArray
-from std_msgs.msg import String
+from rclpy.serialization import deserialize_message
+from std_msgs.msg import Float64MultiArray, String
 
 from seesaw_ros import __version__
 from seesaw_ros.bag import BagWriter, TopicHandle
 from seesaw_ros.errors import ParameterError
-from seesaw_ros.nodes.common import OK_LEVEL, diagnostic, json_message, qos, run_node, topic_qos
+from seesaw_ros.nodes.common import (
+    OK_LEVEL, diagnostic, json_message, qos, run_node, state_samples, topic_qos,
+)
 from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec
 
 _NEVER = {"sec": 2147483647, "nsec": 4294967295}
@@ -67,6 +71,12 @@ def reader_qos(spec: QosSpec) -> QoSProfile:
     profile = qos(spec)
     profile.history = HistoryPolicy.KEEP_ALL
     return profile
+
+
+def block_stamp_ns(data: bytes, default: int) -> int:
+    """Sim time of a state block's last sample in ns; ``default`` for an empty block."""
+    rows = state_samples(deserialize_message(data, Float64MultiArray))
+    return int(round(float(rows[-1, 0]) * 1e9)) if len(rows) else default
 
 
 class RecorderNode(Node):
@@ -129,6 +139,8 @@ class RecorderNode(Node):
                 reader_qos(spec.qos), raw=True))
         self.pub_status = self.create_publisher(String, "recorder/status", qos(
             next(t.qos for t in TOPICS if t.name == "recorder/status")))
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
+                                              topic_qos("/diagnostics"))
         wall = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.5, self._flush, clock=wall)
         self.create_timer(1.0, self._report, clock=wall)
@@ -155,6 +167,8 @@ class RecorderNode(Node):
         if self.writer is None or self.writer.closed:
             return
         now = self.get_clock().now().nanoseconds
+        if spec.name == "state":
+            now = block_stamp_ns(data, now)
         with self._lock:
             self.received[spec.name] += 1
             if now <= 0:
@@ -201,10 +215,7 @@ class RecorderNode(Node):
         if self.writer is not None and not self.writer.closed:
             st = self.status()
             self.pub_status.publish(json_message(st))
-            if not hasattr(self, "_pub_diag"):
-                self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
-                                                       topic_qos("/diagnostics"))
-            self._pub_diag.publish(diagnostic(self, level=OK_LEVEL, message="recording",
+            self.pub_diag.publish(diagnostic(self, level=OK_LEVEL, message="recording",
                                               values={"written": st["written"],
                                                       "held": st["held"]}))
 

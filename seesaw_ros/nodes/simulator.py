@@ -54,9 +54,12 @@ class SimulatorNode(Node):
         self.js_period = 1.0 / float(self.declare_parameter("joint_state_rate", 30.0).value)
         self.kick_size = float(self.declare_parameter("kick_size", 0.01).value)
         initial = parse_state(self.declare_parameter("initial", "").value)
-        # Integrate only once this many subscribers are matched on 'state', so nothing
-        # published is lost to discovery still in progress (the launcher sets it).
-        self.min_subscribers = int(self.declare_parameter("min_state_subscribers", 0).value)
+        # Integrate only once this many subscribers are matched on 'state' and on
+        # 'wind/applied', so nothing published is lost to discovery still in progress
+        # (the launcher sets both from the nodes it starts).
+        self.min_subscribers = {
+            "state": int(self.declare_parameter("min_state_subscribers", 0).value),
+            "wind/applied": int(self.declare_parameter("min_applied_subscribers", 0).value)}
         self._check_loop(self.batch, self.rtf, self.js_period, self.kick_size)
         self.sim = Simulator(self.params, variant=variant,
                              options=SimulatorOptions(**opts), initial=initial)
@@ -87,6 +90,7 @@ class SimulatorNode(Node):
         self._last_status = 0.0
         self._last_state = ""
         self._end_marked = True
+        self._matched = False
         self.create_timer(0.001, self._step)
         self._publish_clock()
         self._report(force=True)
@@ -120,8 +124,11 @@ class SimulatorNode(Node):
             if jsr <= 0.0:
                 raise ParameterError(f"parameter 'joint_state_rate' = {jsr!r} must be > 0")
             self._check_loop(batch, rtf, 1.0 / jsr, kick)
-            if "min_state_subscribers" in values:
-                self.min_subscribers = int(values["min_state_subscribers"])
+            for key, topic in (("min_state_subscribers", "state"),
+                               ("min_applied_subscribers", "wind/applied")):
+                if key in values:
+                    self.min_subscribers[topic] = int(values[key])
+                    self._matched = False
             for name in _NUMERIC + ("preset", "params_file", "initial"):
                 if name in values:
                     raise ParameterError(f"parameter {name!r} can only be set at start-up")
@@ -178,13 +185,20 @@ class SimulatorNode(Node):
             return "diverged"
         if self.paused:
             return "paused"
-        if self.sim.schedule is None or (
-                self.pub_state.get_subscription_count() < self.min_subscribers):
+        if self.sim.schedule is None or not self._subscribers_matched():
             return "waiting"
         if self.sim.available() > 0:
             return "running"
         # At the horizon of a rolling schedule more will come: wait; at a final one: done.
         return "idle" if self.sim.schedule.final else "waiting"
+
+    def _subscribers_matched(self) -> bool:
+        if self._matched:
+            return True
+        counts = {"state": self.pub_state.get_subscription_count(),
+                  "wind/applied": self.pub_u.get_subscription_count()}
+        self._matched = all(counts[k] >= n for k, n in self.min_subscribers.items())
+        return self._matched
 
     def _step(self) -> None:
         # Several batches per timer tick (at most ~20 ms), so the timer's period does not
@@ -208,9 +222,12 @@ class SimulatorNode(Node):
         n = min(self.batch, self.sim.available())
         if self.rtf > 0.0:
             target = self._sim_ref + (time.monotonic() - self._wall_ref) * self.rtf
-            n = min(n, math.floor((target - self.sim.time) * self.sim.options.sample_rate))
-            if n <= 0:
+            due = math.floor((target - self.sim.time) * self.sim.options.sample_rate)
+            # Paced: a block per ~20 ms of wall time at most, not thousands of tiny ones.
+            enough = min(n, max(1, math.ceil(0.02 * self.rtf * self.sim.options.sample_rate)))
+            if due < enough:
                 return False
+            n = min(n, due)
         chunk = self.sim.advance(n)
         if len(chunk.samples):
             self._end_marked = False

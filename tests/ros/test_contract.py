@@ -464,11 +464,12 @@ def _sequence(status: dict) -> int:
     return int(status["sent"]["simulator/status"])
 
 
-def test_latched_topics_keep_only_the_latest(live: LiveRig) -> None:
-    """Depth 1: a late subscriber gets the last schedule and the current status, no older."""
+def test_latched_topics_keep_their_documented_depth(live: LiveRig) -> None:
+    """A late subscriber gets every schedule so far (depth 100) but only the current status
+    (depth 1)."""
     schedules = live.received["wind/schedule"]
-    assert len(schedules) == 2
-    assert live.late["wind/schedule"] == schedules[-1:]
+    assert 2 <= len(schedules) < topics.topic("wind/schedule").qos.depth
+    assert live.late["wind/schedule"] == schedules
     # Heartbeats keep coming, so the late subscriber may also get newer statuses; with a
     # depth above 1 its first one would be older than the newest the early one had seen.
     first = _sequence(live.late["simulator/status"][0])
