@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/seesaw-rig demo
+	$(BIN)/seesaw-rig experiment restabilization --out out/restabilization --overwrite
 
 test: $(STAMP)
 	$(BIN)/python -m pytest tests
