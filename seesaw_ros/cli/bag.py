@@ -26,16 +26,18 @@ class ExampleBag(NamedTuple):
     profile: dict[str, Any]
 
 
-#: The example bags under ``bags/``. Unpaced (real_time_factor 0) the simulator sends
-#: few large state blocks (8192 samples), so a whole experiment fits in the state queue
-#: depth (1000 blocks) and neither recorder nor analysis can lose one; paced runs send
-#: about a thousand small blocks per wall second, more than a Python reader keeps up with.
+#: The example bags under ``bags/``: the named experiments' physics, recorded at 2
+#: samples per tau (about 12 per cycle) to keep them a few MB in all (float64 state
+#: compresses only ~2x with zstd); at that rate the analysis finds the same boundaries, to
+#: 4 decimals, as at the default 8. The re-stabilization sweep uses steps of 0.5.
 EXAMPLES = (
-    ExampleBag("no-absorber", {"variant": "no_absorber", "real_time_factor": 0.0},
+    ExampleBag("no-absorber", {"variant": "no_absorber", "real_time_factor": 0.0,
+                               "sample_rate": 2.0},
                {"type": "staircase", "u_start": 0.5, "u_stop": 2.0, "step": 0.1,
                 "dwell": 4000, "kick": 0.001}),
-    ExampleBag("restabilization", {"preset": "paper-q1022", "real_time_factor": 0.0},
-               {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
+    ExampleBag("restabilization", {"preset": "paper-q1022", "real_time_factor": 0.0,
+                                   "sample_rate": 2.0},
+               {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.5, "dwell": 2000,
                 "kick": 0.001}),
 )
 EXAMPLE_NAMESPACE = "/seesaw_example"

@@ -16,7 +16,7 @@ BAGS = Path(__file__).resolve().parents[2] / "bags"
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=[e.name for e in EXAMPLES])
 def test_example_bag_metadata_and_every_sample(example, tmp_path):
-    """Provenance and model in custom metadata; state covers the schedule at 8 samples/tau."""
+    """Provenance and model in custom metadata; state covers the schedule sample by sample."""
     bag = BAGS / example.name
     if not (bag / "metadata.yaml").exists():
         pytest.skip(f"{bag} not generated (run `make bags`)")
@@ -37,5 +37,28 @@ def test_example_bag_metadata_and_every_sample(example, tmp_path):
     result = export_state(bag, f"{EXAMPLE_NAMESPACE}/state", out=tmp_path / "s.npz", fmt="npz")
     with np.load(result.path) as z:
         t = z["t"]
-    # Every sample, no gap: t = k/8 for k = 1 .. 8*end (exact binary fractions).
-    np.testing.assert_array_equal(t, np.arange(1, int(end * 8) + 1) / 8.0)
+    rate = example.simulator["sample_rate"]
+    # Every sample, no gap: t = k/rate for k = 1 .. rate*end (exact binary fractions).
+    np.testing.assert_array_equal(t, np.arange(1, int(end * rate) + 1) / rate)
+
+
+def test_compare_on_the_example_bags_reproduces_the_live_run(tmp_path):
+    """compare recomputes, from each bag's state alone, exactly the analysis the live node
+    published while recording it, and the theory verdicts come out as the paper's case says."""
+    from seesaw_ros.compare import compare_bags
+
+    bags = [BAGS / e.name for e in EXAMPLES]
+    if not all((b / "metadata.yaml").exists() for b in bags):
+        pytest.skip("example bags not generated (run `make bags`)")
+    doc = compare_bags(bags, out_dir=tmp_path)
+    for bag in doc["bags"]:
+        assert bag["cross_check"] and all(c["ok"] and c["recorded"] > 0
+                                          for c in bag["cross_check"]), bag["cross_check"]
+    by_bag = {b["name"]: b for b in doc["bags"]}
+    assert by_bag["no-absorber"]["verdict"]["linear"]["status"] == "agrees"
+    assert by_bag["no-absorber"]["verdict"]["asymptotic"]["status"] == "agrees"
+    assert by_bag["restabilization"]["verdict"]["linear"]["status"] == "agrees"
+    assert by_bag["restabilization"]["verdict"]["asymptotic"]["status"] == "disagrees"
+    up = sorted(o["u"] for o in doc["onsets"] if o["direction"] == "up" and o["kind"] == "onset"
+                and o.get("bag", "restabilization") == "restabilization" and o["u"] > 2)
+    assert up == pytest.approx([4.048, 8.507], abs=0.1)
