@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import time
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -26,8 +27,9 @@ class WindNode(Node):
     sim time from the wind currently applied; an invalid one is answered on
     ``wind/status`` with the reason and leaves the running experiment untouched.
 
-    The published schedule is known only ``lookahead`` tau beyond the last ``/clock``
-    (and never beyond the experiment's end, where the simulator then idles). A new
+    The published schedule is known only a rolling lookahead beyond the simulator's time
+    (about ``lookahead_wall`` seconds of its observed speed, at least ``lookahead_min``
+    tau, and never beyond the experiment's end, where the simulator then idles). A new
     command therefore starts exactly at the published horizon, which the simulator has not
     passed yet, and is spliced onto the old schedule there: nothing already integrated
     changes and no kick is lost.
@@ -37,10 +39,15 @@ class WindNode(Node):
         super().__init__("seesaw_wind")
         self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
         startup = self.declare_parameter("experiment", "").value
-        self.lookahead = float(self.declare_parameter("lookahead", 20000.0).value)
-        if not (math.isfinite(self.lookahead) and self.lookahead > 0):
-            msg = f"parameter 'lookahead' = {self.lookahead!r} is out of range (allowed: > 0)"
-            raise ParameterError(msg)
+        self.lookahead_wall = float(self.declare_parameter("lookahead_wall", 0.5).value)
+        self.lookahead_min = float(self.declare_parameter("lookahead_min", 2.0).value)
+        for name, value in (("lookahead_wall", self.lookahead_wall),
+                            ("lookahead_min", self.lookahead_min)):
+            if not (math.isfinite(value) and value > 0):
+                msg = f"parameter {name!r} = {value!r} is out of range (allowed: > 0)"
+                raise ParameterError(msg)
+        self.lookahead = self.lookahead_min
+        self._extended: tuple[float, float] | None = None  # (wall s, sim tau) then
         self.pub_schedule = self.create_publisher(String, "wind/schedule",
                                                   topic_qos("wind/schedule"))
         self.pub_status = self.create_publisher(String, "wind/status", topic_qos("wind/status"))
@@ -82,8 +89,12 @@ class WindNode(Node):
         self.u_applied = float(msg.data)
 
     def _on_sim_status(self, msg: String) -> None:
+        # Reliable, and sent on every state change: a simulator waiting at the horizon is
+        # seen here even if the best-effort /clock that said so was lost.
         st = json.loads(msg.data)
-        self.sim_idle_at = float(st["t"]) if st.get("state") == "idle" else None
+        t = float(st["t"])
+        self.sim_idle_at = t if st.get("state") == "idle" else None
+        self._advance_clock(t)
 
     def _on_command(self, msg: String) -> None:
         try:
@@ -95,13 +106,25 @@ class WindNode(Node):
             self.get_logger().warning(f"rejected wind command: {exc}")
 
     def _on_clock(self, msg: RosClock) -> None:
-        self.clock = msg.clock.sec + msg.clock.nanosec * 1e-9
+        self._advance_clock(msg.clock.sec + msg.clock.nanosec * 1e-9)
+
+    def _advance_clock(self, t: float) -> None:
+        """Note the simulator's time; extend the rolling horizon when it comes near."""
+        self.clock = max(self.clock, t)
         if self.schedule is not None and self.horizon < self.end and (
                 self.clock + 0.5 * self.lookahead > self.horizon):
             self._publish_schedule()
 
     def _publish_schedule(self) -> None:
-        self.horizon = min(self.end, max(self.clock, self.horizon) + self.lookahead)
+        # Look about lookahead_wall seconds of the simulator's own speed ahead: a fast run
+        # seldom waits for schedule, and a paced one takes a new command within that time.
+        wall = time.monotonic()
+        if self._extended is not None and wall > self._extended[0]:
+            rate = max(0.0, self.clock - self._extended[1]) / (wall - self._extended[0])
+            self.lookahead = max(self.lookahead_min, rate * self.lookahead_wall)
+        self._extended = (wall, self.clock)
+        # Whole tau: a command starts at the horizon, which is then on the sample grid.
+        self.horizon = min(self.end, math.ceil(max(self.clock, self.horizon) + self.lookahead))
         final = self.horizon >= self.end
         self._publish(self.pub_schedule, "wind/schedule",
                       self.schedule.with_horizon(self.horizon, final=final).to_dict())
