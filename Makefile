@@ -25,6 +25,8 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/sim_core.py
+	$(BIN)/python bench/pipeline.py
+	$(BIN)/python bench/bags.py
 
 bags: $(STAMP)
 	$(BIN)/seesaw-rig bag make-examples --out bags
