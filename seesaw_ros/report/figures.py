@@ -26,7 +26,7 @@ import dataclasses
 import json
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -53,7 +53,9 @@ from seesaw_ros.theory.linear import (
     stability_boundaries,
     stability_intervals,
 )
-from seesaw_ros.theory.optimum import Optimum, first_instability, optimal_tuning
+from seesaw_ros.theory.optimum import (
+    Optimum, first_instability, grid_then_golden_max, optimal_tuning,
+)
 from seesaw_ros.wind.schedule import WindSchedule
 
 #: The paper's own numbers (section 3), drawn as references and listed in figures.json.
@@ -70,7 +72,6 @@ OMEGA_SQ = "Omega^2 (rad^2 per tau^2)"
 DIRECTION = "direction (+1 destabilizing, -1 restabilizing)"
 SIGMA = "max Re lambda (per tau)"
 
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 #: Simulated amplitudes below this (psi units) count as decayed to the trivial state.
 DECAYED = 1e-4
 #: A cycle is settled when its amplitude changed by less than this fraction between the
@@ -275,35 +276,6 @@ def critical_wind_vs_tuning(p: ModelParameters, *, beta2s: Sequence[float],
     return TuningBranches(branches, firsts, tuple(float(b) for b in beta2s))
 
 
-def _max_over_q(f: Callable[[float], float], lo: float, hi: float, n: int, xtol: float
-                ) -> tuple[float, float]:
-    """Best (value, q) of a coarse grid, refined by golden section around its best cell.
-
-    At a drop of the first instability the search converges onto the drop from the high
-    side (see :mod:`seesaw_ros.theory.optimum`); the best point evaluated is returned.
-    """
-    xs = np.linspace(lo, hi, n)
-    vals = [f(float(x)) for x in xs]
-    i = int(np.argmax(vals))
-    best = (vals[i], float(xs[i]))
-    a, b = float(xs[max(i - 1, 0)]), float(xs[min(i + 1, n - 1)])
-    x1, x2 = b - _GOLDEN * (b - a), a + _GOLDEN * (b - a)
-    f1, f2 = f(x1), f(x2)
-    best = max(best, (f1, x1), (f2, x2))
-    while b - a > xtol:
-        if f1 < f2:
-            a, x1, f1 = x1, x2, f2
-            x2 = a + _GOLDEN * (b - a)
-            f2 = f(x2)
-            best = max(best, (f2, x2))
-        else:
-            b, x2, f2 = x2, x1, f1
-            x1 = b - _GOLDEN * (b - a)
-            f1 = f(x1)
-            best = max(best, (f1, x1))
-    return best
-
-
 def optimum_projection(p: ModelParameters, *, beta2_grid: np.ndarray,
                        q_range: tuple[float, float], n_q: int = 66, q_xtol: float = 1e-9
                        ) -> OptimumProjection:
@@ -317,7 +289,7 @@ def optimum_projection(p: ModelParameters, *, beta2_grid: np.ndarray,
     """
     rows = []
     for b in beta2_grid:
-        u_best, q_best = _max_over_q(lambda q, b=b: _first_u(_tuned(p, q, b)), *q_range,
+        u_best, q_best = grid_then_golden_max(lambda q, b=b: _first_u(_tuned(p, q, b)), *q_range,
                                      int(n_q), q_xtol)
         f = first_instability(_tuned(p, q_best, b))
         assert f is not None

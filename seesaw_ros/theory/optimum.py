@@ -113,8 +113,10 @@ def _golden_max(f: Callable[[float], float], a: float, b: float, xtol: float
     return best
 
 
-def _grid_then_golden(f: Callable[[float], float], lo: float, hi: float, n: int,
-                      xtol: float) -> tuple[float, float]:
+def grid_then_golden_max(f: Callable[[float], float], lo: float, hi: float, n: int,
+                         xtol: float) -> tuple[float, float]:
+    """Best (value, x) of an n-point grid on [lo, hi], refined by golden section around
+    its best cell; at a drop (a cliff) it converges onto the high side."""
     xs = np.linspace(lo, hi, n)
     vals = [f(float(x)) for x in xs]
     i = int(np.argmax(vals))
@@ -160,9 +162,9 @@ def optimal_tuning(p: ModelParameters, *, q_range: tuple[float, float] = (0.95, 
         return _hurwitz_first_root(dataclasses.replace(p, q=q, beta2=beta2))[0]
 
     def best_q(beta2: float) -> tuple[float, float]:
-        return _grid_then_golden(lambda q: u_c(q, beta2), *q_range, int(n_q), q_xtol)
+        return grid_then_golden_max(lambda q: u_c(q, beta2), *q_range, int(n_q), q_xtol)
 
-    _, beta2 = _grid_then_golden(lambda b: best_q(b)[0], *beta2_range, int(n_beta2),
+    _, beta2 = grid_then_golden_max(lambda b: best_q(b)[0], *beta2_range, int(n_beta2),
                                  beta2_xtol)
     _, q = best_q(beta2)
     tuned = dataclasses.replace(p, q=q, beta2=beta2)
