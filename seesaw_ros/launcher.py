@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import IO
 
 from seesaw_ros.errors import SeesawError
+from seesaw_ros.topics import recorded_topics
 
 #: Node short names and their modules, in start order. Stopping goes in reverse.
 NODES = {
@@ -30,8 +31,6 @@ NODES = {
     "simulator": "seesaw_ros.nodes.simulator",
 }
 DEFAULT_NODES = ("simulator", "wind", "analysis")
-#: Nodes that subscribe to the simulator's state stream.
-STATE_CONSUMERS = ("analysis", "recorder")
 
 
 class LaunchError(SeesawError):
@@ -138,13 +137,12 @@ class Rig:
             raise LaunchError(msg)
         # The simulator holds its first sample until every consumer started here (and any
         # state subscriber the caller announces) is matched.
-        consumers = sum(n in order for n in STATE_CONSUMERS) + self.extra_state_subscribers
+        gate = self._consumers(order)
         for name in order:
             params = dict(self.parameters.get(name) or {})
             if name == "simulator":
-                params.setdefault("min_state_subscribers", consumers)
-                params.setdefault("min_applied_subscribers",
-                                  sum(n in order for n in ("wind", "recorder")))
+                params.setdefault("min_state_subscribers", gate["state"])
+                params.setdefault("min_applied_subscribers", gate["wind/applied"])
             cmd = node_command(name, namespace=self.namespace, params_file=self.params_file,
                                parameters=params)
             out: IO | None = None
@@ -155,6 +153,19 @@ class Rig:
             self.procs[name] = subprocess.Popen(
                 cmd, env=env, stdout=out, stderr=subprocess.STDOUT if out else None,
                 stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+
+    def _consumers(self, order: Sequence[str]) -> dict[str, int]:
+        """How many of the nodes started here subscribe to 'state' and 'wind/applied'."""
+        counts = {"state": int("analysis" in order) + self.extra_state_subscribers,
+                  "wind/applied": int("wind" in order)}
+        if "recorder" in order:
+            rec = self.parameters.get("recorder") or {}
+            recorded = {t.name for t in recorded_topics(
+                rec.get("topics"), regex=str(rec.get("regex", "")),
+                exclude=rec.get("exclude") or ())}
+            for topic in counts:
+                counts[topic] += topic in recorded
+        return counts
 
     def failed(self) -> dict[str, int]:
         """Nodes that have exited, with their exit codes."""

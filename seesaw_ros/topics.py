@@ -8,6 +8,8 @@ graph.
 
 from __future__ import annotations
 
+import re
+from collections.abc import Iterable, Sequence
 from typing import NamedTuple
 
 
@@ -90,3 +92,34 @@ def topic(name: str) -> TopicSpec:
             return spec
     msg = f"unknown rig topic {name!r}"
     raise KeyError(msg)
+
+
+def recorded_topics(names: Sequence[str] | None = None, *, regex: str = "",
+                    exclude: Iterable[str] = ()) -> list[TopicSpec]:
+    """The rig topics a recorder with these selections records (default: all of them).
+
+    Raises:
+        ParameterError: an unknown topic name, a bad regex, or nothing left to record.
+    """
+    from seesaw_ros.errors import ParameterError
+
+    known = {t.name: t for t in TOPICS}
+    names = list(names) if names else list(known)
+    try:
+        pattern = re.compile(regex) if regex else None
+    except re.error as exc:
+        msg = f"parameter 'regex' {regex!r} is not a regular expression: {exc}"
+        raise ParameterError(msg) from None
+    excluded = set(exclude)
+    specs = []
+    for name in names:
+        if name not in known:
+            msg = f"topic {name!r} is not a rig topic (known: {', '.join(sorted(known))})"
+            raise ParameterError(msg)
+        if name in excluded or (pattern is not None and not pattern.search(name)):
+            continue
+        specs.append(known[name])
+    if not specs:
+        msg = f"no topic left to record (topics={names}, regex, exclude={sorted(excluded)})"
+        raise ParameterError(msg)
+    return specs

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import importlib
 import json
-import re
 import sys
 import threading
 from typing import Any
@@ -30,7 +29,7 @@ from seesaw_ros.errors import ParameterError
 from seesaw_ros.nodes.common import (
     OK_LEVEL, diagnostic, json_message, qos, run_node, state_samples, topic_qos,
 )
-from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec
+from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec, recorded_topics
 
 _NEVER = {"sec": 2147483647, "nsec": 4294967295}
 
@@ -95,8 +94,7 @@ class RecorderNode(Node):
         storage = str(self.declare_parameter("storage", "mcap").value)
         version = int(self.declare_parameter("version", 9).value)
         compression = str(self.declare_parameter("compression", "").value)
-        names = list(self.declare_parameter(
-            "topics", Parameter.Type.STRING_ARRAY).value or [t.name for t in TOPICS])
+        names = list(self.declare_parameter("topics", Parameter.Type.STRING_ARRAY).value or ())
         regex = str(self.declare_parameter("regex", "").value)
         exclude = set(self.declare_parameter("exclude", Parameter.Type.STRING_ARRAY).value or ())
         split_bytes = int(self.declare_parameter("split_max_bytes", 0).value)
@@ -111,12 +109,7 @@ class RecorderNode(Node):
             msg = (f"split_max_bytes ({split_bytes}) and split_max_duration ({split_tau:g}) "
                    "must be >= 0 (0 = no split)")
             raise ParameterError(msg)
-        try:
-            pattern = re.compile(regex) if regex else None
-        except re.error as exc:
-            msg = f"parameter 'regex' {regex!r} is not a regular expression: {exc}"
-            raise ParameterError(msg) from None
-        specs = self._select(names, pattern, exclude)
+        specs = recorded_topics(names, regex=regex, exclude=exclude)
         self.namespace = self.get_namespace()
         self.writer = BagWriter(
             output, storage=storage, version=version, compression=compression or None,
@@ -145,23 +138,6 @@ class RecorderNode(Node):
         self.create_timer(0.5, self._flush, clock=wall)
         self.create_timer(1.0, self._report, clock=wall)
         self.get_logger().info(f"recording {len(specs)} topics to {output}")
-
-    @staticmethod
-    def _select(names: list[str], pattern: re.Pattern | None, exclude: set[str]) -> list[TopicSpec]:
-        known = {t.name: t for t in TOPICS}
-        specs = []
-        for name in names:
-            if name not in known:
-                msg = (f"topic {name!r} is not a rig topic (known: "
-                       f"{', '.join(sorted(known))})")
-                raise ParameterError(msg)
-            if name in exclude or (pattern is not None and not pattern.search(name)):
-                continue
-            specs.append(known[name])
-        if not specs:
-            msg = f"no topic left to record (topics={names}, regex, exclude={sorted(exclude)})"
-            raise ParameterError(msg)
-        return specs
 
     def _on_message(self, spec: TopicSpec, handle: TopicHandle, data: bytes) -> None:
         if self.writer is None or self.writer.closed:

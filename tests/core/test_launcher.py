@@ -1,0 +1,47 @@
+"""The launcher's command lines and start gate (no ROS started)."""
+
+import pytest
+
+from seesaw_ros.errors import ParameterError
+from seesaw_ros.launcher import Rig, node_command, rig_environment
+from seesaw_ros.topics import TOPICS, recorded_topics
+
+
+def test_gate_counts_only_consumers_that_subscribe():
+    """The simulator waits for the analysis node, the wind node and the recorder only on
+    the topics the recorder records."""
+    order = ("recorder", "analysis", "wind", "simulator")
+    assert Rig(nodes=order)._consumers(order) == {"state": 2, "wind/applied": 2}
+    only_state = Rig(nodes=order, parameters={"recorder": {"topics": ["state", "/clock"]}})
+    assert only_state._consumers(order) == {"state": 2, "wind/applied": 1}
+    no_state = Rig(nodes=order, parameters={"recorder": {"exclude": ["state"]}},
+                   extra_state_subscribers=1)
+    assert no_state._consumers(order) == {"state": 2, "wind/applied": 2}
+    assert Rig()._consumers(("simulator",)) == {"state": 0, "wind/applied": 0}
+
+
+def test_recorded_topics_selection():
+    """Default all; names, regex and exclusions narrow it; mistakes are ParameterErrors."""
+    assert [t.name for t in recorded_topics()] == [t.name for t in TOPICS]
+    assert [t.name for t in recorded_topics(regex="^wind/")] == [
+        "wind/applied", "wind/schedule", "wind/status", "wind/progress"]
+    assert [t.name for t in recorded_topics(["state", "/clock"], exclude=["/clock"])] == ["state"]
+    with pytest.raises(ParameterError, match="'sate' is not a rig topic"):
+        recorded_topics(["sate"])
+    with pytest.raises(ParameterError, match="not a regular expression"):
+        recorded_topics(regex="(")
+    with pytest.raises(ParameterError, match="no topic left"):
+        recorded_topics(["state"], exclude=["state"])
+
+
+def test_localhost_by_default_and_namespaced_clock():
+    """Children discover over localhost unless --network; a namespace remaps /clock."""
+    assert rig_environment(base={})["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert rig_environment(base={"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"})[
+        "ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert rig_environment(network=True, base={})["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"
+    cmd = node_command("analysis", namespace="rig1", parameters={"amplitude_on": 0.05})
+    assert cmd[cmd.index("-r") + 1] == "__ns:=/rig1"
+    assert "/clock:=/rig1/clock" in cmd and "use_sim_time:=true" in cmd
+    assert "amplitude_on:=0.05" in cmd
+    assert "/clock:=" not in " ".join(node_command("simulator"))
