@@ -161,11 +161,24 @@ def cmd_status(args: argparse.Namespace) -> int:
     from seesaw_ros.nodes.client import RigClient
 
     with RigClient(args.namespace, name="seesaw_rig_status") as client:
+        ns = "/" + args.namespace.strip("/")
+
+        def rig_nodes() -> list[str]:
+            return sorted(f"{a.rstrip('/')}/{b}" for a, b in client.node_names()
+                          if a == ns and not b.startswith("seesaw_rig_"))
+
+        # Data first, then a graph that has stopped growing for half a second: discovery
+        # of the node list can trail the latched status messages.
+        deadline = time.monotonic() + args.timeout
         client.spin_until(lambda: client.sim_status is not None and client.estimate is not None,
                           args.timeout)
-        ns = "/" + args.namespace.strip("/")
-        nodes = sorted(f"{a.rstrip('/')}/{b}" for a, b in client.node_names()
-                       if a == ns and not b.startswith("seesaw_rig_"))
+        seen, stable_since = rig_nodes(), time.monotonic()
+        while time.monotonic() < deadline and time.monotonic() - stable_since < 0.5:
+            client.spin_until(lambda: False, 0.1)
+            now = rig_nodes()
+            if now != seen:
+                seen, stable_since = now, time.monotonic()
+        nodes = seen
         report = {"namespace": ns, "nodes": nodes, "simulator": client.sim_status,
                   "analysis": client.estimate,
                   "events": client.events[-5:]}
