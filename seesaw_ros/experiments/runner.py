@@ -165,6 +165,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
              STARTUP_TIMEOUT, "recorder and analysis did not subscribe to state")
         try:
             c.wait_for_wind_node(STARTUP_TIMEOUT)
+            c.wait_for_simulator_ready(STARTUP_TIMEOUT)
         except RigClientError as exc:
             raise ExperimentError(f"{spec.name}: {exc}") from None
         timings["startup"] = time.perf_counter() - t_start

@@ -68,6 +68,17 @@ class RigClient:
             self._exec.spin_once(timeout_sec=min(0.05, left))
         return True
 
+    def wait_for_simulator_ready(self, timeout: float = 30.0) -> None:
+        """Block until the simulator has every consumer matched (it then only needs wind)."""
+        def ready() -> bool:
+            st = self.sim_status
+            return st is not None and st.get("waiting_for") != "subscribers"
+
+        if not self.spin_until(ready, timeout):
+            msg = (f"the simulator did not see its subscribers within {timeout:g} s "
+                   f"(status: {self.sim_status})")
+            raise RigClientError(msg)
+
     def wait_for_wind_node(self, timeout: float = 10.0) -> None:
         """Block until the wind node subscribes to the command topic."""
         if not self.spin_until(lambda: self._pub.get_subscription_count() > 0, timeout):

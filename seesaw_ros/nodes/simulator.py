@@ -88,7 +88,7 @@ class SimulatorNode(Node):
         self._sim_ref = self.sim.time
         self._last_js = 0.0
         self._last_status = 0.0
-        self._last_state = ""
+        self._last_state: tuple[str, str | None] = ("", None)
         self._end_marked = True
         self._matched = False
         self.create_timer(0.001, self._step)
@@ -260,19 +260,28 @@ class SimulatorNode(Node):
     def status(self) -> dict:
         """The simulator's status as a JSON-ready mapping."""
         return {
-            "state": self.run_state(), "t": self.sim.time, "u": self.sim.wind(),
+            "state": self.run_state(), "waiting_for": self.waiting_for(),
+            "t": self.sim.time, "u": self.sim.wind(),
             "variant": self.sim.variant, "params": self.sim.params.to_dict(),
             "sample_rate": self.sim.options.sample_rate, "step": self.sim.options.step,
             "real_time_factor": self.rtf, "version": __version__, "sent": dict(self.sent),
         }
 
+    def waiting_for(self) -> str | None:
+        """What a waiting simulator needs: 'schedule', 'subscribers' or 'horizon'."""
+        if self.run_state() != "waiting":
+            return None
+        if not self._subscribers_matched():
+            return "subscribers"
+        return "schedule" if self.sim.schedule is None else "horizon"
+
     def _report(self, *, force: bool = False) -> None:
         now = time.monotonic()
-        state = self.run_state()
+        state = (self.run_state(), self.waiting_for())
         if not force and state == self._last_state and now - self._last_status < 1.0:
             return
         if state != self._last_state or force:
-            if state in ("waiting", "idle", "paused"):
+            if state[0] in ("waiting", "idle", "paused"):
                 self._publish_clock()
         self._last_state, self._last_status = state, now
         st = self.status()
@@ -280,9 +289,10 @@ class SimulatorNode(Node):
         self.sent["/diagnostics"] += 1
         st["sent"] = dict(self.sent)
         self.pub_status.publish(json_message(st))
+        state = state[0]
         level = {"diverged": ERROR_LEVEL, "waiting": WARN_LEVEL}.get(state, OK_LEVEL)
         text = {"diverged": f"diverged at tau = {self.sim.time:g}; call simulator/reset",
-                "waiting": "waiting for a wind schedule"}.get(state, state)
+                "waiting": f"waiting for {st['waiting_for']}"}.get(state, state)
         values = {"state": state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",
                   "variant": self.sim.variant,
                   **{f"sent/{k}": v for k, v in self.sent.items()}}
