@@ -57,7 +57,9 @@ def pipeline() -> dict:
             ready = time.perf_counter()
             answer = c.send({"action": "start", "name": "bench", "profile": PROFILE})
             c.wait_finished(timeout=600)
-            c.spin_until(lambda: len(c.plateaus) >= answer["levels"], 30.0)
+            expected = int(round(answer["end"] * 8))  # 8 samples per tau
+            c.spin_until(lambda: len(c.plateaus) >= answer["levels"]
+                         and got["samples"] >= expected, 60.0)
             done = time.perf_counter()
     return {"startup_s": ready - wall0, "experiment_wall_s": done - ready,
             "total_wall_s": time.perf_counter() - wall0, "tau": answer["end"],
