@@ -36,6 +36,7 @@ class RigClient:
         self.progress: list[dict] = []
         self.events: list[dict] = []
         self.plateaus: list[dict] = []
+        self.recorder: list[dict] = []
         self.sim_status: dict | None = None
         self.estimate: dict | None = None
         sub = self.node.create_subscription
@@ -48,6 +49,8 @@ class RigClient:
         sub(String, "analysis/plateaus", lambda m: self.plateaus.append(json.loads(m.data)),
             topic_qos("analysis/plateaus"))
         sub(String, "simulator/status", self._on_sim_status, topic_qos("simulator/status"))
+        sub(String, "recorder/status", lambda m: self.recorder.append(json.loads(m.data)),
+            topic_qos("recorder/status"))
         sub(Float64MultiArray, "analysis/estimate", self._on_estimate,
             topic_qos("analysis/estimate"))
         self._pub = self.node.create_publisher(String, "wind/command", topic_qos("wind/command"))

@@ -6,7 +6,6 @@ running when the recorder gets the signal.
 
 from __future__ import annotations
 
-import json
 import signal
 from contextlib import contextmanager
 
@@ -30,10 +29,7 @@ def recording_rig(tmp_path, bag):
     Unlike `running_rig` it does not require exit code 0 of the recorder, which the test
     kills itself.
     """
-    from std_msgs.msg import String
-
     from seesaw_ros.nodes.client import RigClient
-    from seesaw_ros.nodes.common import topic_qos
 
     rig = Rig(nodes=("recorder", "simulator", "wind"), namespace=namespace(),
               parameters={"recorder": {"output": str(bag)},
@@ -42,10 +38,7 @@ def recording_rig(tmp_path, bag):
     rig.start()
     try:
         with RigClient(rig.namespace) as client:
-            statuses: list[dict] = []
-            client.node.create_subscription(
-                String, "recorder/status", lambda m: statuses.append(json.loads(m.data)),
-                topic_qos("recorder/status"))
+            statuses = client.recorder
             assert client.spin_until(lambda: client.node.count_subscribers("state") >= 1, 20.0)
             answer = client.send({"action": "start", "name": "crash", "profile": LONG},
                                  timeout=30)

@@ -25,13 +25,7 @@ def live(tmp_path_factory):
     with running_rig(tmp, nodes=("recorder", "simulator", "wind", "analysis"),
                      parameters={"recorder": {"output": str(bag)},
                                  "simulator": {"variant": "no_absorber"}}) as (_, c):
-        from std_msgs.msg import String
-
-        from seesaw_ros.nodes.common import topic_qos
-        recorder = []
-        c.node.create_subscription(String, "recorder/status",
-                                   lambda m: recorder.append(json.loads(m.data)),
-                                   topic_qos("recorder/status"))
+        recorder = c.recorder
         # The recorder must have matched the state publisher before any state flows.
         assert c.spin_until(lambda: c.node.count_subscribers("state") >= 2, 20.0)
         run_experiment(c, STAIRCASE)

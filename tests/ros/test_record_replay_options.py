@@ -31,13 +31,7 @@ def recorded(tmp_path_factory):
               "simulator": {"variant": "no_absorber", "real_time_factor": 0.0,
                             "batch_size": 1024}}
     with running_rig(tmp, nodes=("recorder", "simulator", "wind"), parameters=params) as (_, c):
-        from std_msgs.msg import String
-
-        from seesaw_ros.nodes.common import topic_qos
-        recorder: list[dict] = []
-        c.node.create_subscription(String, "recorder/status",
-                                   lambda m: recorder.append(json.loads(m.data)),
-                                   topic_qos("recorder/status"))
+        recorder = c.recorder
         assert c.spin_until(lambda: c.node.count_subscribers("state") >= 1, 20.0)
         start = len(c.progress)
         answer = c.send({"action": "start", "name": "options", "profile": STAIRCASE}, timeout=30)

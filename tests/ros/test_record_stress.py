@@ -13,7 +13,6 @@ longer to drain than this test may run.
 
 from __future__ import annotations
 
-import json
 import time
 
 import pytest
@@ -47,7 +46,6 @@ def test_full_speed_rig_for_20_s_loses_no_message(tmp_path):
     topic is exact.
     """
     from diagnostic_msgs.msg import DiagnosticArray
-    from std_msgs.msg import String
     from std_srvs.srv import SetBool
 
     from seesaw_ros.bag import open_bag
@@ -63,16 +61,13 @@ def test_full_speed_rig_for_20_s_loses_no_message(tmp_path):
     rig.start()
     try:
         with RigClient(ns) as c:
-            recorder: list[dict] = []
+            recorder = c.recorder
             diag: dict[str, dict[str, str]] = {}
 
             def on_diag(m: DiagnosticArray) -> None:
                 for s in m.status:
                     diag[s.name.rsplit("/", 1)[-1]] = {kv.key: kv.value for kv in s.values}
 
-            c.node.create_subscription(String, "recorder/status",
-                                       lambda m: recorder.append(json.loads(m.data)),
-                                       topic_qos("recorder/status"))
             c.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag,
                                        topic_qos("/diagnostics"))
             assert c.spin_until(lambda: c.node.count_subscribers("state") >= 1, 20.0)
