@@ -13,6 +13,10 @@ from seesaw_ros.launcher import Rig
 
 _count = itertools.count()
 
+#: A short three-level staircase (U = 0.6, 1.0, 1.4) the record/replay tests share.
+STAIRCASE = {"type": "staircase", "u_start": 0.6, "u_stop": 1.4, "step": 0.4, "dwell": 1500,
+             "kick": 0.001}
+
 
 def namespace() -> str:
     """A namespace of this test's own, so tests never see each other's rigs."""

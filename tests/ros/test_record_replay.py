@@ -9,13 +9,9 @@ import pytest
 
 from seesaw_ros.cli import main as cli_main
 
-from .rig import run_experiment, running_rig
+from .rig import STAIRCASE, run_experiment, running_rig
 
 pytestmark = pytest.mark.ros
-
-STAIRCASE = {"type": "staircase", "u_start": 0.6, "u_stop": 1.4, "step": 0.4, "dwell": 1500,
-             "kick": 0.001}
-
 
 @pytest.fixture(scope="module")
 def live(tmp_path_factory):

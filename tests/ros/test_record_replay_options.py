@@ -11,13 +11,9 @@ import json
 import numpy as np
 import pytest
 
-from .rig import running_rig, samples
+from .rig import STAIRCASE, running_rig, samples
 
 pytestmark = pytest.mark.ros
-
-STAIRCASE = {"type": "staircase", "u_start": 0.6, "u_stop": 1.4, "step": 0.4, "dwell": 1500,
-             "kick": 0.001}
-
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
