@@ -1,8 +1,9 @@
 """Recorder node: writes the rig's topics, as received CDR bytes, to a rosbag2 bag.
 
 Record timestamps are sim time. A state block is stamped with the time of its last
-sample, read from its CDR bytes, so its stamp does not depend on when it arrived. Other
-messages get the node clock (fed by ``/clock``); those that arrive before the first
+sample, read from its CDR bytes, so its stamp does not depend on when it arrived; an
+empty block (the simulator's end marker) is stamped after the block it closes, so a bag
+read in timestamp order keeps it last. Other messages get the node clock (fed by ``/clock``); those that arrive before the first
 ``/clock`` (latched ones) are held and written stamped at the first sim time seen, so a
 bag never contains time-0 stamps from a node that had not heard the clock yet.
 """
@@ -72,10 +73,19 @@ def reader_qos(spec: QosSpec) -> QoSProfile:
     return profile
 
 
-def block_stamp_ns(data: bytes, default: int) -> int:
-    """Sim time of a state block's last sample in ns; ``default`` for an empty block."""
+def block_stamp_ns(data: bytes, clock_ns: int, last_ns: int) -> int:
+    """Record stamp of a state block in ns.
+
+    A block with samples: the sim time of its last sample. An empty block (end marker):
+    the node clock ``clock_ns``, but at least 1 ns after ``last_ns``, the stamp of the
+    state block before it (0: none yet). The clock comes on another topic and may lag the state; a
+    marker stamped before the block it closes would, read back in timestamp order, end
+    the run one block early and start a spurious second run with the last block.
+    """
     rows = state_samples(deserialize_message(data, Float64MultiArray))
-    return int(round(float(rows[-1, 0]) * 1e9)) if len(rows) else default
+    if len(rows):
+        return int(round(float(rows[-1, 0]) * 1e9))
+    return max(clock_ns, last_ns + 1) if last_ns else clock_ns
 
 
 class RecorderNode(Node):
@@ -121,6 +131,7 @@ class RecorderNode(Node):
         self._lock = threading.Lock()
         self.received: dict[str, int] = {}
         self._pending: list[tuple[TopicHandle, bytes]] = []
+        self._last_state_ns = 0
         self._subs = []
         for spec in specs:
             fqn = self.resolve_topic_name(spec.name)
@@ -144,7 +155,7 @@ class RecorderNode(Node):
             return
         now = self.get_clock().now().nanoseconds
         if spec.name == "state":
-            now = block_stamp_ns(data, now)
+            now = self._last_state_ns = block_stamp_ns(data, now, self._last_state_ns)
         with self._lock:
             self.received[spec.name] += 1
             if now <= 0:
