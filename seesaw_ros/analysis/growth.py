@@ -15,7 +15,6 @@ clipped to [0, 0.95]).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -88,19 +87,3 @@ def fit_growth_rate(t: np.ndarray, amplitude: np.ndarray) -> GrowthFit:
         r = 0.0
     variance = ssr / (n - 2) / sxx * (1.0 + r) / (1.0 - r)
     return GrowthFit(slope, math.sqrt(variance), y_ref, t_ref, n, r)
-
-
-def log_slope(t: Sequence[float], amplitude: Sequence[float]) -> float:
-    """Least-squares slope of ln(amplitude) against t, without checks or error estimate.
-
-    The per-cycle running envelope calls this on short windows (tens of cycles) whose
-    inputs are valid by construction; plain float sums are several times faster than
-    numpy there. Agrees with :func:`fit_growth_rate` to rounding (about 1e-15 relative).
-    """
-    n = len(t)
-    tm = math.fsum(t) / n
-    ys = [math.log(a) for a in amplitude]
-    ym = math.fsum(ys) / n
-    sxy = math.fsum((ti - tm) * (yi - ym) for ti, yi in zip(t, ys))
-    sxx = math.fsum((ti - tm) * (ti - tm) for ti in t)
-    return sxy / sxx

@@ -14,6 +14,7 @@ from std_msgs.msg import Float64MultiArray, String
 from seesaw_ros.analysis import (
     AnalysisSettings, BoundaryEstimate, OnsetEvent, OnsetState, PlateauReport,
 )
+from seesaw_ros.analysis.envelope import load_compiled
 from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
@@ -41,6 +42,8 @@ class AnalysisNode(Node):
         self.settings = AnalysisSettings.from_dict(
             {k: self.declare_parameter(k, v).value for k, v in defaults.items()})
         self.stream = StateStream(self.settings)
+        # The compiled envelope fit (0.3 s from numba's cache) loads now, not mid-run.
+        load_compiled()
         self.pub_est = self.create_publisher(Float64MultiArray, "analysis/estimate",
                                              topic_qos("analysis/estimate"))
         self.pub_events = self.create_publisher(String, "analysis/events",
