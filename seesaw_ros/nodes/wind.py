@@ -75,7 +75,6 @@ class WindNode(Node):
         self.create_timer(1.0, self._diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if startup:
             self._start(parse_command(startup), source="parameter")  # raises: exit 2
-        self.create_timer(0.02, self._progress)
 
     def now_tau(self) -> float:
         """Sim time in tau."""
@@ -114,6 +113,7 @@ class WindNode(Node):
         if self.schedule is not None and self.horizon < self.end and (
                 self.clock + 0.5 * self.lookahead > self.horizon):
             self._publish_schedule()
+        self._progress()
 
     def _publish_schedule(self) -> None:
         # Look about lookahead_wall seconds of the simulator's own speed ahead: a fast run
@@ -169,9 +169,12 @@ class WindNode(Node):
         self.pub_diag.publish(diagnostic(self, level=OK_LEVEL, message=text, values=values))
 
     def _progress(self) -> None:
+        # Driven by /clock and simulator/status as they come, not by a sim-time timer:
+        # such a timer stands still with the clock, and an idle simulator sends no clock
+        # (the 'finished' of a fast run came up to 2.5 s late).
         if self.finished or self.schedule is None:
             return
-        t = self.now_tau()
+        t = max(self.now_tau(), self.clock)
         plateaus = self.schedule.plateaus
         level = max((i for i, p in enumerate(plateaus) if p.t0 <= t), default=-1)
         # Every level is reported once, in order, even when sim time jumped past several.
