@@ -91,7 +91,12 @@ class SimulatorNode(Node):
         self._last_state: tuple[str, str | None] = ("", None)
         self._end_marked = True
         self._matched = False
-        self.create_timer(0.001, self._step)
+        # The loop timer runs only while there is work; waiting or idle it is cancelled
+        # (a 1 ms timer alone kept half a core busy in rclpy's executor) and woken by the
+        # inputs below or by the 20 ms poll, which also sees subscribers match and paces
+        # real-time runs.
+        self._loop = self.create_timer(0.001, self._step)
+        self.create_timer(0.02, self._wake)
         self._publish_clock()
         self._report(force=True)
 
@@ -142,6 +147,7 @@ class SimulatorNode(Node):
             self._wall_ref, self._sim_ref = time.monotonic(), self.sim.time
         self.batch, self.rtf, self.js_period, self.kick_size = batch, rtf, 1.0 / jsr, kick
         self._report(force=True)
+        self._wake()
         return SetParametersResult(successful=True)
 
     # --- inputs ----------------------------------------------------------------------
@@ -154,11 +160,13 @@ class SimulatorNode(Node):
         self.sim.set_schedule(schedule)
         self._wall_ref, self._sim_ref = time.monotonic(), self.sim.time
         self._report()
+        self._wake()
 
     def _on_reset(self, _req, resp):
         self.sim.reset(time=self.sim.time)
         resp.success, resp.message = True, f"state reset at tau = {self.sim.time:g}"
         self._report(force=True)
+        self._wake()
         return resp
 
     def _on_pause(self, req, resp):
@@ -167,6 +175,7 @@ class SimulatorNode(Node):
         resp.success = True
         resp.message = ("paused" if self.paused else "resumed") + f" at tau = {self.sim.time:g}"
         self._report(force=True)
+        self._wake()
         return resp
 
     def _on_kick(self, _req, resp):
@@ -200,12 +209,20 @@ class SimulatorNode(Node):
         self._matched = all(counts[k] >= n for k, n in self.min_subscribers.items())
         return self._matched
 
+    def _wake(self) -> None:
+        if self._loop.is_canceled():
+            self._loop.reset()
+
     def _step(self) -> None:
         # Several batches per timer tick (at most ~20 ms), so the timer's period does not
         # idle the integrator; services and the schedule are still served between ticks.
         deadline = time.monotonic() + 0.02
-        while self._advance_once() and time.monotonic() < deadline:
-            pass
+        while True:
+            if not self._advance_once():
+                self._loop.cancel()
+                return
+            if time.monotonic() >= deadline:
+                return
 
     def _advance_once(self) -> bool:
         """Advance and publish one batch; False when there is nothing to do now."""
