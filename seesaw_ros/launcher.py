@@ -14,7 +14,7 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping, MutableMapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
@@ -33,13 +33,27 @@ NODES = {
 DEFAULT_NODES = ("simulator", "wind", "analysis")
 
 
+#: Fast DDS profile of every rig process: reliable writers repair a sample a reader missed
+#: within 50 ms instead of Fast DDS's 3 s heartbeat (the file says why).
+FASTDDS_PROFILE = Path(__file__).with_name("fastdds_profile.xml")
+
+
+def use_fastdds_profile(env: MutableMapping[str, str]) -> None:
+    """Point ``FASTDDS_DEFAULT_PROFILES_FILE`` at :data:`FASTDDS_PROFILE` unless set.
+
+    A user's own profile file wins; it then decides the heartbeat period too.
+    """
+    env.setdefault("FASTDDS_DEFAULT_PROFILES_FILE", str(FASTDDS_PROFILE))
+
+
 class LaunchError(SeesawError):
     """A node could not be started or did not stop."""
 
 
 def rig_environment(*, network: bool = False, domain_id: int | None = None,
                     base: Mapping[str, str] | None = None) -> dict[str, str]:
-    """Environment for rig processes: localhost-only discovery unless ``network``."""
+    """Environment for rig processes: localhost-only discovery unless ``network``, and the
+    rig's Fast DDS profile unless the user has one."""
     env = dict(os.environ if base is None else base)
     if network:
         if env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") == "LOCALHOST":
@@ -49,6 +63,7 @@ def rig_environment(*, network: bool = False, domain_id: int | None = None,
     if domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("PYTHONUNBUFFERED", "1")
+    use_fastdds_profile(env)
     return env
 
 

@@ -10,8 +10,12 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from seesaw_ros.launcher import use_fastdds_profile
+
 # Localhost-only discovery unless the user explicitly chose otherwise (DESIGN.md §6).
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+# The rig's Fast DDS profile, read when rclpy first initializes in this process.
+use_fastdds_profile(os.environ)
 
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
