@@ -53,6 +53,7 @@ def pipeline() -> dict:
                 lambda m: got.__setitem__("samples", got["samples"] + len(m.data) // 6),
                 topic_qos("state"))
             c.spin_until(lambda: sub.get_publisher_count() > 0, 30.0)
+            c.wait_for_wind_node()
             c.wait_for_simulator_ready()  # discovery done: what follows is the experiment
             ready = time.perf_counter()
             answer = c.send({"action": "start", "name": "bench", "profile": PROFILE})
