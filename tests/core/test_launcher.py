@@ -3,7 +3,7 @@
 import pytest
 
 from seesaw_ros.errors import ParameterError
-from seesaw_ros.launcher import Rig, node_command, rig_environment
+from seesaw_ros.launcher import FASTDDS_PROFILE, Rig, node_command, rig_environment
 from seesaw_ros.topics import TOPICS, recorded_topics
 
 
@@ -45,3 +45,19 @@ def test_localhost_by_default_and_namespaced_clock():
     assert "/clock:=/rig1/clock" in cmd and "use_sim_time:=true" in cmd
     assert "amplitude_on:=0.05" in cmd
     assert "/clock:=" not in " ".join(node_command("simulator"))
+
+
+def test_rig_processes_get_the_fastdds_profile_unless_the_user_has_one():
+    import xml.etree.ElementTree as ET
+
+    env = rig_environment(base={})
+    assert env["FASTDDS_DEFAULT_PROFILES_FILE"] == str(FASTDDS_PROFILE)
+    # The file ships with the package and sets the writers' heartbeat period, nothing else.
+    ns = {"d": "http://www.eprosima.com"}
+    root = ET.parse(FASTDDS_PROFILE).getroot()
+    period = root.find("d:profiles/d:data_writer/d:times/d:heartbeat_period", ns)
+    assert (period.findtext("d:sec", namespaces=ns), period.findtext("d:nanosec", namespaces=ns)) \
+        == ("0", "50000000")
+    assert root.find("d:profiles/d:participant", ns) is None
+    own = rig_environment(base={"FASTDDS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"})
+    assert own["FASTDDS_DEFAULT_PROFILES_FILE"] == "/etc/mine.xml"
