@@ -201,3 +201,37 @@ def test_replay_prints_progress_lines(recorded, tmp_path):
     assert tau == pytest.approx(end_tau, rel=1e-6)
     counts = [int(m[3]) for m in lines]
     assert counts == sorted(counts)
+
+
+def test_loop_replays_the_bag_again_and_again_until_stopped(recorded, tmp_path):
+    """``loop``: after the last block the bag starts over, bit for bit the same blocks, until
+    the node is stopped (then it exits 0). Time goes back at each new pass, so the analysis
+    core sees one run per pass and reports the same plateaus in each."""
+    from std_msgs.msg import Float64MultiArray
+
+    from seesaw_ros.analysis import PlateauReport
+    from seesaw_ros.analysis.stream import StateStream
+    from seesaw_ros.cli.bag import replay_parameters
+    from seesaw_ros.nodes.common import state_samples, topic_qos
+
+    bag, _, blocks, _ = recorded
+    params = {"replay": {**replay_parameters(str(bag), rate=0.0, topics=["state"]),
+                         "loop": True, "wait_for_subscribers": ["state"]}}
+    with running_rig(tmp_path, nodes=("replay",), parameters=params) as (rig, c):
+        got: list[np.ndarray] = []
+        c.node.create_subscription(Float64MultiArray, "state",
+                                   lambda m: got.append(state_samples(m)), topic_qos("state"))
+        assert c.spin_until(lambda: len(got) >= 2 * len(blocks) + 3, 120.0), \
+            (len(got), len(blocks))
+        assert rig.procs["replay"].poll() is None  # still looping
+        codes = rig.stop()
+    assert codes["replay"] == 0, codes
+    n = len(blocks)
+    for k, have in enumerate(got[: 2 * n + 3]):
+        np.testing.assert_array_equal(have, blocks[k % n][1])
+    stream = StateStream()
+    outputs = [o for rows in got[: 2 * n] for o in stream.feed(rows)] + stream.finish()
+    assert stream.runs == 2
+    plateaus = [o for o in outputs if isinstance(o, PlateauReport)]
+    half = len(plateaus) // 2
+    assert half >= 3 and plateaus[:half] == plateaus[half:]
