@@ -151,10 +151,12 @@ class McapFileWriter:
         self._chunk_start = 2**64 - 1
         self._chunk_end = 0
 
-    def _emit(self, data: bytes) -> None:
-        self._fh.write(data)
-        self._crc = zlib.crc32(data, self._crc)
-        self._pos += len(data)
+    def _emit(self, *parts: bytes | bytearray) -> None:
+        # Parts are written one after the other, not joined: a chunk is megabytes.
+        for data in parts:
+            self._fh.write(data)
+            self._crc = zlib.crc32(data, self._crc)
+            self._pos += len(data)
 
     def _sync(self, fsync: bool) -> None:
         self._fh.flush()
@@ -233,14 +235,14 @@ class McapFileWriter:
             if fsync:
                 self._sync(fsync)
             return
-        raw = bytes(self._chunk)
+        raw = self._chunk  # _new_chunk() below starts a fresh buffer: no copy needed
         data = self._compress(raw) if self._compress else raw
         head = _CHUNK_HEAD.pack(self._chunk_start, self._chunk_end, len(raw), zlib.crc32(raw))
-        chunk_record = _record(
-            OP_CHUNK, head + _string(self._compression) + _U64.pack(len(data)) + data
-        )
+        head += _string(self._compression) + _U64.pack(len(data))
+        record_head = _REC.pack(OP_CHUNK, len(head) + len(data))
+        chunk_size = len(record_head) + len(head) + len(data)
         chunk_offset = self._pos
-        index_offset = chunk_offset + len(chunk_record)
+        index_offset = chunk_offset + chunk_size
         indexes = []
         offsets = []
         for channel_id in sorted(self._chunk_index):
@@ -258,7 +260,7 @@ class McapFileWriter:
                 _U64.pack(self._chunk_start)
                 + _U64.pack(self._chunk_end)
                 + _U64.pack(chunk_offset)
-                + _U64.pack(len(chunk_record))
+                + _U64.pack(chunk_size)
                 + _U32.pack(len(offsets_blob))
                 + offsets_blob
                 + _U64.pack(len(index_blob))
@@ -270,7 +272,7 @@ class McapFileWriter:
         self._start = min(self._start, self._chunk_start)
         self._end = max(self._end, self._chunk_end)
         self._new_chunk()
-        self._emit(chunk_record + index_blob)
+        self._emit(record_head, head, data, index_blob)
         self._sync(fsync)
 
     def close(self, serialized_metadata: str, *, fsync: bool) -> None:
