@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import struct
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -88,6 +89,47 @@ def state_block(message: Any, *, where: str) -> tuple[tuple[str, ...], np.ndarra
         msg = f"{where}: {data.size} values cannot hold offset {offset} + {n} x {k}"
         raise BagError(msg)
     return names, data[offset : offset + n * k].reshape(n, k)
+
+
+def last_sample_time(cdr: bytes | bytearray | memoryview) -> float | None:
+    """t of the last sample of a serialized state block, read without deserializing it.
+
+    Parses the little-endian CDR of ``std_msgs/msg/Float64MultiArray`` only as far as the
+    layout (dims, ``data_offset``) and the data length, then reads the one double: the
+    recorder stamps every block this way (deserializing a 393 KB block took 0.3 ms).
+
+    Returns:
+        The time of row n - 1 (column 0), or None for an empty block, one that is not
+        little-endian CDR, or one whose layout or length does not fit its data.
+    """
+    buf = memoryview(cdr)
+    if len(buf) < 8 or buf[0] != 0 or buf[1] != 1:  # CDR_LE encapsulation
+        return None
+    pos = 4
+
+    def u32() -> int:
+        nonlocal pos
+        pos += -(pos - 4) % 4
+        (value,) = struct.unpack_from("<I", buf, pos)
+        pos += 4
+        return value
+
+    try:
+        sizes = []
+        for _ in range(u32()):
+            label = u32()  # label: length (with NUL), then its bytes
+            pos += label
+            sizes.append(u32())
+            u32()  # stride
+        offset, count = u32(), u32()
+        pos += -(pos - 4) % 8
+        n, k = (sizes[0], sizes[1]) if len(sizes) == 2 else (0, 0)
+        if n == 0 or k == 0 or offset + n * k > count or pos + 8 * count > len(buf):
+            return None
+        (t,) = struct.unpack_from("<d", buf, pos + 8 * (offset + (n - 1) * k))
+    except struct.error:
+        return None
+    return t
 
 
 def _write_csv(out: Path, columns: tuple[str, ...], table: np.ndarray) -> None:

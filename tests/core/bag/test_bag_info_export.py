@@ -163,3 +163,42 @@ def test_export_topic_npz_numeric_and_string_refusal(bag: Path, tmp_path: Path) 
         assert npz["data"][0] == pytest.approx(1.0 + (npz["timestamp_ns"][0] // 10**6) / 7)
     with pytest.raises(BagError, match=r"field 'data' holds strings; use fmt=\"csv\""):
         export_topic(bag, "/rig/metadata", out=tmp_path / "m.npz", fmt="npz")
+
+
+def _cdr_block(rows: np.ndarray, *, label: str = "samples", cols_label: str = "t,psi,dpsi,w,dw,u",
+               offset: int = 0, pad: int = 0) -> bytes:
+    t_ = typestore().types
+    n, k = rows.shape
+    data = np.concatenate([np.full(offset, -1.0), rows.ravel(), np.full(pad, -2.0)])
+    msg = t_["std_msgs/msg/Float64MultiArray"](
+        layout=t_["std_msgs/msg/MultiArrayLayout"](dim=[
+            t_["std_msgs/msg/MultiArrayDimension"](label=label, size=n, stride=n * k),
+            t_["std_msgs/msg/MultiArrayDimension"](label=cols_label, size=k, stride=k),
+        ], data_offset=offset),
+        data=data)
+    return serialize(msg, msg.__msgtype__)
+
+
+@pytest.mark.parametrize(("label", "offset", "pad", "k"), [
+    ("samples", 0, 0, 6), ("s", 0, 0, 6), ("samples!", 3, 0, 6), ("abc", 1, 5, 3),
+])
+def test_last_sample_time_reads_the_cdr_without_deserializing(label, offset, pad, k):
+    from seesaw_ros.bag.export import last_sample_time
+
+    rows = np.random.default_rng(1).standard_normal((7, k))
+    cdr = _cdr_block(rows, label=label, cols_label=",".join("abcdef"[:k]), offset=offset,
+                     pad=pad)
+    assert last_sample_time(cdr) == rows[-1, 0]
+
+
+def test_last_sample_time_of_empty_or_foreign_bytes_is_none():
+    from seesaw_ros.bag.export import last_sample_time
+
+    assert last_sample_time(_cdr_block(np.empty((0, 6)))) is None
+    assert last_sample_time(b"") is None
+    assert last_sample_time(b"\x00\x01\x00\x00\xff\xff") is None  # truncated
+    assert last_sample_time(b"\x00\x00\x00\x00" + bytes(40)) is None  # big-endian CDR
+    # Cut short: the data length says more doubles than the bytes hold.
+    good = _cdr_block(np.ones((4, 6)))
+    assert last_sample_time(good) == 1.0
+    assert last_sample_time(good[:-8]) is None
