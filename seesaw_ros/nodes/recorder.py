@@ -22,13 +22,14 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rclpy.serialization import deserialize_message
-from std_msgs.msg import Float64MultiArray, String
+from std_msgs.msg import String
 
 from seesaw_ros import __version__
 from seesaw_ros.bag import BagWriter, TopicHandle
+from seesaw_ros.bag.export import last_sample_time
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.nodes.common import (
-    OK_LEVEL, diagnostic, json_message, qos, run_node, state_samples, topic_qos,
+    OK_LEVEL, diagnostic, json_message, qos, run_node, topic_qos,
 )
 from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec, recorded_topics
 
@@ -76,15 +77,16 @@ def reader_qos(spec: QosSpec) -> QoSProfile:
 def block_stamp_ns(data: bytes, clock_ns: int, last_ns: int) -> int:
     """Record stamp of a state block in ns.
 
-    A block with samples: the sim time of its last sample. An empty block (end marker):
+    A block with samples: the sim time of its last sample. An empty block (end marker, or
+    one the layout does not describe):
     the node clock ``clock_ns``, but at least 1 ns after ``last_ns``, the stamp of the
     state block before it (0: none yet). The clock comes on another topic and may lag the state; a
     marker stamped before the block it closes would, read back in timestamp order, end
     the run one block early and start a spurious second run with the last block.
     """
-    rows = state_samples(deserialize_message(data, Float64MultiArray))
-    if len(rows):
-        return int(round(float(rows[-1, 0]) * 1e9))
+    t = last_sample_time(data)
+    if t is not None:
+        return int(round(t * 1e9))
     return max(clock_ns, last_ns + 1) if last_ns else clock_ns
 
 
@@ -130,6 +132,7 @@ class RecorderNode(Node):
                              **({"seesaw/command": command} if command else {})})
         self._lock = threading.Lock()
         self.received: dict[str, int] = {}
+        self.received_bytes: dict[str, int] = {}
         self._pending: list[tuple[TopicHandle, bytes]] = []
         self._last_state_ns = 0
         self._subs = []
@@ -137,6 +140,7 @@ class RecorderNode(Node):
             fqn = self.resolve_topic_name(spec.name)
             handle = self.writer.add_topic(fqn, spec.msgtype, qos=bag_qos(spec.qos))
             self.received[spec.name] = 0
+            self.received_bytes[spec.name] = 0
             self._subs.append(self.create_subscription(
                 message_class(spec.msgtype), spec.name,
                 lambda data, s=spec, h=handle: self._on_message(s, h, data),
@@ -158,6 +162,7 @@ class RecorderNode(Node):
             now = self._last_state_ns = block_stamp_ns(data, now, self._last_state_ns)
         with self._lock:
             self.received[spec.name] += 1
+            self.received_bytes[spec.name] += len(data)
             if now <= 0:
                 self._pending.append((handle, data))
             else:
@@ -169,7 +174,6 @@ class RecorderNode(Node):
             self._metadata(spec.name, data)
 
     def _metadata(self, name: str, data: bytes) -> None:
-        from rclpy.serialization import deserialize_message
         try:
             payload = json.loads(deserialize_message(data, String).data)
         except ValueError:
@@ -190,6 +194,7 @@ class RecorderNode(Node):
         assert self.writer is not None
         with self._lock:
             return {"output": str(self.writer.path), "received": dict(self.received),
+                    "received_bytes": dict(self.received_bytes),
                     "written": self.writer.message_count,
                     "flushed": self.writer.flushed_message_count, "held": len(self._pending),
                     "t": self.get_clock().now().nanoseconds * 1e-9}
