@@ -132,6 +132,7 @@ class ReplayNode(Node):
         self.create_service(SetBool, "replay/pause", self._on_pause)
         self.paused = False
         self.published = 0
+        self._total_printed = False
         self.loops = 0
         self._restart()
         steady = RosClock(clock_type=ClockType.STEADY_TIME)
@@ -216,10 +217,10 @@ class ReplayNode(Node):
     def _report(self) -> None:
         print(self.progress_line(), flush=True)
 
-    def _wait_acked(self) -> None:
+    def _wait_acked(self, seconds: float = 10.0) -> None:
         self._since_ack = 0
         for pub in self.pubs.values():
-            pub.wait_for_all_acked(Duration(seconds=10))
+            pub.wait_for_all_acked(Duration(seconds=seconds))
 
     def _finish(self) -> None:
         self._wait_acked()
@@ -229,12 +230,23 @@ class ReplayNode(Node):
             return
         if self.progress > 0.0:
             self._report()
-        print(f"replay: published {self.published} messages", file=sys.stderr)
+        self._print_total()
         # Ending the context ends rclpy.spin, and run_node returns 0.
         rclpy.shutdown()
 
+    def _print_total(self) -> None:
+        if not self._total_printed:
+            self._total_printed = True
+            print(f"replay: published {self.published} messages", file=sys.stderr)
+
     def close(self) -> None:
-        """Close the bag."""
+        """Deliver what was published, print the total (also when stopped mid-bag or
+        looping), close the bag."""
+        if not self._total_printed and (self._wall0 is not None or self.published):
+            # Stopped by a signal (the end of the bag already waited and printed): messages
+            # still unacknowledged would die with the writers.
+            self._wait_acked(seconds=5.0)
+            self._print_total()
         if self.bag is not None:
             self.bag.close()
             self.bag = None

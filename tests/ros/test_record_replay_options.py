@@ -7,6 +7,7 @@ or after the offset, and `StateStream` (the analysis core) run over exactly thos
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -225,7 +226,13 @@ def test_loop_replays_the_bag_again_and_again_until_stopped(recorded, tmp_path):
             (len(got), len(blocks))
         assert rig.procs["replay"].poll() is None  # still looping
         codes = rig.stop()
-    assert codes["replay"] == 0, codes
+        assert codes["replay"] == 0, codes
+        # Stopped mid-pass, it delivers what it published before exiting, and says how much.
+        log = (tmp_path / "logs" / "replay.log").read_text()
+        published = [int(x) for x in re.findall(r"replay: published (\d+) messages", log)]
+        assert len(published) == 1, log
+        assert c.spin_until(lambda: len(got) >= published[0], 20.0)
+        assert len(got) == published[0]
     n = len(blocks)
     for k, have in enumerate(got[: 2 * n + 3]):
         np.testing.assert_array_equal(have, blocks[k % n][1])
