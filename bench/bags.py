@@ -41,7 +41,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import shutil
+import signal
 import sys
 import tempfile
 import time
@@ -65,6 +67,8 @@ PAPER_SWEEP = {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell"
 PAPER_SIMULATOR = {"preset": "paper-q1022", "real_time_factor": 0.0}
 #: Replay goal: state samples per wall second delivered to one rclpy subscriber.
 REPLAY_TARGET_SAMPLES_PER_S = 1e6
+#: Recorder goal: its own ceiling as a share of bare rosbags write on the same blocks.
+RECORDER_TARGET_SHARE = 0.5
 
 
 class Message(NamedTuple):
@@ -402,6 +406,106 @@ def replay_figure(bag: Path, workdir: Path, *, timeout: float = 300.0) -> Figure
                   f"all {want_messages} blocks / {want_samples} samples received")
 
 
+def _state_messages(bag: Path) -> list[Message]:
+    """The bag's state messages, raw, as a workload for the bare writer."""
+    with open_bag(bag) as b:
+        name = next(n for n, t in b.topics.items()
+                    if n.rsplit("/", 1)[-1] == "state" and t.msgtype.endswith("Float64MultiArray"))
+        return [Message(name, m.msgtype, m.timestamp_ns, bytes(m.data))
+                for m in b.messages(topics=[name])]
+
+
+def bare_write_figure(source: Path, workdir: Path, *, passes: int, repeats: int) -> Figure:
+    """rosbags' own Writer (MCAP, no compression) on the rig's real state blocks.
+
+    The messages are those of the live-rig bag (8192 samples, 393 KB each), written
+    `passes` times over; best of `repeats`. This is what the recorder is measured against.
+    """
+    messages = _state_messages(source)
+    _, _, samples = _state_counts(source)
+    workload = Workload("state8k", messages * passes)
+    best = min(_rosbags_writer(StoragePlugin.MCAP)(workload, _fresh(workdir, "bare"))
+               for _ in range(repeats))
+    return Figure("bare rosbags.Writer mcap", len(workload.messages), samples * passes,
+                  workload.payload_bytes, best,
+                  f"the rig's state blocks ({workload.payload_bytes / len(workload.messages) / 1e3:.0f}"
+                  f" KB mean), "
+                  f"{passes} passes, best of {repeats}")
+
+
+def _fresh(workdir: Path, tag: str) -> Path:
+    path = workdir / tag
+    shutil.rmtree(path, ignore_errors=True)
+    path.mkdir(parents=True)
+    return path
+
+
+def recorder_ceiling_figure(source: Path, workdir: Path, *, seconds: float = 6.0,
+                            timeout: float = 120.0) -> Figure:
+    """The recorder's own ceiling: a looping rate-0 replay of `source`'s state floods it.
+
+    No simulator, so the rig's production rate is out of the way. The rate is the
+    recorder's received bytes between its first and last ``recorder/status`` of the
+    window (one per wall second); zero loss is checked after the replay stops: the
+    replay's published count == the recorder's received count == the bag's count.
+    """
+    from std_msgs.msg import String
+
+    from seesaw_ros.launcher import Rig
+    from seesaw_ros.nodes.client import RigClient
+    from seesaw_ros.nodes.common import topic_qos
+
+    bag = workdir / "ceiling"
+    ns = _namespace("ceiling")
+    logs = workdir / "ceiling_logs"
+    rig = Rig(nodes=("recorder", "replay"), namespace=ns, log_dir=logs, parameters={
+        "recorder": {"output": str(bag), "topics": ["state"]},
+        "replay": {"bag": str(source), "rate": 0.0, "topics": ["state"], "loop": True,
+                   "wait_for_subscribers": ["state"]}})
+    rig.start()
+    window: list[tuple[float, int, int]] = []
+    try:
+        with RigClient(ns, name="seesaw_bench_ceiling") as c:
+            status: list[dict] = []
+
+            def on_status(m: String) -> None:
+                st = json.loads(m.data)
+                status.append(st)
+                got = st["received"].get("state", 0)
+                if got:
+                    window.append((time.perf_counter(), got, st["received_bytes"]["state"]))
+
+            c.node.create_subscription(String, "recorder/status", on_status,
+                                       topic_qos("recorder/status"))
+            if not c.spin_until(lambda: bool(window) and window[-1][0] - window[0][0] >= seconds,
+                                timeout):
+                raise RigBenchError(f"the recorder received nothing within {timeout:g} s; "
+                                    f"logs in {logs}")
+            replay = rig.procs["replay"]
+            replay.send_signal(signal.SIGINT)
+            replay.wait(timeout=30)
+            text = (logs / "replay.log").read_text()
+            found = re.findall(r"replay: published (\d+) messages", text)
+            if replay.returncode != 0 or not found:
+                raise RigBenchError(f"the replay did not stop cleanly: {text[-500:]}")
+            sent = int(found[-1])
+            if not c.spin_until(lambda: status[-1]["received"].get("state", 0) >= sent, timeout):
+                raise RigBenchError(f"recorder received {status[-1]['received']} of {sent}")
+    finally:
+        codes = rig.stop()
+    if any(code != 0 for code in codes.values()):
+        raise RigBenchError(f"nodes exited with {codes}; logs in {logs}")
+    _, in_bag, _ = _state_counts(bag)
+    if in_bag != sent:
+        raise RigBenchError(f"recorder lost state blocks: bag has {in_bag}, replay sent {sent}")
+    (t0, n0, b0), (t1, n1, b1) = window[0], window[-1]
+    _, per_pass, samples = _state_counts(source)
+    return Figure("recorder ceiling (replay flood)", n1 - n0,
+                  round((n1 - n0) * samples / per_pass), b1 - b0, t1 - t0,
+                  f"zero loss: {in_bag} blocks in bag == replay sent; samples at the "
+                  "source's mean block size")
+
+
 def _rig_env() -> dict[str, str]:
     from seesaw_ros.launcher import rig_environment
 
@@ -443,7 +547,9 @@ def rig_figures(*, repeats: int, compression: str = "") -> list[Figure]:
         replay = replay._replace(note=f"{replay.note}; median of {len(replays)} runs "
                                       f"({replays[0].samples_per_s:.3g}.."
                                       f"{replays[-1].samples_per_s:.3g} samples/s)")
-        return [rec, replay, *export_figures(bag, workdir, repeats=repeats)]
+        ceiling = recorder_ceiling_figure(bag, workdir)
+        bare = bare_write_figure(bag, workdir, passes=3, repeats=repeats)
+        return [rec, ceiling, bare, replay, *export_figures(bag, workdir, repeats=repeats)]
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
 
@@ -496,6 +602,12 @@ def main(argv: list[str] | None = None) -> None:
             print(f"{f.name:<36} {f.messages:>7} {f.samples:>9} {f.seconds:>7.3f} "
                   f"{f.messages_per_s:>9.0f} {f.samples_per_s:>11.0f} {f.mb_per_s:>7.1f}  "
                   f"{f.note}")
+        ceiling = next(f for f in figures if f.name.startswith("recorder ceiling"))
+        bare = next(f for f in figures if f.name.startswith("bare"))
+        share = ceiling.mb_per_s / bare.mb_per_s
+        verdict = "meets" if share >= RECORDER_TARGET_SHARE else "misses"
+        print(f"recorder {verdict} the {RECORDER_TARGET_SHARE:.0%} of bare rosbags goal "
+              f"({ceiling.mb_per_s:.0f} of {bare.mb_per_s:.0f} MB/s = {share:.0%})")
         replay = next(f for f in figures if f.name.startswith("replay"))
         verdict = "meets" if replay.samples_per_s >= REPLAY_TARGET_SAMPLES_PER_S else "misses"
         print(f"replay {verdict} the {REPLAY_TARGET_SAMPLES_PER_S:.0e} samples/s goal "
