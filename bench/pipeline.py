@@ -37,34 +37,44 @@ def core_alone() -> tuple[float, float]:
 
 
 def pipeline() -> dict:
-    """Run the experiment through the rig and a client that receives every state block."""
-    from std_msgs.msg import Float64MultiArray
+    """Run the experiment through the rig until the analysis has reported every plateau.
+
+    End to end means the analysis node has analysed every sample: its last plateau comes
+    only after the end-of-schedule marker, which follows the last block. No other state
+    subscriber loads the machine; the samples the analysis received are read from its
+    ``/diagnostics`` afterwards (outside the timed interval) and must be all of them.
+    """
+    from diagnostic_msgs.msg import DiagnosticArray
 
     from seesaw_ros.nodes.client import RigClient
     from seesaw_ros.nodes.common import topic_qos
 
     wall0 = time.perf_counter()
-    with Rig(parameters={"simulator": {"q": 1.022}}, log_dir="/tmp/seesaw_bench_logs",
-             extra_state_subscribers=1):
+    with Rig(parameters={"simulator": {"q": 1.022}}, log_dir="/tmp/seesaw_bench_logs"):
         with RigClient() as c:
-            got = {"samples": 0}
-            sub = c.node.create_subscription(
-                Float64MultiArray, "state",
-                lambda m: got.__setitem__("samples", got["samples"] + len(m.data) // 6),
-                topic_qos("state"))
-            c.spin_until(lambda: sub.get_publisher_count() > 0, 30.0)
+            analysis: dict[str, str] = {}
+
+            def on_diagnostics(msg: DiagnosticArray) -> None:
+                for st in msg.status:
+                    if st.name.endswith("seesaw_analysis"):
+                        analysis.update({kv.key: kv.value for kv in st.values})
+
+            c.node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics,
+                                       topic_qos("/diagnostics"))
             c.wait_for_wind_node()
             c.wait_for_simulator_ready()  # discovery done: what follows is the experiment
             ready = time.perf_counter()
             answer = c.send({"action": "start", "name": "bench", "profile": PROFILE})
             c.wait_finished(timeout=600)
-            expected = int(round(answer["end"] * 8))  # 8 samples per tau
-            c.spin_until(lambda: len(c.plateaus) >= answer["levels"]
-                         and got["samples"] >= expected, 60.0)
+            c.spin_until(lambda: len(c.plateaus) >= answer["levels"], 60.0)
             done = time.perf_counter()
+            expected = int(round(answer["end"] * 8))  # 8 samples per tau
+            c.spin_until(lambda: int(analysis.get("received/samples", 0)) >= expected, 10.0)
     return {"startup_s": ready - wall0, "experiment_wall_s": done - ready,
             "total_wall_s": time.perf_counter() - wall0, "tau": answer["end"],
-            "samples_received": got["samples"], "plateaus": len(c.plateaus),
+            "samples_expected": expected,
+            "samples_received": int(analysis.get("received/samples", 0)),
+            "plateaus": len(c.plateaus),
             "boundaries": [round(e["u"], 4) for e in c.events if e["type"] == "boundary"]}
 
 

@@ -55,6 +55,7 @@ class AnalysisNode(Node):
         self.create_subscription(Float64MultiArray, "state", self._on_state, topic_qos("state"))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.received = 0
+        self.samples = 0
         self.sent = {"analysis/estimate": 0, "analysis/events": 0, "analysis/plateaus": 0,
                      "/diagnostics": 0}
         self._last_diag = 0.0
@@ -83,6 +84,7 @@ class AnalysisNode(Node):
     def _on_state(self, msg: Float64MultiArray) -> None:
         s = state_samples(msg)
         self.received += 1
+        self.samples += len(s)
         self._publish(self.stream.feed(s))
         if not len(s):
             return
@@ -126,6 +128,7 @@ class AnalysisNode(Node):
                   "amplitude": f"{lt.amplitude:.6g}", "frequency": f"{lt.frequency:.6g}",
                   "growth_rate": f"{lt.growth_rate:.6g}", "u": f"{lt.u:.6g}",
                   "t": f"{lt.t:.6g}", "received/state": self.received,
+                  "received/samples": self.samples,
                   **{f"sent/{k}": v for k, v in self.sent.items()}}
         text = f"{state.value}" + (" (oscillation growing or galloping)" if galloping else "")
         self.pub_diag.publish(diagnostic(self, level=level, message=text, values=values))
