@@ -94,8 +94,9 @@ class _SlopeWindow:
     """Least-squares slope of ln(value) against t over a trailing time window.
 
     Called once per cycle on windows of tens of cycles; the points live in numpy
-    buffers and the fit runs compiled (numba), about 1 us a call where Python float
-    sums took 30 us.
+    buffers and the fit runs compiled (numba). With Python float sums this fit was two
+    thirds of the analysis: the pipeline experiment (912 000 samples, 18 000 cycles)
+    took 0.46 s to analyse, now 0.16 s.
     """
 
     def __init__(self, width: float, min_points: int) -> None:
