@@ -62,7 +62,9 @@ def pipeline() -> dict:
             c.node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics,
                                        topic_qos("/diagnostics"))
             c.wait_for_wind_node()
-            c.wait_for_simulator_ready()  # discovery done: what follows is the experiment
+            c.wait_for_simulator_ready()
+            # Discovery done, down to the topics followed: what follows is the experiment.
+            c.wait_for_publishers(("wind/status", "wind/progress", "analysis/plateaus"))
             ready = time.perf_counter()
             answer = c.send({"action": "start", "name": "bench", "profile": PROFILE})
             c.wait_finished(timeout=600)

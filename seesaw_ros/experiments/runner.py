@@ -24,6 +24,9 @@ from seesaw_ros.experiments.spec import ExperimentSpec
 from seesaw_ros.launcher import Rig
 
 RIG_NODES = ("recorder", "simulator", "wind", "analysis")
+#: Topics the runner follows: matched before the experiment starts (and its clock).
+FOLLOWED = ("wind/status", "wind/progress", "simulator/status", "analysis/plateaus",
+            "analysis/events", "recorder/status")
 #: Nodes of the rig that subscribe to ``state`` (the simulator waits for them).
 STATE_SUBSCRIBERS = 2
 BAG_DIR, COMPARE_DIR, LOG_DIR, RESULT_FILE = "bag", "compare", "logs", "experiment.json"
@@ -136,10 +139,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
     """Send the experiment, follow it to its end; returns what the client received."""
     # The in-process client discovers localhost-only, like the node processes.
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    from std_msgs.msg import String
-
     from seesaw_ros.nodes.client import RigClient, RigClientError
-    from seesaw_ros.nodes.common import topic_qos
 
     def alive() -> None:
         failed = rig.failed()
@@ -148,11 +148,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
             raise ExperimentError(msg)
 
     with RigClient(namespace, name="seesaw_experiment") as c:
-        recorder: list[dict] = []
-        c.node.create_subscription(String, "recorder/status",
-                                   lambda m: recorder.append(json.loads(m.data)),
-                                   topic_qos("recorder/status"))
-
+        recorder = c.recorder
         def wait(done: Callable[[], bool], seconds: float, what: str) -> None:
             deadline = time.monotonic() + seconds
             while not c.spin_until(done, min(0.5, max(0.0, deadline - time.monotonic()))):
@@ -166,6 +162,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         try:
             c.wait_for_wind_node(STARTUP_TIMEOUT)
             c.wait_for_simulator_ready(STARTUP_TIMEOUT)
+            c.wait_for_publishers(FOLLOWED, STARTUP_TIMEOUT)
         except RigClientError as exc:
             raise ExperimentError(f"{spec.name}: {exc}") from None
         timings["startup"] = time.perf_counter() - t_start

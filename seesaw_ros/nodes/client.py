@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.subscription import Subscription
 from std_msgs.msg import Float64MultiArray, String
 
 from seesaw_ros.errors import SeesawError
@@ -39,20 +40,19 @@ class RigClient:
         self.recorder: list[dict] = []
         self.sim_status: dict | None = None
         self.estimate: dict | None = None
-        sub = self.node.create_subscription
-        sub(String, "wind/status", lambda m: self.status.append(json.loads(m.data)),
-            topic_qos("wind/status"))
-        sub(String, "wind/progress", lambda m: self.progress.append(json.loads(m.data)),
-            topic_qos("wind/progress"))
-        sub(String, "analysis/events", lambda m: self.events.append(json.loads(m.data)),
-            topic_qos("analysis/events"))
-        sub(String, "analysis/plateaus", lambda m: self.plateaus.append(json.loads(m.data)),
-            topic_qos("analysis/plateaus"))
-        sub(String, "simulator/status", self._on_sim_status, topic_qos("simulator/status"))
-        sub(String, "recorder/status", lambda m: self.recorder.append(json.loads(m.data)),
-            topic_qos("recorder/status"))
-        sub(Float64MultiArray, "analysis/estimate", self._on_estimate,
-            topic_qos("analysis/estimate"))
+        self._subs: dict[str, Subscription] = {}
+
+        def sub(msg_type: type, topic: str, callback: Callable) -> None:
+            self._subs[topic] = self.node.create_subscription(msg_type, topic, callback,
+                                                              topic_qos(topic))
+
+        sub(String, "wind/status", lambda m: self.status.append(json.loads(m.data)))
+        sub(String, "wind/progress", lambda m: self.progress.append(json.loads(m.data)))
+        sub(String, "analysis/events", lambda m: self.events.append(json.loads(m.data)))
+        sub(String, "analysis/plateaus", lambda m: self.plateaus.append(json.loads(m.data)))
+        sub(String, "simulator/status", self._on_sim_status)
+        sub(String, "recorder/status", lambda m: self.recorder.append(json.loads(m.data)))
+        sub(Float64MultiArray, "analysis/estimate", self._on_estimate)
         self._pub = self.node.create_publisher(String, "wind/command", topic_qos("wind/command"))
 
     def _on_sim_status(self, msg: String) -> None:
@@ -70,6 +70,28 @@ class RigClient:
                 return done()
             self._exec.spin_once(timeout_sec=min(0.05, left))
         return True
+
+    def wait_for_publishers(self, topics: Sequence[str], timeout: float = 30.0) -> None:
+        """Block until DDS has matched this client's subscription on each of ``topics``.
+
+        The ROS graph can list a node's publisher well before DDS has matched it with a
+        subscription here (a missed discovery announcement is repeated only every few
+        seconds). Until then nothing arrives, and a transient-local topic's whole history
+        comes at once when the match happens: an experiment timed from before the match
+        seemed to take 3 s longer.
+        """
+        unknown = sorted(set(topics) - set(self._subs))
+        if unknown:
+            msg = f"the client does not subscribe to {unknown} (it does to {sorted(self._subs)})"
+            raise RigClientError(msg)
+
+        def matched() -> bool:
+            return all(self._subs[t].get_publisher_count() > 0 for t in topics)
+
+        if not self.spin_until(matched, timeout):
+            missing = [t for t in topics if self._subs[t].get_publisher_count() == 0]
+            msg = f"no publisher matched {missing} within {timeout:g} s (is that node up?)"
+            raise RigClientError(msg)
 
     def wait_for_simulator_ready(self, timeout: float = 30.0) -> None:
         """Block until the simulator has every consumer matched (it then only needs wind)."""

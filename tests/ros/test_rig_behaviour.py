@@ -153,3 +153,17 @@ def test_a_command_after_an_open_ended_wind_starts_on_time_with_its_kick(tmp_pat
         # one carries psi' ~ 0.01 (the state was exactly at rest until then).
         assert np.all(before[:, 1:5] == 0.0) and np.all(after[0, 1:5] == 0.0)
         assert after[1, 2] == pytest.approx(0.01, rel=0.01)
+
+
+def test_client_waits_for_dds_matches_of_the_topics_it_follows(tmp_path):
+    """wait_for_publishers returns once DDS matched each named subscription, and names the
+    topics no node publishes (here no analysis node runs) when it gives up."""
+    from seesaw_ros.nodes.client import RigClientError
+
+    with running_rig(tmp_path, nodes=("wind",)) as (_, c):
+        c.wait_for_publishers(("wind/status", "wind/progress"), timeout=20.0)
+        assert c._subs["wind/progress"].get_publisher_count() == 1
+        with pytest.raises(RigClientError, match=r"analysis/plateaus"):
+            c.wait_for_publishers(("wind/progress", "analysis/plateaus"), timeout=1.0)
+        with pytest.raises(RigClientError, match=r"does not subscribe to \['state'\]"):
+            c.wait_for_publishers(("state",), timeout=1.0)
