@@ -26,6 +26,11 @@ The live-rig figures (`rig_figures`) run real node processes over localhost DDS:
   Zero loss is checked: the bag's state count equals the simulator's ``sent['state']``.
   This is the rate the whole rig sustains, simulator included; the recorder's own
   ceiling is nearer the ``write BagWriter`` core figures.
+- ``recorder ceiling``: the recorder alone (state only) flooded by a looping rate-0
+  replay of that bag for ~7 s: its received bytes per wall second from its
+  ``recorder/status``, zero loss checked against the replay's published count.
+- ``bare rosbags.Writer``: rosbags' Writer on the same state blocks, as many bytes as
+  the ceiling run wrote (the recorder's goal is >= 50 % of this).
 - ``replay``: the replay node (rate 0, state only) into a plain rclpy subscriber in
   this process that deserializes every block and counts its samples; timed from the
   first block received to the last (that first block is not counted), median of runs.
@@ -415,17 +420,27 @@ def _state_messages(bag: Path) -> list[Message]:
                 for m in b.messages(topics=[name])]
 
 
-def bare_write_figure(source: Path, workdir: Path, *, passes: int, repeats: int) -> Figure:
+def bare_write_figure(source: Path, workdir: Path, *, volume: int, repeats: int) -> Figure:
     """rosbags' own Writer (MCAP, no compression) on the rig's real state blocks.
 
-    The messages are those of the live-rig bag (8192 samples, 393 KB each), written
-    `passes` times over; best of `repeats`. This is what the recorder is measured against.
+    The messages are those of the live-rig bag (8192 samples, ~390 KB each), written as
+    many times over as it takes to reach `volume` bytes, the size of the bag the
+    recorder wrote: a few hundred MB fit the page cache and write at memory speed, a few
+    GB are held to the disk's speed by the kernel's dirty-page limits, for any writer.
+    Best of `repeats`, each after an `os.sync()`. The recorder is measured against this.
     """
     messages = _state_messages(source)
     _, _, samples = _state_counts(source)
+    passes = max(1, -(-volume // sum(len(m.data) for m in messages)))
     workload = Workload("state8k", messages * passes)
-    best = min(_rosbags_writer(StoragePlugin.MCAP)(workload, _fresh(workdir, "bare"))
-               for _ in range(repeats))
+
+    def once() -> float:
+        path = _fresh(workdir, "bare")
+        os.sync()
+        return _rosbags_writer(StoragePlugin.MCAP)(workload, path)
+
+    best = min(once() for _ in range(repeats))
+    shutil.rmtree(workdir / "bare", ignore_errors=True)
     return Figure("bare rosbags.Writer mcap", len(workload.messages), samples * passes,
                   workload.payload_bytes, best,
                   f"the rig's state blocks ({workload.payload_bytes / len(workload.messages) / 1e3:.0f}"
@@ -547,8 +562,11 @@ def rig_figures(*, repeats: int, compression: str = "") -> list[Figure]:
         replay = replay._replace(note=f"{replay.note}; median of {len(replays)} runs "
                                       f"({replays[0].samples_per_s:.3g}.."
                                       f"{replays[-1].samples_per_s:.3g} samples/s)")
+        os.sync()
         ceiling = recorder_ceiling_figure(bag, workdir)
-        bare = bare_write_figure(bag, workdir, passes=3, repeats=repeats)
+        volume = _bag_bytes(workdir / "ceiling")
+        shutil.rmtree(workdir / "ceiling")
+        bare = bare_write_figure(bag, workdir, volume=volume, repeats=repeats)
         return [rec, ceiling, bare, replay, *export_figures(bag, workdir, repeats=repeats)]
     finally:
         shutil.rmtree(workdir, ignore_errors=True)
