@@ -33,15 +33,16 @@ NODES = {
 DEFAULT_NODES = ("simulator", "wind", "analysis")
 
 
-#: Fast DDS profile of every rig process: reliable writers repair a sample a reader missed
-#: within 50 ms instead of Fast DDS's 3 s heartbeat (the file says why).
+#: Fast DDS profile of every rig process: participants announce themselves every 0.5 s
+#: and reliable writers send heartbeats every 50 ms, Fast DDS's 3 s for both being what
+#: made a rig take 3.7 s to come up and a missed sample wait (the file says more).
 FASTDDS_PROFILE = Path(__file__).with_name("fastdds_profile.xml")
 
 
 def use_fastdds_profile(env: MutableMapping[str, str]) -> None:
     """Point ``FASTDDS_DEFAULT_PROFILES_FILE`` at :data:`FASTDDS_PROFILE` unless set.
 
-    A user's own profile file wins; it then decides the heartbeat period too.
+    A user's own profile file wins; it then decides these timings too.
     """
     env.setdefault("FASTDDS_DEFAULT_PROFILES_FILE", str(FASTDDS_PROFILE))
 

@@ -52,12 +52,24 @@ def test_rig_processes_get_the_fastdds_profile_unless_the_user_has_one():
 
     env = rig_environment(base={})
     assert env["FASTDDS_DEFAULT_PROFILES_FILE"] == str(FASTDDS_PROFILE)
-    # The file ships with the package and sets the writers' heartbeat period, nothing else.
+    # The file ships with the package: the writers' heartbeat period and the participants'
+    # announcement timing, nothing about transports, peers or multicast (the localhost
+    # rule stays with ROS_AUTOMATIC_DISCOVERY_RANGE).
     ns = {"d": "http://www.eprosima.com"}
     root = ET.parse(FASTDDS_PROFILE).getroot()
-    period = root.find("d:profiles/d:data_writer/d:times/d:heartbeat_period", ns)
-    assert (period.findtext("d:sec", namespaces=ns), period.findtext("d:nanosec", namespaces=ns)) \
-        == ("0", "50000000")
-    assert root.find("d:profiles/d:participant", ns) is None
+
+    def duration(path: str) -> tuple[str, str]:
+        node = root.find(path, ns)
+        return node.findtext("d:sec", namespaces=ns), node.findtext("d:nanosec", namespaces=ns)
+
+    assert duration("d:profiles/d:data_writer/d:times/d:heartbeat_period") == ("0", "50000000")
+    disc = "d:profiles/d:participant/d:rtps/d:builtin/d:discovery_config"
+    assert duration(f"{disc}/d:leaseAnnouncement") == ("0", "500000000")
+    assert root.findtext(f"{disc}/d:initialAnnouncements/d:count", namespaces=ns) == "20"
+    rtps = root.find("d:profiles/d:participant/d:rtps", ns)
+    assert [c.tag.split("}")[1] for c in rtps] == ["builtin"]
+    assert [c.tag.split("}")[1] for c in rtps.find("d:builtin", ns)] == ["discovery_config"]
+    assert sorted(c.tag.split("}")[1] for c in root.find(disc, ns)) == [
+        "initialAnnouncements", "leaseAnnouncement"]
     own = rig_environment(base={"FASTDDS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"})
     assert own["FASTDDS_DEFAULT_PROFILES_FILE"] == "/etc/mine.xml"
