@@ -184,9 +184,11 @@ class WindNode(Node):
             self._publish(self.pub_progress, "wind/progress", {
                 "event": "level", "name": self.name, "index": self.level,
                 "levels": len(plateaus), "u": p.u, "leg": p.leg, "t": p.t0})
-        # The simulator stops on its last sample at or before the end.
+        # Finished once the simulator is idle on its last sample (at or before the end),
+        # not when /clock reaches the end: the last block would still be on its way, and
+        # a client told 'finished' could see the simulator still running.
         idle = self.sim_idle_at is not None and self.sim_idle_at >= self.end - 1.0
-        if t >= self.end or idle:
+        if idle:
             self.finished = True
             self._publish(self.pub_progress, "wind/progress", {
                 "event": "finished", "name": self.name, "t": t, "u": self.u_applied})

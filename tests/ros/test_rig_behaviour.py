@@ -69,7 +69,9 @@ def test_bad_commands_and_parameters_are_rejected_while_the_experiment_runs(tmp_
         end = c.wait_finished(timeout=120)
         assert end["event"] == "finished" and end["name"] == "keep"
         assert not [p for p in c.progress if p["event"] in ("replaced", "stopped")]
-        assert c.sim_status["state"] == "idle"
+        # 'finished' follows the simulator's idle status, but this client may run the
+        # progress callback first when both are ready in the same wake-up.
+        assert c.spin_until(lambda: c.sim_status["state"] == "idle", 5.0), c.sim_status
         assert c.sim_status["params"]["beta2"] == 0.028
 
 
