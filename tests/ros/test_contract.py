@@ -217,6 +217,7 @@ class Probe:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.received: dict[str, list[Any]] = {t.name: [] for t in topics.TOPICS}
+        self.subscriptions: dict[str, Any] = {}
 
     def subscribe(self, name: str, sink: list[Any], *, depth: int | None = None) -> None:
         from seesaw_ros.nodes.common import qos
@@ -228,8 +229,8 @@ class Probe:
                 sink.append(json.loads(m.data))
         else:
             keep = sink.append
-        self.node.create_subscription(interface(spec.msgtype), fqn(name, self.ns),
-                                      keep, qos(q))
+        self.subscriptions[name] = self.node.create_subscription(
+            interface(spec.msgtype), fqn(name, self.ns), keep, qos(q))
 
     def spin_until(self, done: Callable[[], bool], what: str) -> None:
         deadline = time.monotonic() + PATIENCE
@@ -350,6 +351,12 @@ def _run_live(ns: str, log_dir: Path) -> LiveRig:
         probe.spin_until(lambda: alive() and settled(), "the rig's endpoints to settle")
         probe.spin_until(lambda: alive() and command.get_subscription_count() > 0,
                          "the wind node to match wind/command")
+        # The graph lists a publisher before DDS has matched it with the probe's
+        # subscription; the simulator does not wait for the probe, so without this the
+        # probe could miss the first experiment's blocks (seen on a loaded machine).
+        probe.spin_until(lambda: alive() and all(
+            probe.subscriptions[t.name].get_publisher_count() > 0 for t in topics.TOPICS),
+            "DDS to match the probe's subscriptions")
         got = probe.received
         progress = got["wind/progress"]
 
