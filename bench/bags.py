@@ -63,7 +63,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from seesaw_ros.bag import BagWriter, export_state, open_bag, serialize
+from seesaw_ros.bag import Bag, BagWriter, export_state, open_bag, serialize
 from seesaw_ros.bag.typestore import typestore
 
 #: The paper's restabilization experiment (Q = 1.022), as in ``bag make-examples``.
@@ -281,11 +281,16 @@ def _bag_bytes(bag: Path) -> int:
     return sum(p.stat().st_size for p in bag.iterdir() if p.is_file())
 
 
+def _state_topic(b: Bag) -> str:
+    """The name of a rig bag's state topic (``.../state``, Float64MultiArray)."""
+    return next(n for n, t in b.topics.items()
+                if n.rsplit("/", 1)[-1] == "state" and t.msgtype.endswith("Float64MultiArray"))
+
+
 def _state_counts(bag: Path) -> tuple[str, int, int]:
     """(recorded state topic, state messages, state samples) of a rig bag."""
     with open_bag(bag) as b:
-        name = next(n for n, t in b.topics.items()
-                    if n.rsplit("/", 1)[-1] == "state" and t.msgtype.endswith("Float64MultiArray"))
+        name = _state_topic(b)
         messages = samples = 0
         for message in b.messages(topics=[name]):
             messages += 1
@@ -296,7 +301,7 @@ def _state_counts(bag: Path) -> tuple[str, int, int]:
 def record_figure(workdir: Path, *, compression: str = "", timeout: float = 600.0) -> Figure:
     """Recorder throughput on the paper sweep, with zero loss checked; bag at workdir/rec."""
     from seesaw_ros.launcher import Rig
-    from seesaw_ros.nodes.client import RigClient
+    from seesaw_ros.nodes.client import RigClient, RigClientError
 
     bag = workdir / "rec"
     ns = _namespace("rec")
@@ -326,12 +331,10 @@ def record_figure(workdir: Path, *, compression: str = "", timeout: float = 600.
                 raise RigBenchError(f"the wind node refused the sweep: {answer}")
             c.wait_finished(timeout=timeout, start=start)
             wall = time.perf_counter() - t0
-            if not c.spin_until(lambda: (c.sim_status or {}).get("state") == "idle", 30.0):
-                raise RigBenchError(f"the simulator did not go idle: {c.sim_status}")
-            # The first 'idle' status precedes the end-of-schedule block; wait for 2 more.
-            first = c.sim_status["sent"]["simulator/status"]
-            c.spin_until(lambda: c.sim_status["sent"]["simulator/status"] >= first + 2, 10.0)
-            sent = int(c.sim_status["sent"]["state"])
+            try:
+                sent = int(c.wait_for_final_counts(30.0)["sent"]["state"])
+            except RigClientError as exc:
+                raise RigBenchError(str(exc)) from None
             c.spin_until(lambda: bool(rec) and rec[-1]["received"]["state"] >= sent, 30.0)
     finally:
         codes = rig.stop()
@@ -414,8 +417,7 @@ def replay_figure(bag: Path, workdir: Path, *, timeout: float = 300.0) -> Figure
 def _state_messages(bag: Path) -> list[Message]:
     """The bag's state messages, raw, as a workload for the bare writer."""
     with open_bag(bag) as b:
-        name = next(n for n, t in b.topics.items()
-                    if n.rsplit("/", 1)[-1] == "state" and t.msgtype.endswith("Float64MultiArray"))
+        name = _state_topic(b)
         return [Message(name, m.msgtype, m.timestamp_ns, bytes(m.data))
                 for m in b.messages(topics=[name])]
 

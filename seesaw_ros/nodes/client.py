@@ -143,6 +143,22 @@ class RigClient:
             raise RigClientError(msg)
         return self.progress[shown - 1]
 
+    def wait_for_final_counts(self, timeout: float = 20.0) -> dict:
+        """The simulator's status with its final ``sent`` counts, once it is idle at the end.
+
+        The first 'idle' status goes out just before the end-of-schedule block; this waits
+        for two more, the periodic (1 s) ones, whose counts include every block.
+        """
+        if not self.spin_until(lambda: (self.sim_status or {}).get("state") == "idle", timeout):
+            msg = f"the simulator did not go idle within {timeout:g} s: {self.sim_status}"
+            raise RigClientError(msg)
+        first = self.sim_status["sent"]["simulator/status"]
+        if not self.spin_until(
+                lambda: self.sim_status["sent"]["simulator/status"] >= first + 2, 10.0):
+            msg = "the simulator sent no status after going idle"
+            raise RigClientError(msg)
+        return dict(self.sim_status)
+
     def node_names(self) -> list[tuple[str, str]]:
         """(namespace, name) of every node in the graph."""
         return [(ns, n) for n, ns in self.node.get_node_names_and_namespaces()]

@@ -25,12 +25,7 @@ def live(tmp_path_factory):
         # The recorder must have matched the state publisher before any state flows.
         assert c.spin_until(lambda: c.node.count_subscribers("state") >= 2, 20.0)
         run_experiment(c, STAIRCASE)
-        assert c.spin_until(lambda: (c.sim_status or {}).get("state") == "idle", 20.0)
-        # The first 'idle' status goes out just before the end-of-schedule marker block;
-        # the periodic (1 s) status after it has the final counts.
-        first = c.sim_status["sent"]["simulator/status"]
-        assert c.spin_until(lambda: c.sim_status["sent"]["simulator/status"] >= first + 2, 10.0)
-        status = dict(c.sim_status)
+        status = c.wait_for_final_counts()
         events, plateaus = list(c.events), list(c.plateaus)
         sent = status["sent"]["state"]
         assert c.spin_until(lambda: recorder and recorder[-1]["received"]["state"] >= sent, 10.0)
@@ -187,10 +182,7 @@ def test_sqlite3_zstd_split_recording_keeps_every_state_block(tmp_path):
         answer = c.send({"action": "start", "name": "split", "profile": STAIRCASE}, timeout=30)
         assert answer["accepted"], answer
         c.wait_finished(timeout=120, start=start)
-        assert c.spin_until(lambda: (c.sim_status or {}).get("state") == "idle", 20.0)
-        first = c.sim_status["sent"]["simulator/status"]
-        assert c.spin_until(lambda: c.sim_status["sent"]["simulator/status"] >= first + 2, 10.0)
-        sent = c.sim_status["sent"]["state"]
+        sent = c.wait_for_final_counts()["sent"]["state"]
     files = sorted(bag.glob("*.db3"))
     assert len(files) >= 3, files
     with AnyReader([bag]) as reader:

@@ -34,10 +34,7 @@ def recorded(tmp_path_factory):
         answer = c.send({"action": "start", "name": "options", "profile": STAIRCASE}, timeout=30)
         assert answer["accepted"], answer
         c.wait_finished(timeout=120, start=start)
-        assert c.spin_until(lambda: (c.sim_status or {}).get("state") == "idle", 20.0)
-        first = c.sim_status["sent"]["simulator/status"]
-        assert c.spin_until(lambda: c.sim_status["sent"]["simulator/status"] >= first + 2, 10.0)
-        sent = c.sim_status["sent"]["state"]
+        sent = c.wait_for_final_counts()["sent"]["state"]
         # Let the recorder's backlog drain before the rig stops.
         assert c.spin_until(lambda: bool(recorder) and recorder[-1]["received"]["state"] >= sent,
                             60.0), (recorder[-1:], sent)
