@@ -87,6 +87,15 @@ def _leg_handles() -> list[Line2D]:
             for leg, m in _LEG_MARKER.items()]
 
 
+def _finish_with_legs(fig, ax, path: Path) -> Path:
+    """Grid, the legend (plus the up/down leg markers) outside on the right, saved PNG."""
+    ax.grid(alpha=0.3)
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + _leg_handles(), fontsize=8, loc="upper left",
+              bbox_to_anchor=(1.01, 1.0))
+    return _save(fig, path)
+
+
 def amplitude_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
     """Measured plateau amplitudes (filled: saturated) with A(U) (3.43) and A0(U) (3.44)."""
     fig, ax = plt.subplots(figsize=(SIZE[0] + 3.0, SIZE[1]))
@@ -119,11 +128,7 @@ def amplitude_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
     ax.set_ylabel("steady amplitude of psi (scaled, (2.19))")
     ax.set_title("Plateau amplitudes vs slow-flow theory (filled: saturated, hollow: not)")
     ax.set_ylim(bottom=0.0)
-    ax.grid(alpha=0.3)
-    handles, _ = ax.get_legend_handles_labels()
-    ax.legend(handles=handles + _leg_handles(), fontsize=8, loc="upper left",
-              bbox_to_anchor=(1.01, 1.0))
-    return _save(fig, path)
+    return _finish_with_legs(fig, ax, path)
 
 
 def growth_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
@@ -147,11 +152,7 @@ def growth_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
     ax.set_ylabel("growth rate sigma (1/tau)")
     ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
     ax.set_title("Growth rate of the trivial state: measured vs theory")
-    ax.grid(alpha=0.3)
-    handles, _ = ax.get_legend_handles_labels()
-    ax.legend(handles=handles + _leg_handles(), fontsize=8, loc="upper left",
-              bbox_to_anchor=(1.01, 1.0))
-    return _save(fig, path)
+    return _finish_with_legs(fig, ax, path)
 
 
 def boundary_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
