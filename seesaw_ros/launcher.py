@@ -190,6 +190,8 @@ class Rig:
     def stop(self, *, timeout: float = 10.0) -> dict[str, int]:
         """SIGINT every node (reverse start order), then SIGTERM, then SIGKILL stragglers.
 
+        A node that outlives SIGTERM first gets SIGUSR1, on which it prints the stack of
+        each of its threads (to its log), so that the kill leaves a trace of where it hung.
         Returns the exit code of each node.
         """
         for name in reversed(list(self.procs)):
@@ -204,6 +206,8 @@ class Rig:
             if not _wait(p, timeout):
                 p.terminate()
                 if not _wait(p, 3.0):
+                    p.send_signal(signal.SIGUSR1)
+                    _wait(p, 1.0)
                     p.kill()
                     p.wait()
             codes[name] = p.returncode

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import array
+import faulthandler
 import json
 import os
 import signal
@@ -133,6 +134,9 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
         stop["now"] = True
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    # SIGUSR1 prints every thread's Python stack to stderr, from the C signal handler, so
+    # it works even in a node that is stuck: the launcher sends it before it kills one.
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     node = None
     executor: Executor | None = None
     try:
