@@ -8,6 +8,7 @@ import json
 import os
 import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -118,6 +119,48 @@ def node_executor() -> Executor:
     return EventsExecutor()
 
 
+class SignalWake:
+    """Wakes the executor as soon as SIGINT or SIGTERM arrives.
+
+    Python runs a signal handler only between bytecodes of the main thread, and that thread
+    waits inside the executor (rclpy's C++ events queue, or rcl_wait). Those waits take
+    CLOCK_REALTIME deadlines, so when the clock steps back they stall: setting it back 20 s
+    delayed an analysis node's exit after SIGINT by 20.2 s, with either executor. Analysis
+    nodes that hung after SIGINT (one in CI, killed by the launcher; two in about 600
+    shutdowns under load here) showed the same picture under gdb: the 0.1 s wait and the 1
+    Hz timer's wait both pending, no CPU used (a clock step explains it; none was caught in
+    the act). Python's C-level handler writes each signal to the wakeup fd at once, whatever
+    the main thread is doing; this thread reads it and wakes the executor, which ends its
+    wait (0.4-0.7 s to exit after the same 20 s step).
+    """
+
+    def __init__(self, executor: Executor, stop: dict) -> None:
+        self._read, self._write = os.pipe()
+        os.set_blocking(self._write, False)
+        self._previous_fd = signal.set_wakeup_fd(self._write, warn_on_full_buffer=False)
+        self._lock = threading.Lock()
+        self._executor: Executor | None = executor
+        self._thread = threading.Thread(target=self._watch, args=(stop,), daemon=True,
+                                        name="seesaw-signal-wake")
+        self._thread.start()
+
+    def _watch(self, stop: dict) -> None:
+        if os.read(self._read, 1):  # b"" once close() has closed the write end
+            stop["now"] = True
+            with self._lock:
+                if self._executor is not None:
+                    self._executor.wake()
+
+    def close(self) -> None:
+        """Restore the previous wakeup fd and end the thread; no wake after this."""
+        signal.set_wakeup_fd(self._previous_fd)
+        with self._lock:
+            self._executor = None
+        os.close(self._write)
+        self._thread.join()
+        os.close(self._read)
+
+
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
     """Init rclpy, build the node, spin until Ctrl-C or SIGTERM, shut down cleanly.
 
@@ -139,8 +182,10 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
     faulthandler.register(signal.SIGUSR1, all_threads=True)
     node = None
     executor: Executor | None = None
+    wake: SignalWake | None = None
     try:
         executor = node_executor()
+        wake = SignalWake(executor, stop)
         node = factory()
         executor.add_node(node)
         while not stop["now"] and rclpy.ok():
@@ -151,6 +196,8 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
     except ExternalShutdownException:
         pass
     finally:
+        if wake is not None:
+            wake.close()
         if node is not None:
             close = getattr(node, "close", None)
             if close is not None:
