@@ -26,9 +26,11 @@ def test_two_identical_runs_record_identical_state(tmp_path):
         params = {"simulator": {"q": 1.022, "batch_size": 4096 * (i + 1)}}
         with running_rig(tmp_path / str(i), parameters=params, collect_state=True) as (_, c):
             answer = run_experiment(c, SWEEP)
-            c.spin_until(lambda: False, 0.5)
+            # The last state blocks may land after 'finished' (another topic).
+            n = int(answer["end"]) * 8
+            c.spin_until(lambda c=c, n=n: len(samples(c)) >= n, 20.0)
             runs.append(samples(c))
-    assert runs[0].shape == (int(answer["end"]) * 8, 6)
+    assert runs[0].shape == (n, 6)
     assert np.array_equal(runs[0], runs[1])
 
 
@@ -145,7 +147,9 @@ def test_a_command_after_an_open_ended_wind_starts_on_time_with_its_kick(tmp_pat
         assert answer["accepted"]
         t0 = answer["t"]
         c.wait_finished(timeout=60)
-        c.spin_until(lambda: False, 0.5)
+        # 'finished' and the state blocks travel on different topics: on a loaded machine
+        # the last blocks can still be on their way, so wait for the sample at the end.
+        c.spin_until(lambda: samples(c)[-1, 0] >= t0 + 500.0 - 1e-9, 20.0)
         rows = samples(c)
         assert np.all(np.diff(rows[:, 0]) > 0)
         before, after = rows[rows[:, 0] < t0], rows[rows[:, 0] >= t0]
