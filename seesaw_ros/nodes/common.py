@@ -127,11 +127,11 @@ class SignalWake:
     CLOCK_REALTIME deadlines, so when the clock steps back they stall: setting it back 20 s
     delayed an analysis node's exit after SIGINT by 20.2 s, with either executor. Analysis
     nodes that hung after SIGINT (one in CI, killed by the launcher; two in about 600
-    shutdowns under load here) showed the same picture under gdb: the 0.1 s wait and the 1
-    Hz timer's wait both pending, no CPU used (a clock step explains it; none was caught in
-    the act). Python's C-level handler writes each signal to the wakeup fd at once, whatever
-    the main thread is doing; this thread reads it and wakes the executor, which ends its
-    wait (0.4-0.7 s to exit after the same 20 s step).
+    shutdowns under load here) showed the same picture under py-spy and gdb: the 0.1 s wait
+    and the 1 Hz timer's wait both pending, no CPU used (a clock step explains it; none was
+    caught in the act). Python's C-level handler writes each signal to the wakeup fd at
+    once, whatever the main thread is doing; this thread reads it and wakes the executor,
+    which ends its wait (0.4-0.7 s to exit after the same 20 s step).
     """
 
     def __init__(self, executor: Executor, stop: dict) -> None:
