@@ -51,6 +51,7 @@ ESTIMATE_COLUMNS = ("t", "u", "amplitude", "frequency", "growth_rate", "state")
 
 SIMULATOR, WIND, ANALYSIS = "seesaw_simulator", "seesaw_wind", "seesaw_analysis"
 RECORDER = "seesaw_recorder"
+REPLAY = "seesaw_replay"
 
 TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec("/clock", "rosgraph_msgs/msg/Clock", CLOCK_QOS, SIMULATOR),
@@ -82,6 +83,7 @@ SERVICES: tuple[ServiceSpec, ...] = (
     ServiceSpec("simulator/reset", "std_srvs/srv/Trigger", SIMULATOR),
     ServiceSpec("simulator/pause", "std_srvs/srv/SetBool", SIMULATOR),
     ServiceSpec("simulator/kick", "std_srvs/srv/Trigger", SIMULATOR),
+    ServiceSpec("replay/pause", "std_srvs/srv/SetBool", REPLAY),
 )
 
 

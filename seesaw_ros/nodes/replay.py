@@ -69,7 +69,8 @@ class ReplayNode(Node):
     selects recorded topics by relative or recorded name; ``remap`` renames them
     (``old:=new``, on relative names). ``start_offset`` (tau) skips the start of the bag.
     ``wait_for_subscribers`` names topics that must have ``min_subscribers`` subscribers
-    before playback begins. Service ``replay/pause`` (std_srvs/SetBool) pauses and resumes.
+    before playback begins. Service ``replay/pause`` (std_srvs/SetBool) pauses and resumes
+    and answers how many messages went out (msgs_docs/services/replay__pause.md).
     ``progress`` (wall seconds, 0: none) is the period of the stdout progress lines.
     """
 
@@ -159,7 +160,8 @@ class ReplayNode(Node):
             elif self._wall0 is not None:
                 self._paused_at_elapsed = time.monotonic() - self._wall0
         resp.success = True
-        resp.message = "paused" if self.paused else "resumed"
+        # Nothing is published while paused, so the count is the exact stream prefix sent.
+        resp.message = f"{'paused' if self.paused else 'resumed'} after {self.published} messages"
         return resp
 
     def _ready(self) -> bool:

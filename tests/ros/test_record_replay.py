@@ -134,13 +134,26 @@ def test_record_and_replay_refuse_bad_input_with_exit_2(live, tmp_path):
 
 
 def test_paused_replay_holds_and_resumes_to_the_same_analysis(live, tmp_path):
-    """While replay/pause is set no state block arrives; the resumed run analyses the same."""
+    """While replay/pause is set no state block arrives; the resumed run analyses the same.
+
+    The pause answer says how many messages went out; the state blocks among that many
+    first messages of the replayed stream (bag order) are exactly what arrives, and then
+    nothing more while paused.
+    """
+    import re
+
     from std_srvs.srv import SetBool
 
+    from seesaw_ros.bag import open_bag
+
     _, bag, _, _, plateaus = live
+    replayed = ("state", "wind/schedule", "simulator/status")
     params = {"replay": {"bag": str(bag), "rate": 2000.0, "wait_for_subscribers": ["state"],
-                         "min_subscribers": 2,
-                         "topics": ["state", "wind/schedule", "simulator/status"]}}
+                         "min_subscribers": 2, "topics": list(replayed)}}
+    with open_bag(bag) as b:
+        names = [t for t in b.topics if t.endswith(tuple("/" + r for r in replayed))]
+        assert len(names) == len(replayed), sorted(b.topics)
+        is_state = [m.topic.endswith("/state") for m in b.messages(topics=names)]
     with running_rig(tmp_path, nodes=("analysis", "replay"), parameters=params,
                      collect_state=True) as (rig, c):
         pause = c.node.create_client(SetBool, "replay/pause")
@@ -153,14 +166,18 @@ def test_paused_replay_holds_and_resumes_to_the_same_analysis(live, tmp_path):
             return future.result().message
 
         assert c.spin_until(lambda: len(c.blocks) >= 1, 30.0)
-        assert call(True) == "paused"
-        c.spin_until(lambda: False, 0.3)  # let blocks already in flight land
-        held = len(c.blocks)
+        reply = call(True)
+        answer = re.fullmatch(r"paused after (\d+) messages", reply)
+        assert answer, reply
+        sent = int(answer.group(1))
+        assert 0 < sent < len(is_state)
+        held = sum(is_state[:sent])
+        assert c.spin_until(lambda: len(c.blocks) >= held, 20.0)  # those in flight land
         c.spin_until(lambda: False, 1.5)
         # Unpaused, about 1125 tau per block at rate 2000 would bring 2 or more blocks here.
         assert len(c.blocks) == held
         assert rig.procs["replay"].poll() is None
-        assert call(False) == "resumed"
+        assert call(False) == f"resumed after {sent} messages"
         assert c.spin_until(lambda: rig.procs["replay"].poll() is not None
                             and len(c.plateaus) >= len(plateaus), 60.0)
         assert rig.procs["replay"].returncode == 0
