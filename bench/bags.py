@@ -298,6 +298,18 @@ def _state_counts(bag: Path) -> tuple[str, int, int]:
     return name, messages, samples
 
 
+def _checked_recording(codes: dict[str, int], logs: Path, bag: Path, sent: int,
+                       sender: str) -> int:
+    """The state samples in ``bag``, once every node exited 0 and it holds all ``sent``
+    state blocks that ``sender`` reported."""
+    if any(code != 0 for code in codes.values()):
+        raise RigBenchError(f"rig nodes exited with {codes}; logs in {logs}")
+    _, in_bag, samples = _state_counts(bag)
+    if in_bag != sent:
+        raise RigBenchError(f"recorder lost state blocks: bag has {in_bag}, {sender} sent {sent}")
+    return samples
+
+
 def record_figure(workdir: Path, *, compression: str = "", timeout: float = 600.0) -> Figure:
     """Recorder throughput on the paper sweep, with zero loss checked; bag at workdir/rec."""
     from seesaw_ros.launcher import Rig
@@ -338,17 +350,12 @@ def record_figure(workdir: Path, *, compression: str = "", timeout: float = 600.
             c.spin_until(lambda: bool(rec) and rec[-1]["received"]["state"] >= sent, 30.0)
     finally:
         codes = rig.stop()
-    if any(code != 0 for code in codes.values()):
-        raise RigBenchError(f"rig nodes exited with {codes}; logs in {workdir / 'rec_logs'}")
-    _, state_messages, state_samples = _state_counts(bag)
-    if state_messages != sent:
-        msg = f"recorder lost state blocks: bag has {state_messages}, simulator sent {sent}"
-        raise RigBenchError(msg)
+    state_samples = _checked_recording(codes, workdir / "rec_logs", bag, sent, "simulator")
     with open_bag(bag) as b:
         total = b.message_count
     return Figure(f"recorder live rig mcap{' ' + compression if compression else ''}", total,
                   state_samples, _bag_bytes(bag), wall,
-                  f"zero loss: {state_messages} state blocks in bag == sent")
+                  f"zero loss: {sent} state blocks in bag == sent")
 
 
 def replay_figure(bag: Path, workdir: Path, *, timeout: float = 300.0) -> Figure:
@@ -445,8 +452,8 @@ def bare_write_figure(source: Path, workdir: Path, *, volume: int, repeats: int)
     shutil.rmtree(workdir / "bare", ignore_errors=True)
     return Figure("bare rosbags.Writer mcap", len(workload.messages), samples * passes,
                   workload.payload_bytes, best,
-                  f"the rig's state blocks ({workload.payload_bytes / len(workload.messages) / 1e3:.0f}"
-                  f" KB mean), "
+                  f"the rig's state blocks ("
+                  f"{workload.payload_bytes / len(workload.messages) / 1e3:.0f} KB mean), "
                   f"{passes} passes, best of {repeats}")
 
 
@@ -510,16 +517,12 @@ def recorder_ceiling_figure(source: Path, workdir: Path, *, seconds: float = 6.0
                 raise RigBenchError(f"recorder received {status[-1]['received']} of {sent}")
     finally:
         codes = rig.stop()
-    if any(code != 0 for code in codes.values()):
-        raise RigBenchError(f"nodes exited with {codes}; logs in {logs}")
-    _, in_bag, _ = _state_counts(bag)
-    if in_bag != sent:
-        raise RigBenchError(f"recorder lost state blocks: bag has {in_bag}, replay sent {sent}")
+    _checked_recording(codes, logs, bag, sent, "replay")
     (t0, n0, b0), (t1, n1, b1) = window[0], window[-1]
     _, per_pass, samples = _state_counts(source)
     return Figure("recorder ceiling (replay flood)", n1 - n0,
                   round((n1 - n0) * samples / per_pass), b1 - b0, t1 - t0,
-                  f"zero loss: {in_bag} blocks in bag == replay sent; samples at the "
+                  f"zero loss: {sent} blocks in bag == replay sent; samples at the "
                   "source's mean block size")
 
 
