@@ -149,6 +149,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
 
     with RigClient(namespace, name="seesaw_experiment") as c:
         recorder = c.recorder
+
         def wait(done: Callable[[], bool], seconds: float, what: str) -> None:
             deadline = time.monotonic() + seconds
             while not c.spin_until(done, min(0.5, max(0.0, deadline - time.monotonic()))):

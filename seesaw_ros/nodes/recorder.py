@@ -3,9 +3,10 @@
 Record timestamps are sim time. A state block is stamped with the time of its last
 sample, read from its CDR bytes, so its stamp does not depend on when it arrived; an
 empty block (the simulator's end marker) is stamped after the block it closes, so a bag
-read in timestamp order keeps it last. Other messages get the node clock (fed by ``/clock``); those that arrive before the first
-``/clock`` (latched ones) are held and written stamped at the first sim time seen, so a
-bag never contains time-0 stamps from a node that had not heard the clock yet.
+read in timestamp order keeps it last. Other messages get the node clock (fed by
+``/clock``); those that arrive before the first ``/clock`` (latched ones) are held and
+written stamped at the first sim time seen, so a bag never contains time-0 stamps from a
+node that had not heard the clock yet.
 """
 
 from __future__ import annotations
@@ -78,11 +79,11 @@ def block_stamp_ns(data: bytes, clock_ns: int, last_ns: int) -> int:
     """Record stamp of a state block in ns.
 
     A block with samples: the sim time of its last sample. An empty block (end marker, or
-    one the layout does not describe):
-    the node clock ``clock_ns``, but at least 1 ns after ``last_ns``, the stamp of the
-    state block before it (0: none yet). The clock comes on another topic and may lag the state; a
-    marker stamped before the block it closes would, read back in timestamp order, end
-    the run one block early and start a spurious second run with the last block.
+    one the layout does not describe): the node clock ``clock_ns``, but at least 1 ns
+    after ``last_ns``, the stamp of the state block before it (0: none yet). The clock
+    comes on another topic and may lag the state; a marker stamped before the block it
+    closes would, read back in timestamp order, end the run one block early and start a
+    spurious second run with the last block.
     """
     t = last_sample_time(data)
     if t is not None:
