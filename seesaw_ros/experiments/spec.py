@@ -22,6 +22,7 @@ from seesaw_ros.errors import (
 )
 from seesaw_ros.model.equations import VARIANTS
 from seesaw_ros.model.parameters import PRESETS, ModelParameters, from_mapping
+from seesaw_ros.textfile import read_text_file
 from seesaw_ros.wind.profiles import Profile, profile_from_dict
 
 #: Directory of the shipped experiment files.
@@ -126,11 +127,7 @@ def load_experiment(name_or_path: str | Path) -> ExperimentSpec:
     """
     path = experiment_path(name_or_path)
     label = path.name
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        msg = f"{label}: cannot read {str(path)!r}: {exc.strerror}"
-        raise ExperimentError(msg) from None
+    text = read_text_file(path, what=f"{label}: experiment file", error=ExperimentError)
     data = _parse_yaml(label, text)
     return spec_from_dict(data, name=path.stem, source=path)
 

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from seesaw_ros.errors import ParameterError, ParameterFileError
+from seesaw_ros.textfile import read_text_file
 
 #: Accepted spellings of a parameter name, mapped to the field that holds it.
 _ALIASES = {
@@ -223,11 +224,7 @@ def preset(name: str) -> ModelParameters:
 def read_mapping_file(path: str | Path) -> dict[str, Any]:
     """Read a YAML or JSON file holding one mapping."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        msg = f"cannot read parameter file {str(p)!r}: {exc.strerror}"
-        raise ParameterFileError(msg) from None
+    text = read_text_file(p, what="parameter file", error=ParameterFileError)
     try:
         if p.suffix.lower() == ".json":
             data = json.loads(text)

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from seesaw_ros.errors import WindSpecError
+from seesaw_ros.textfile import read_text_file
 from seesaw_ros.wind.schedule import Kick, Plateau, WindSchedule
 
 #: Largest wind accepted. With the paper's eps = 1.33e-3, beta1 = 1.285, c1 = -3 the
@@ -654,15 +655,7 @@ class CsvProfile:
                   ) -> CsvProfile:
         """Read a CSV file (see :meth:`from_text`); ``source`` records the path."""
         p = Path(path)
-        try:
-            size = p.stat().st_size
-            if size > MAX_CSV_BYTES:
-                msg = f"csv file '{p}' is {size} bytes, more than MAX_CSV_BYTES = {MAX_CSV_BYTES}"
-                raise WindSpecError(msg)
-            text = p.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            msg = f"csv file '{p}' cannot be read: {exc}"
-            raise WindSpecError(msg) from None
+        text = read_text_file(p, what="csv file", error=WindSpecError, limit=MAX_CSV_BYTES)
         return cls.from_text(text, source=str(p), kick=kick, ramp_in=ramp_in)
 
     @property

@@ -305,7 +305,7 @@ def test_csv_file_errors(tmp_path: Path) -> None:
         CsvProfile.from_path(tmp_path / "nope.csv")
     big = tmp_path / "big.csv"
     big.write_bytes(b"#" * (MAX_CSV_BYTES + 1))
-    with pytest.raises(WindSpecError, match=r"big\.csv' is \d+ bytes, more than MAX_CSV_BYTES"):
+    with pytest.raises(WindSpecError, match=r"big\.csv' is \d+ bytes; the limit is 2000000 bytes"):
         CsvProfile.from_path(big)
 
 
