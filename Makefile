@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
-# Localhost-only DDS discovery for everything make starts (DESIGN.md §6).
+# Localhost-only DDS discovery for everything make starts (README, "Network").
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
 .PHONY: demo test bench bags install clean

@@ -14,7 +14,7 @@ from typing import Any
 
 from seesaw_ros.launcher import use_fastdds_profile
 
-# Localhost-only discovery unless the user explicitly chose otherwise (DESIGN.md §6).
+# Localhost-only discovery unless the user explicitly chose otherwise (README, "Network").
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 # The rig's Fast DDS profile, read when rclpy first initializes in this process.
 use_fastdds_profile(os.environ)

@@ -9,14 +9,14 @@ key numbers next to the paper's.
 All quantities are the paper's dimensionless ones: U is the wind speed in units of the
 no-absorber galloping onset, Omega an angular frequency per unit of the nondimensional
 time tau, amplitudes are of the scaled rotation psi (= (R/d) times the angle). The
-paper's "Omega" labels of Figure 3 are Omega^2 values (DESIGN.md, erratum 2); the
+paper's "Omega" labels of Figure 3 are Omega^2 values (docs/model.md, erratum 2); the
 tables carry both.
 
 Figure 5 overlays steady amplitudes simulated with the rig's core (full model and the
 ``no_absorber`` variant) on the asymptotic curves (3.43)-(3.44). At Q = 1 the
 simulations gallop from just above the linear first instability (5.463), far below the
 asymptotic critical wind 10.17: (3.43) assumes an adiabatic absorber, which is doubtful
-when beta2^2 is of the order of eps (DESIGN.md, erratum 4).
+when beta2^2 is of the order of eps (docs/model.md, erratum 4).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ dA/deta = -(a/2) A + (b/2) A^3 with::
 
 It is derived from the reduced model (3.29)-(3.30) with a cubic C_N and assumes the
 absorber follows psi adiabatically, which is doubtful when beta2^2 is as small as eps
-(DESIGN.md, erratum 4); the linear analysis and the simulations are the judges.
+(docs/model.md, erratum 4); the linear analysis and the simulations are the judges.
 Amplitudes are in psi units, rates per unit tau unless named per eta.
 """
 

@@ -8,7 +8,7 @@ roots are found at once (numpy companion matrix) and then polished on the unexpa
 (3.28) with Brent's method.
 
 The paper's labels "Omega_1 = 1.005, Omega_2 = 1.018, Omega_3 = 1.06" for
-(Q, beta2) = (1.022, 0.028) are values of Omega^2 (DESIGN.md, erratum 2); the records
+(Q, beta2) = (1.022, 0.028) are values of Omega^2 (docs/model.md, erratum 2); the records
 carry both ``omega`` and ``omega_sq``.
 
 Every crossing of the imaginary axis by any mode is listed, with the direction in which
