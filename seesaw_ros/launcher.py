@@ -9,6 +9,7 @@ the launcher, which stops them in order) and die with the launcher if it is kill
 from __future__ import annotations
 
 import ctypes
+import json
 import os
 import signal
 import subprocess
@@ -99,6 +100,14 @@ def node_command(name: str, *, namespace: str = "/", params_file: str | None = N
 
 
 def _ros_value(value: object) -> str:
+    """``value`` in the YAML of a ``-p name:=value`` override, read back exactly as given.
+
+    A string is double-quoted (JSON string syntax is YAML's double-quoted style), so rcl
+    takes it as a string verbatim: unquoted, ``runs/x #1`` lost its comment, ``#x`` became
+    null, ``a: b`` and ``{...}`` became mappings and ``[`` a parse error.
+    """
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, (list, tuple)):

@@ -253,7 +253,8 @@ def export_topic(
             for c in names:
                 values = [row.get(c, np.nan) for row in rows]
                 if any(isinstance(v, (str, bytes)) for v in values):
-                    msg = f'{bag.path}: topic {topic!r} field {c!r} holds strings; use fmt="csv"'
+                    msg = (f'{bag.path}: topic {topic!r} field {c!r} holds strings; '
+                           'use --format csv (fmt="csv")')
                     raise BagError(msg)
                 dtype = np.int64 if c == "timestamp_ns" else np.float64
                 arrays[c] = np.asarray(values, dtype=dtype)

@@ -87,7 +87,7 @@ def check_storage_file(path: Path) -> None:
         if tail[-len(MAGIC) :] != MAGIC or tail[0] != OP_FOOTER:
             msg = (
                 f"{path}: MCAP file is truncated or was not closed (no footer, {size} bytes); "
-                "recover it with recover_bag"
+                "recover it with seesaw-rig bag recover"
             )
             raise BagError(msg)
     elif path.suffix == ".db3":
@@ -98,7 +98,7 @@ def check_storage_file(path: Path) -> None:
         if wal.exists() and wal.stat().st_size:
             msg = (
                 f"{path}: sqlite3 recording was not closed ({wal.name} holds unmerged commits); "
-                "recover it with recover_bag"
+                "recover it with seesaw-rig bag recover"
             )
             raise BagError(msg)
     else:
@@ -113,12 +113,15 @@ def _resolve(path: Path) -> tuple[list[Path], dict[str, Any] | None]:
     if path.is_file():
         check_storage_file(path)
         return [path], None
+    if not path.is_dir():
+        msg = f"{path}: not a bag (neither a directory nor a regular .mcap/.db3 file)"
+        raise BagError(msg)
     if not (path / METADATA_FILE).exists():
         found = storage_files(path)
         if found:
             msg = (
                 f"{path}: no {METADATA_FILE} beside {', '.join(p.name for p in found)}; "
-                "the recording was not closed; recover it with recover_bag"
+                "the recording was not closed; recover it with seesaw-rig bag recover"
             )
         else:
             msg = f"{path}: not a rosbag2 bag (no {METADATA_FILE} and no .mcap/.db3 files)"
@@ -152,6 +155,14 @@ class Bag:
         except Exception as exc:
             raise _wrap(path, exc) from exc
         self._conns = list(self._reader.connections)
+        for conn in self._conns:
+            if isinstance(conn.msgcount, bool) or not isinstance(conn.msgcount, int) or (
+                    conn.msgcount < 0):
+                self.close()
+                msg = (f"{path}: {METADATA_FILE} gives topic {conn.topic!r} a message_count of "
+                       f"{conn.msgcount!r}, not a count; recover the bag with seesaw-rig bag "
+                       "recover")
+                raise BagError(msg)
         if not allow_empty and self.message_count == 0:
             self.close()
             msg = f"{path}: bag holds no messages"

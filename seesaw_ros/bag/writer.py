@@ -156,7 +156,7 @@ def _looks_like_bag(path: Path) -> bool:
 def _prepare_directory(path: Path, *, overwrite: bool) -> None:
     if path.exists() or path.is_symlink():
         if not overwrite:
-            msg = f"{path}: exists already; pass overwrite=True to replace it"
+            msg = f"{path}: exists already; replace it with --overwrite (overwrite=True)"
             raise BagError(msg)
         if not path.is_dir() or path.is_symlink():
             msg = f"{path}: exists and is not a bag directory; refusing to replace it"

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from seesaw_ros import __version__
 from seesaw_ros.errors import SeesawError
@@ -14,9 +16,21 @@ from seesaw_ros.errors import SeesawError
 COMMANDS = ("simulate", "theory", "rig", "bag", "experiment", "demo", "figures", "compare")
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line (exit 2), pointing to ``--help``.
+
+    Sub-command parsers inherit the class, so this holds for every sub-command.
+    """
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``PROG: error: MESSAGE (see PROG --help)`` and exit with code 2."""
+        text = " ".join(message.split())
+        self.exit(2, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The full argument parser."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="seesaw-rig",
         description="Virtual wind-tunnel rig for a galloping seesaw oscillator with a tuned "
                     "absorber (Lumbantobing 2003).")
@@ -34,15 +48,54 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the process exit code (2 for a usage or input error)."""
-    args = build_parser().parse_args(argv)
+    """Entry point; returns the process exit code (2 for a usage or input error).
+
+    Every failure is one line on stderr: a usage error, a :class:`SeesawError`, an
+    :class:`OSError` (a path that cannot be written, a full disk) naming its file. A closed
+    stdout (``seesaw-rig bag info BAG | head -1``) ends the command quietly.
+    """
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:
+        return exc.code if isinstance(exc.code, int) else 2
+    except BrokenPipeError:  # --help into a closed pipe
+        _quiet_stdout()
+        return 0
+    name = " ".join(filter(None, (args.command, getattr(args, "bag_command", None))))
     try:
         return int(args.func(args) or 0)
     except SeesawError as exc:
-        print(f"seesaw-rig {args.command}: error: {exc}", file=sys.stderr)
+        _error(name, " ".join(str(exc).split()))
+        return 2
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 0
+    except OSError as exc:
+        where = f" {exc.filename!r}" if exc.filename else ""
+        _error(name, f"cannot use{where}: {exc.strerror or exc}")
+        return 2
+    except MemoryError:
+        _error(name, "out of memory; ask for a shorter run or fewer samples")
         return 2
     except KeyboardInterrupt:
         return 130
+
+
+def _error(command: str, text: str) -> None:
+    try:
+        print(f"seesaw-rig {command}: error: {text}", file=sys.stderr, flush=True)
+    except OSError:
+        pass
+
+
+def _quiet_stdout() -> None:
+    """After EPIPE on stdout: point it at /dev/null so the exit-time flush cannot fail."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

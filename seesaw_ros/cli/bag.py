@@ -14,8 +14,13 @@ from typing import Any, NamedTuple
 
 from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
-from seesaw_ros.errors import BagError, ExperimentError
+from seesaw_ros.cli.options import (
+    check_bag_output, non_empty, non_negative_float, number, ros_namespace, timeout_seconds,
+    writable_location,
+)
+from seesaw_ros.errors import BagError, ExperimentError, ParameterError
 from seesaw_ros.launcher import Rig, node_command, rig_environment
+from seesaw_ros.topics import recorded_topics
 
 
 class ExampleBag(NamedTuple):
@@ -47,7 +52,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the sub-commands."""
     rec = sub.add_parser("record", help="record the rig's topics to a bag (foreground)")
     rec.add_argument("output", help="bag directory to create")
-    rec.add_argument("--namespace", default="/", help="namespace of the rig to record")
+    rec.add_argument("--namespace", default="/", type=ros_namespace,
+                     help="namespace of the rig to record")
     rec.add_argument("--storage", choices=("mcap", "sqlite3"), default="mcap")
     rec.add_argument("--version", type=int, choices=(8, 9), default=9,
                      help="rosbag2 metadata version (default: %(default)s)")
@@ -55,8 +61,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     rec.add_argument("--topics", nargs="+", help="rig topics to record (default: all)")
     rec.add_argument("--regex", default="", help="record only topics matching this regex")
     rec.add_argument("--exclude", nargs="+", default=[], help="rig topics not to record")
-    rec.add_argument("--split-max-bytes", type=int, default=0, help="0: no split")
-    rec.add_argument("--split-max-duration", type=float, default=0.0,
+    rec.add_argument("--split-max-bytes", type=number(low=0, high=2**62, integer=True),
+                     default=0, help="0: no split")
+    rec.add_argument("--split-max-duration", type=non_negative_float, default=0.0,
                      help="tau of sim time per file; 0: no split")
     rec.add_argument("--overwrite", action="store_true", help="replace an existing bag")
     rec.add_argument("--network", action="store_true",
@@ -64,14 +71,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     rec.set_defaults(func=cmd_record)
 
     rep = sub.add_parser("replay", help="play a bag back onto the graph, with /clock")
-    rep.add_argument("bag")
-    rep.add_argument("--namespace", default="/", help="namespace to replay into")
-    rep.add_argument("--rate", type=float, default=1.0, help="speed factor; 0: as fast as possible")
+    rep.add_argument("bag", type=non_empty)
+    rep.add_argument("--namespace", default="/", type=ros_namespace,
+                     help="namespace to replay into")
+    rep.add_argument("--rate", type=non_negative_float, default=1.0,
+                     help="speed factor; 0: as fast as possible")
     rep.add_argument("--topics", nargs="+", help="recorded topics to replay (default: all)")
     rep.add_argument("--remap", nargs="+", default=[], metavar="OLD:=NEW")
-    rep.add_argument("--start-offset", type=float, default=0.0, help="tau to skip at the start")
+    rep.add_argument("--start-offset", type=non_negative_float, default=0.0,
+                     help="tau to skip at the start")
     rep.add_argument("--loop", action="store_true")
-    rep.add_argument("--progress", type=float, default=1.0, metavar="SECONDS",
+    rep.add_argument("--progress", type=number(low=0.0, high=86400.0), default=1.0,
+                     metavar="SECONDS",
                      help="print tau, %% of the bag and messages sent every SECONDS of wall "
                           "time; 0: quiet (default: %(default)s)")
     rep.add_argument("--network", action="store_true")
@@ -80,17 +91,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     bag = sub.add_parser("bag", help="inspect, export and recover bags")
     kinds = bag.add_subparsers(dest="bag_command", required=True, metavar="ACTION")
     info = kinds.add_parser("info", help="topics, counts, time range, custom metadata")
-    info.add_argument("bag")
+    info.add_argument("bag", type=non_empty)
     info.set_defaults(func=cmd_info)
     exp = kinds.add_parser("export", help="write one topic to CSV or NPZ")
-    exp.add_argument("bag")
+    exp.add_argument("bag", type=non_empty)
     exp.add_argument("--topic", required=True,
                      help="topic, recorded name or relative to the recording namespace")
     exp.add_argument("--format", choices=("csv", "npz"), default="csv")
     exp.add_argument("--out", required=True)
     exp.set_defaults(func=cmd_export)
     rcv = kinds.add_parser("recover", help="salvage a bag left by a killed recorder")
-    rcv.add_argument("broken")
+    rcv.add_argument("broken", type=non_empty)
     rcv.add_argument("out")
     rcv.add_argument("--overwrite", action="store_true")
     rcv.set_defaults(func=cmd_recover)
@@ -99,7 +110,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     mk.add_argument("--out", required=True, help="directory to hold one bag per example")
     mk.add_argument("--only", nargs="+", choices=[e.name for e in EXAMPLES],
                     help="record only these examples")
-    mk.add_argument("--timeout", type=float, default=300.0,
+    mk.add_argument("--timeout", type=timeout_seconds, default=300.0,
                     help="wall seconds allowed per experiment (default: %(default)s)")
     mk.set_defaults(func=cmd_make_examples)
 
@@ -115,6 +126,13 @@ def _run(cmd: list[str], *, network: bool) -> int:
 
 def cmd_record(args: argparse.Namespace) -> int:
     """Run the recorder node in the foreground until Ctrl-C."""
+    try:
+        recorded_topics(args.topics, regex=args.regex, exclude=args.exclude)
+    except ParameterError as exc:
+        flag = "--regex" if "regex" in str(exc) else "--topics/--exclude"
+        msg = f"{flag}: {exc}"
+        raise ParameterError(msg) from None
+    check_bag_output(args.output, what="output", overwrite=args.overwrite)
     params: dict[str, object] = {
         "output": args.output, "storage": args.storage, "version": args.version,
         "split_max_bytes": args.split_max_bytes,
@@ -137,16 +155,15 @@ def replay_parameters(bag: str, *, rate: float = 1.0, topics: list[str] | None =
                       loop: bool = False, progress: float = 0.0) -> dict[str, object]:
     """The replay node's ROS parameters for these options.
 
-    ``-p`` values are YAML: ``[state:=state2]`` does not parse, so each remap (and topic)
-    is passed as a quoted YAML string.
+    Strings reach the node verbatim (:func:`~seesaw_ros.launcher.node_command` quotes them).
     """
     params: dict[str, object] = {"bag": bag, "rate": float(rate),
                                  "start_offset": float(start_offset), "loop": loop,
                                  "progress": float(progress)}
     if topics:
-        params["topics"] = [_ros_string(t) for t in topics]
+        params["topics"] = list(topics)
     if remap:
-        params["remap"] = [_ros_string(r) for r in remap]
+        params["remap"] = list(remap)
     return params
 
 
@@ -254,6 +271,10 @@ def resolve_topic(path: str, topic: str) -> tuple[str, str]:
 
 def cmd_export(args: argparse.Namespace) -> int:
     """Export one topic; state blocks become one row per sample."""
+    if Path(args.out).is_dir():
+        msg = f"--out {args.out!r} is a directory; give a file name"
+        raise BagError(msg)
+    writable_location(args.out, what="--out", probe=True)
     name, msgtype = resolve_topic(args.bag, args.topic)
     if name.rsplit("/", 1)[-1] == "state" and msgtype == "std_msgs/msg/Float64MultiArray":
         result = export_state(args.bag, name, out=args.out, fmt=args.format)
@@ -266,16 +287,12 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 def cmd_recover(args: argparse.Namespace) -> int:
     """Recover a broken bag into a new one."""
+    check_bag_output(args.out, what="out", overwrite=args.overwrite)
     report = recover_bag(args.broken, args.out, overwrite=args.overwrite)
     print(f"{report.out_path}: recovered {report.message_count} messages "
           f"({', '.join(f'{k}: {v}' for k, v in sorted(report.counts.items()))})",
           file=sys.stdout)
     return 0
-
-
-def _ros_string(text: str) -> str:
-    """A ROS ``-p`` value that YAML reads back as exactly `text`."""
-    return "'" + text.replace("'", "''") + "'"
 
 
 def record_example(example: ExampleBag, out: Path, *, command: str, timeout: float) -> Path:
@@ -295,7 +312,7 @@ def record_example(example: ExampleBag, out: Path, *, command: str, timeout: flo
     log_dir = out / f".{example.name}.logs"
     rig = Rig(nodes=("recorder", "simulator", "wind", "analysis"), namespace=EXAMPLE_NAMESPACE,
               parameters={"recorder": {"output": str(bag), "compression": "zstd",
-                                       "command_line": _ros_string(command)},
+                                       "command_line": command},
                           "simulator": example.simulator},
               log_dir=log_dir)
     rig.start()
@@ -329,8 +346,7 @@ def record_example(example: ExampleBag, out: Path, *, command: str, timeout: flo
 
 def cmd_make_examples(args: argparse.Namespace) -> int:
     """Record the example bags with the live rig, then print their size and counts."""
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = writable_location(args.out, what="--out", create=True, directory=True)
     command = shlex.join(["seesaw-rig", *sys.argv[1:]]) if sys.argv[1:] else (
         f"seesaw-rig bag make-examples --out {shlex.quote(args.out)}")
     for example in EXAMPLES:

@@ -6,6 +6,8 @@ import argparse
 import json
 from pathlib import Path
 
+from seesaw_ros.cli.options import non_empty
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the sub-command."""
@@ -15,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "compare amplitudes, growth rates and stability boundaries with the "
                     "linear and asymptotic theories, and write report.md, compare.json and "
                     "PNG figures.")
-    p.add_argument("bags", nargs="+", metavar="BAG", help="rig bag directory or storage file")
+    p.add_argument("bags", nargs="+", metavar="BAG", type=non_empty, help="rig bag directory or storage file")
     p.add_argument("--out", metavar="DIR",
                    help="output directory (default: ./compare-<first bag name>)")
     p.add_argument("--state-topic", metavar="TOPIC",
@@ -35,7 +37,10 @@ def run(args: argparse.Namespace) -> int:
     """Compare and print the verdicts (or the JSON)."""
     from seesaw_ros.compare.report import compare_bags
 
+    from seesaw_ros.cli.options import writable_location
+
     out = Path(args.out) if args.out else default_out_dir(args.bags[0])
+    writable_location(out, what="--out", create=True, directory=True)
     doc = compare_bags(args.bags, out_dir=out, state_topic=args.state_topic)
     if args.json:
         print(json.dumps(doc, allow_nan=False))

@@ -8,6 +8,7 @@ import shlex
 import sys
 from typing import IO, Any
 
+from seesaw_ros.cli.options import timeout_seconds, writable_location
 from seesaw_ros.errors import SeesawError
 
 
@@ -29,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="validate and print the resolved experiment; run nothing")
     p.add_argument("--overwrite", action="store_true",
                    help="replace the bag and comparison of a previous run in DIR")
-    p.add_argument("--timeout", type=float, default=600.0,
+    p.add_argument("--timeout", type=timeout_seconds, default=600.0,
                    help="wall seconds the experiment may take (default: %(default)s)")
     p.set_defaults(func=run)
 
@@ -47,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.out:
         msg = "--out DIR is required to run an experiment"
         raise SeesawError(msg)
+    writable_location(args.out, what="--out", create=True, directory=True)
     from seesaw_ros.experiments.runner import run_experiment
 
     stream = sys.stderr if args.json else sys.stdout

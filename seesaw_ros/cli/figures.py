@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from seesaw_ros.cli.options import model_parameters
+from seesaw_ros.cli.options import add_set_argument, model_parameters, writable_location
 from seesaw_ros.model.parameters import PRESETS
 
 
@@ -16,8 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--preset", default="paper", choices=sorted(PRESETS),
                    help="parameter preset (default: paper)")
     g.add_argument("--params", metavar="FILE", help="YAML or JSON parameter file")
-    g.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a parameter other than Q and beta2, which each figure "
+    add_set_argument(g, "override a parameter other than Q and beta2, which each figure "
                         "sets as in the paper")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
     p.add_argument("--quick", action="store_true",
@@ -29,7 +28,9 @@ def run(args: argparse.Namespace) -> int:
     """Write the figures and print what was written."""
     from seesaw_ros.report.figures import QUICK, FigureSettings, write_figures
 
-    report = write_figures(args.out, params=model_parameters(args),
+    params = model_parameters(args)
+    writable_location(args.out, what="--out", create=True, directory=True)
+    report = write_figures(args.out, params=params,
                            settings=QUICK if args.quick else FigureSettings())
     s = report.summary
     o, q1 = s["optimum"], s["q1"]

@@ -8,20 +8,70 @@ import os
 import signal
 import sys
 import time
+from collections.abc import Callable
 
+from seesaw_ros.cli.options import (
+    check_bag_output, finite_float, non_negative_float, number, positive_float, ros_namespace,
+    timeout_seconds, writable_location,
+)
+from seesaw_ros.errors import ParameterError, SeesawError, WindSpecError
 from seesaw_ros.launcher import DEFAULT_NODES, NODES, Rig, rig_environment
+from seesaw_ros.model.equations import VARIANTS
+from seesaw_ros.model.parameters import (
+    PRESETS, canonical_name, from_mapping, load_parameters, parse_overrides, preset,
+)
+from seesaw_ros.model.simulator import SimulatorOptions, parse_state
+from seesaw_ros.textfile import read_text_file
+
+
+def _choice(*allowed: str) -> Callable[[str], str]:
+    def parse(text: str) -> str:
+        if text not in allowed:
+            msg = f"{text!r} is not one of {', '.join(allowed)}"
+            raise ParameterError(msg)
+        return text
+    return parse
+
+
+def _checked(check: Callable[[str], object]) -> Callable[[str], str]:
+    def parse(text: str) -> str:
+        check(text)
+        return text
+    return parse
+
+
+#: The simulator node's ROS parameters other than the model's, each with the parser that
+#: turns a ``--set NAME:=VALUE`` text into the value of the type the node declares (a
+#: double for ``real_time_factor:=500``), checked as the node checks it.
+SIMULATOR_PARAMETERS: dict[str, Callable[[str], object]] = {
+    "variant": _choice(*VARIANTS),
+    "params_file": _checked(load_parameters),
+    "initial": _checked(parse_state),
+    "sample_rate": positive_float,
+    "max_step": positive_float,
+    "psi_max": positive_float,
+    "batch_size": number(low=1, high=1_000_000, integer=True),
+    "real_time_factor": non_negative_float,
+    "joint_state_rate": positive_float,
+    "kick_size": finite_float,
+    "min_state_subscribers": number(low=0, high=1000, integer=True),
+    "min_applied_subscribers": number(low=0, high=1000, integer=True),
+}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the sub-commands."""
     up = sub.add_parser("up", help="start the rig's nodes as separate processes")
-    up.add_argument("--nodes", default=",".join(DEFAULT_NODES),
+    up.add_argument("--nodes", default=",".join(DEFAULT_NODES), type=node_list,
                     help=f"comma list of nodes (from {', '.join(NODES)}; default: %(default)s)")
-    up.add_argument("--namespace", default="/", help="ROS namespace, e.g. rig1")
-    up.add_argument("--preset", help="model preset for the simulator")
+    up.add_argument("--namespace", default="/", type=ros_namespace,
+                    help="ROS namespace, e.g. rig1")
+    up.add_argument("--preset", choices=sorted(PRESETS), help="model preset for the simulator")
     up.add_argument("--params-file", help="ROS --params-file passed to every node")
     up.add_argument("--set", dest="sim_params", action="append", default=[],
-                    metavar="NAME:=VALUE", help="a simulator ROS parameter, e.g. q:=1.022")
+                    metavar="NAME:=VALUE",
+                    help="a simulator parameter, e.g. Q:=1.022 or real_time_factor:=500 "
+                         f"(names: {', '.join(SIMULATOR_PARAMETERS)}, and the model's)")
     up.add_argument("--experiment", metavar="JSON", help="wind command to start with")
     up.add_argument("--record", metavar="DIR", help="also record every rig topic to a bag")
     up.add_argument("--network", action="store_true",
@@ -30,57 +80,133 @@ def register(sub: argparse._SubParsersAction) -> None:
     up.set_defaults(func=cmd_up)
 
     wind = sub.add_parser("wind", help="send a wind experiment to a running rig")
-    wind.add_argument("--namespace", default="/")
+    wind.add_argument("--namespace", default="/", type=ros_namespace)
     wind.add_argument("--wait", action="store_true", help="wait for the end, showing progress")
-    wind.add_argument("--timeout", type=float, default=3600.0, help="seconds to wait at most")
+    wind.add_argument("--timeout", type=timeout_seconds, default=3600.0,
+                      help="seconds to wait at most")
     wind.add_argument("--name", default="", help="experiment name")
-    wind.add_argument("--kick", type=float, default=0.0, help="psi' kick at each level start")
+    wind.add_argument("--kick", type=finite_float, default=0.0,
+                      help="psi' kick at each level start")
     kinds = wind.add_subparsers(dest="profile", required=True, metavar="PROFILE")
     c = kinds.add_parser("constant", help="hold U")
-    c.add_argument("u", type=float)
+    c.add_argument("u", type=finite_float)
     r = kinds.add_parser("ramp", help="linear ramp U0 -> U1")
-    r.add_argument("u0", type=float)
-    r.add_argument("u1", type=float)
-    r.add_argument("--duration", type=float, required=True, help="tau")
+    r.add_argument("u0", type=finite_float)
+    r.add_argument("u1", type=finite_float)
+    r.add_argument("--duration", type=positive_float, required=True, help="tau")
     for kind in ("staircase", "sweep"):
         s = kinds.add_parser(kind, help="levels with a dwell" if kind == "staircase"
                              else "up-then-down staircase")
-        s.add_argument("start" if kind == "staircase" else "u_lo", type=float)
-        s.add_argument("stop" if kind == "staircase" else "u_hi", type=float)
-        s.add_argument("--step", type=float, required=True)
-        s.add_argument("--dwell", type=float, required=True, help="tau per level")
-        s.add_argument("--transition", type=float, default=0.0, help="ramp tau between levels")
+        s.add_argument("start" if kind == "staircase" else "u_lo", type=finite_float)
+        s.add_argument("stop" if kind == "staircase" else "u_hi", type=finite_float)
+        s.add_argument("--step", type=positive_float, required=True)
+        s.add_argument("--dwell", type=positive_float, required=True, help="tau per level")
+        s.add_argument("--transition", type=non_negative_float, default=0.0,
+                       help="ramp tau between levels")
     kinds.add_parser("stop", help="stop the running experiment, holding the wind")
     wind.set_defaults(func=cmd_wind)
 
     st = sub.add_parser("status", help="show a running rig's nodes, wind, amplitude and state")
-    st.add_argument("--namespace", default="/")
-    st.add_argument("--timeout", type=float, default=3.0)
+    st.add_argument("--namespace", default="/", type=ros_namespace)
+    st.add_argument("--timeout", type=timeout_seconds, default=3.0)
     st.add_argument("--json", action="store_true")
     st.set_defaults(func=cmd_status)
 
 
-def _sim_parameters(args: argparse.Namespace) -> dict[str, object]:
-    params: dict[str, object] = {}
-    if args.preset:
-        params["preset"] = args.preset
-    for item in args.sim_params:
-        key, sep, value = item.partition(":=")
-        if not sep:
-            key, sep, value = item.partition("=")
-        params[key.strip()] = value.strip()
+def node_list(text: str) -> list[str]:
+    """An argparse type: a non-empty comma list of known node names."""
+    nodes = [n.strip() for n in text.split(",") if n.strip()]
+    unknown = [n for n in nodes if n not in NODES]
+    if not nodes or unknown:
+        got = f"unknown node(s) {', '.join(map(repr, unknown))}" if unknown else f"{text!r}"
+        msg = f"{got}: give a comma list of nodes from {', '.join(NODES)}"
+        raise argparse.ArgumentTypeError(msg)
+    return nodes
+
+
+def simulator_parameters(overrides: list[str], *, preset_name: str | None = None
+                         ) -> dict[str, object]:
+    """The simulator's ROS parameters for ``up --set`` items, typed and checked.
+
+    Model names and aliases are those of ``theory --set`` (``Q:=1.022`` or ``q=1.022``);
+    ``c1``/``c3`` become the ``cn`` list. Raises :class:`ParameterError` naming an unknown
+    name (with the known ones) or a bad value, before any node starts.
+    """
+    model: dict[str, str] = {}
+    params: dict[str, object] = {"preset": preset_name} if preset_name else {}
+    for key, text in parse_overrides(overrides).items():
+        parse = SIMULATOR_PARAMETERS.get(key)
+        if parse is None:
+            try:
+                canonical_name(key)
+            except ParameterError as exc:
+                msg = f"--set {key}: {exc}; simulator settings: {', '.join(SIMULATOR_PARAMETERS)}"
+                raise ParameterError(msg) from None
+            model[key] = text
+            continue
+        try:
+            params[key] = parse(text)
+        except (argparse.ArgumentTypeError, ValueError) as exc:
+            msg = f"--set {key}:={text}: {exc}"
+            raise ParameterError(msg) from None
+    SimulatorOptions(**{k: params[k] for k in ("sample_rate", "max_step", "psi_max")
+                        if k in params})
+    resolved = from_mapping(model, base=preset(preset_name or "paper"))
+    for key in {canonical_name(k) for k in model}:
+        if key in ("cn", "c1", "c3"):
+            params["cn"] = [float(c) for c in resolved.cn]
+        else:
+            params[key] = float(getattr(resolved, key))
     return params
+
+
+def up_parameters(args: argparse.Namespace) -> dict[str, dict[str, object]]:
+    """Per-node parameters of ``up``, every one checked before a node starts."""
+    parameters: dict[str, dict[str, object]] = {
+        "simulator": simulator_parameters(args.sim_params, preset_name=args.preset)}
+    if args.experiment is not None:
+        from seesaw_ros.wind.commands import parse_command
+
+        try:
+            parse_command(args.experiment)
+        except WindSpecError as exc:
+            msg = f"--experiment: {exc}"
+            raise WindSpecError(msg) from None
+        parameters["wind"] = {"experiment": args.experiment}
+    return parameters
+
+
+def check_ros_params_file(path: str) -> None:
+    """A ROS ``--params-file``: a readable YAML mapping of node names to ``ros__parameters``."""
+    import yaml
+
+    text = read_text_file(path, what="--params-file", error=SeesawError)
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        msg = f"--params-file {path!r} is not valid YAML: {' '.join(str(exc).split())}"
+        raise SeesawError(msg) from None
+    ok = isinstance(data, dict) and all(
+        isinstance(v, dict) and isinstance(v.get("ros__parameters"), dict)
+        for v in data.values())
+    if not ok:
+        msg = (f"--params-file {path!r} is not a ROS parameter file; it needs "
+               "'<node name or /**>: {ros__parameters: {name: value}}' entries")
+        raise SeesawError(msg)
 
 
 def cmd_up(args: argparse.Namespace) -> int:
     """Run the rig in the foreground until Ctrl-C or SIGTERM."""
-    nodes = [n.strip() for n in args.nodes.split(",") if n.strip()]
-    parameters: dict[str, dict[str, object]] = {"simulator": _sim_parameters(args)}
-    if args.experiment:
-        parameters["wind"] = {"experiment": args.experiment}
-    if args.record:
+    nodes = list(args.nodes)
+    parameters = up_parameters(args)
+    if args.record is not None:
+        check_bag_output(args.record, what="--record", overwrite=False)
         nodes.append("recorder")
         parameters["recorder"] = {"output": args.record}
+    if args.log_dir is not None:
+        writable_location(args.log_dir, what="--log-dir", create=True, directory=True)
+    if args.params_file:
+        check_ros_params_file(args.params_file)
     rig = Rig(nodes=nodes, namespace=args.namespace, network=args.network,
               params_file=args.params_file, parameters=parameters, log_dir=args.log_dir)
     stop = {"now": False}

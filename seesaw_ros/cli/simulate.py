@@ -10,11 +10,20 @@ from pathlib import Path
 
 import numpy as np
 
-from seesaw_ros.cli.options import add_model_arguments, model_parameters
+from seesaw_ros.cli.options import (
+    add_model_arguments, finite_float, model_parameters, number, positive_float,
+    writable_location,
+)
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.model.integrator import COLUMNS
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
 from seesaw_ros.wind.schedule import WindSchedule
+
+
+#: Longest run, tau, and most samples (6 float64 each) one ``simulate`` may produce:
+#: 10 million tau is about 160 million RK4 steps; 5 million samples are 240 MB.
+MAX_DURATION = 1e7
+MAX_SAMPLES = 5_000_000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -22,14 +31,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("simulate", help="integrate the model under a constant wind or a ramp")
     add_model_arguments(p)
     wind = p.add_mutually_exclusive_group()
-    wind.add_argument("--wind", type=float, default=None, metavar="U",
+    wind.add_argument("--wind", type=finite_float, default=None, metavar="U",
                       help="constant wind U (default 2.0)")
     wind.add_argument("--ramp", metavar="U0:U1", help="linear ramp over the whole run")
-    p.add_argument("--duration", type=float, default=20000.0, metavar="TAU",
-                   help="run length in tau (default 20000)")
+    p.add_argument("--duration", type=number(low=0.0, low_open=True, high=MAX_DURATION),
+                   default=20000.0, metavar="TAU",
+                   help=f"run length in tau (default 20000, at most {MAX_DURATION:g})")
     p.add_argument("--initial", default="psi=0.01", help="e.g. psi=0.5,dpsi=0,w=0,dw=0")
-    p.add_argument("--sample-rate", type=float, default=8.0, help="samples per tau")
-    p.add_argument("--window", type=float, default=500.0,
+    p.add_argument("--sample-rate", type=number(low=0.0, low_open=True, high=1000.0),
+                   default=8.0, help="samples per tau, at most 1000; duration x sample "
+                                     f"rate is at most {MAX_SAMPLES:,} samples (default 8)")
+    p.add_argument("--window", type=positive_float, default=500.0,
                    help="final window (tau) for the steady amplitude (default 500)")
     p.add_argument("--out", metavar="FILE", help="write the samples as .csv or .npz")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -40,9 +52,9 @@ def wind_schedule(args: argparse.Namespace) -> WindSchedule:
     """The schedule of --wind or --ramp."""
     if args.ramp:
         try:
-            u0, u1 = (float(x) for x in args.ramp.split(":"))
-        except ValueError:
-            msg = f"--ramp needs U0:U1, got {args.ramp!r}"
+            u0, u1 = (finite_float(x) for x in args.ramp.split(":"))
+        except (ValueError, argparse.ArgumentTypeError):
+            msg = f"--ramp needs U0:U1 (two finite numbers, e.g. 0:3), got {args.ramp!r}"
             raise ParameterError(msg) from None
         return WindSchedule((0.0, args.duration), (u0, u1))
     return WindSchedule.constant(2.0 if args.wind is None else args.wind)
@@ -76,9 +88,20 @@ def write_samples(path: str, samples: np.ndarray) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Integrate, then print the summary."""
-    if not (math.isfinite(args.duration) and args.duration > 0):
-        msg = f"--duration must be > 0, got {args.duration!r}"
+    samples = args.duration * args.sample_rate
+    if samples > MAX_SAMPLES:
+        msg = (f"--duration {args.duration:g} x --sample-rate {args.sample_rate:g} is "
+               f"{samples:.3g} samples; the limit is {MAX_SAMPLES:,}: shorten the run or "
+               "lower the sample rate")
         raise ParameterError(msg)
+    if args.out:
+        if Path(args.out).is_dir():
+            msg = f"--out {args.out!r} is a directory; give a .csv or .npz file name"
+            raise ParameterError(msg)
+        if Path(args.out).suffix.lower() not in (".csv", ".npz"):
+            msg = f"--out {args.out!r}: use a .csv or .npz file name"
+            raise ParameterError(msg)
+        writable_location(args.out, what="--out", probe=True)
     params = model_parameters(args)
     y0 = parse_state(args.initial)
     sim = Simulator(params, variant=args.variant, schedule=wind_schedule(args), initial=y0,

@@ -55,7 +55,7 @@ def rig_parameters(spec: ExperimentSpec, *, bag: Path, command: str = "") -> dic
     if spec.compression:
         recorder["compression"] = spec.compression
     if command:
-        recorder["command_line"] = "'" + command.replace("'", "''") + "'"
+        recorder["command_line"] = command
     return {
         "simulator": {"preset": spec.preset, "variant": spec.variant, **model},
         "analysis": spec.analysis.to_dict(),

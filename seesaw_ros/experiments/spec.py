@@ -36,6 +36,8 @@ RECORDING_KEYS = ("storage", "compression")
 TUNINGS = ("none", "optimum")
 STORAGES = ("mcap", "sqlite3")
 COMPRESSIONS = ("none", "zstd")
+#: Analysis settings that must keep quiet < off < on among themselves.
+_ORDERED_SETTINGS = ("amplitude_quiet", "amplitude_off", "amplitude_on")
 #: Model fields the 'optimum' tuning sets (an override of them would be silently lost).
 _TUNED = ("q", "Q", "beta2")
 
@@ -303,8 +305,16 @@ def _analysis(label: str, value: Any) -> tuple[dict[str, Any], AnalysisSettings]
             msg = f"{label}: {where} must be {kind}, got {_show(v)}"
             raise ExperimentError(msg)
         norm[key] = want(v)
+    # The amplitude thresholds are ordered against each other: a valid amplitude_off /
+    # amplitude_on pair is checked together, not each against the other's default.
+    ordered = {k: norm[k] for k in _ORDERED_SETTINGS if k in norm}
+    alone = [({key: v}, f"analysis.{key}") for key, v in norm.items() if key not in ordered]
+    if ordered:
+        alone.append((ordered, f"analysis.{next(iter(ordered))}" if len(ordered) == 1
+                      else "analysis"))
+    for values, where in alone:
         try:
-            AnalysisSettings.from_dict({key: norm[key]})
+            AnalysisSettings.from_dict(values)
         except AnalysisError as exc:
             msg = f"{label}: {where}: {exc}"
             raise ExperimentError(msg) from None

@@ -165,6 +165,20 @@ def _check_ranges(p: ModelParameters) -> None:
         bad("u_min", p.u_min, "0 < u_min < 1 (below the no-absorber onset U = 1)")
 
 
+def canonical_name(name: str) -> str:
+    """The field name (as in :data:`KEYS`) of ``name`` or of its alias (``Q`` -> ``q``).
+
+    Raises:
+        ParameterError: ``name`` is neither a parameter nor an alias, naming both lists.
+    """
+    key = _ALIASES.get(name, name)
+    if key not in KEYS:
+        msg = (f"unknown parameter {name!r} (known: {', '.join(KEYS)}; aliases: "
+               f"{', '.join(f'{a}={k}' for a, k in _ALIASES.items())})")
+        raise ParameterError(msg)
+    return key
+
+
 def from_mapping(values: Mapping[str, Any], *, base: ModelParameters | None = None
                  ) -> ModelParameters:
     """Build parameters from a mapping of names to values, on top of ``base``.
@@ -175,19 +189,15 @@ def from_mapping(values: Mapping[str, Any], *, base: ModelParameters | None = No
     current = (base or ModelParameters()).to_dict()
     cn = list(current.pop("cn"))
     for raw_key, value in values.items():
-        key = _ALIASES.get(raw_key, raw_key)
+        key = canonical_name(raw_key)
         if key == "cn":
             cn = list(parse_cn(value))
         elif key in ("c1", "c3"):
             i = 0 if key == "c1" else 1
             cn += [0.0] * (i + 1 - len(cn))
             cn[i] = _finite(key, value)
-        elif key in SCALAR_KEYS:
-            current[key] = value
         else:
-            msg = (f"unknown parameter {raw_key!r} (known: {', '.join(KEYS)}; aliases: "
-                   f"{', '.join(_ALIASES)})")
-            raise ParameterError(msg)
+            current[key] = value
     return ModelParameters(**current, cn=tuple(cn))
 
 
@@ -263,14 +273,33 @@ def load_parameters(path: str | Path, *, base: ModelParameters | None = None
         raise ParameterFileError(msg) from None
 
 
-def parse_override(text: str) -> tuple[str, Any]:
-    """Split a ``KEY=VALUE`` override; a comma list or JSON list stays a string for ``cn``."""
-    key, sep, value = text.partition("=")
+def parse_override(text: str) -> tuple[str, str]:
+    """Split a ``KEY=VALUE`` (or ROS-style ``KEY:=VALUE``) override into its two strings.
+
+    A comma list or JSON list stays a string for ``cn``.
+    """
+    key, sep, value = text.partition(":=") if ":=" in text else text.partition("=")
     key = key.strip()
     if not sep or not key:
         msg = f"override {text!r} must look like KEY=VALUE, e.g. Q=1.022"
         raise ParameterError(msg)
     return key, value.strip()
+
+
+def parse_overrides(overrides: list[str] | tuple[str, ...]) -> dict[str, str]:
+    """``KEY=VALUE`` overrides as a mapping; a name given twice (or by two aliases) fails."""
+    out: dict[str, str] = {}
+    seen: dict[str, str] = {}
+    for text in overrides:
+        key, value = parse_override(text)
+        field_name = _ALIASES.get(key, key)
+        if field_name in seen:
+            msg = (f"override {text!r}: {field_name!r} is already set by "
+                   f"{seen[field_name]!r}; give each parameter once")
+            raise ParameterError(msg)
+        seen[field_name] = text
+        out[key] = value
+    return out
 
 
 def resolve(*, preset_name: str | None = None, params_file: str | Path | None = None,
@@ -279,4 +308,4 @@ def resolve(*, preset_name: str | None = None, params_file: str | Path | None = 
     base = preset(preset_name) if preset_name else ModelParameters()
     if params_file:
         base = load_parameters(params_file, base=base)
-    return from_mapping(dict(parse_override(o) for o in overrides), base=base)
+    return from_mapping(parse_overrides(overrides), base=base)

@@ -71,11 +71,16 @@ def parse_state(text: str | dict | None) -> np.ndarray:
     items = text.items() if isinstance(text, dict) else (
         part.split("=", 1) if "=" in part else (part, None)
         for part in str(text).split(",") if part.strip())
+    seen: set[str] = set()
     for key, value in items:
         key = str(key).strip()
         if key not in STATE_KEYS:
             msg = f"unknown state component {key!r} (known: {', '.join(STATE_KEYS)})"
             raise ParameterError(msg)
+        if key in seen:
+            msg = f"state component {key!r} is given twice in {text!r}; give it once"
+            raise ParameterError(msg)
+        seen.add(key)
         try:
             v = float(value)  # type: ignore[arg-type]
         except (TypeError, ValueError):

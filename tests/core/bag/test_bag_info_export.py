@@ -161,7 +161,7 @@ def test_export_topic_npz_numeric_and_string_refusal(bag: Path, tmp_path: Path) 
         assert npz["timestamp_ns"].dtype == np.int64
         assert npz["data"].shape == npz["timestamp_ns"].shape
         assert npz["data"][0] == pytest.approx(1.0 + (npz["timestamp_ns"][0] // 10**6) / 7)
-    with pytest.raises(BagError, match=r"field 'data' holds strings; use fmt=\"csv\""):
+    with pytest.raises(BagError, match="field 'data' holds strings; use --format csv"):
         export_topic(bag, "/rig/metadata", out=tmp_path / "m.npz", fmt="npz")
 
 

@@ -78,7 +78,7 @@ def test_unfinished_recording_points_to_recovery(tmp_path: Path, messages: list[
     """Storage files without metadata.yaml are reported as an unclosed recording."""
     path = _bag(tmp_path / "b", messages)
     (path / "metadata.yaml").unlink()
-    with pytest.raises(BagError, match=r"no metadata.yaml beside b_0.mcap.*recover_bag"):
+    with pytest.raises(BagError, match=r"no metadata.yaml beside b_0.mcap.*bag recover"):
         open_bag(path)
 
 

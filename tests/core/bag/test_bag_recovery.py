@@ -252,7 +252,7 @@ def test_recovery_errors(tmp_path: Path, messages: list[Written]) -> None:
     with pytest.raises(BagError, match="must not be the source bag or inside it"):
         recover_bag(source, source / "inner")
     recover_bag(source, tmp_path / "out")
-    with pytest.raises(BagError, match="exists already; pass overwrite=True"):
+    with pytest.raises(BagError, match="exists already; replace it with --overwrite"):
         recover_bag(source, tmp_path / "out")
     assert recover_bag(source, tmp_path / "out", overwrite=True).message_count == len(messages)
     empty = tmp_path / "empty"
@@ -336,7 +336,7 @@ def test_sigkill_mid_recording(
         bag, storage, compression, flush_ns, flush_bytes, 25, writes_after
     )
     assert not (bag / "metadata.yaml").exists()
-    with pytest.raises(BagError, match="recover_bag"):
+    with pytest.raises(BagError, match="seesaw-rig bag recover"):
         open_bag(bag)
     report = recover_bag(bag, tmp_path / "recovered")
     recovered = _read(tmp_path / "recovered")

@@ -181,7 +181,7 @@ def test_existing_bag_is_not_overwritten(tmp_path: Path, messages: list[Written]
     """An existing bag raises BagError unless overwrite=True; overwrite replaces it."""
     path = tmp_path / "bag"
     _write(path, messages[:10])
-    with pytest.raises(BagError, match="exists already; pass overwrite=True"):
+    with pytest.raises(BagError, match="exists already; replace it with --overwrite"):
         BagWriter(path)
     with open_bag(path) as bag:
         assert bag.message_count == 10
