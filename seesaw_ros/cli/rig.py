@@ -44,6 +44,7 @@ def _checked(check: Callable[[str], object]) -> Callable[[str], str]:
 #: turns a ``--set NAME:=VALUE`` text into the value of the type the node declares (a
 #: double for ``real_time_factor:=500``), checked as the node checks it.
 SIMULATOR_PARAMETERS: dict[str, Callable[[str], object]] = {
+    "preset": _choice(*PRESETS),
     "variant": _choice(*VARIANTS),
     "params_file": _checked(load_parameters),
     "initial": _checked(parse_state),
@@ -135,6 +136,9 @@ def simulator_parameters(overrides: list[str], *, preset_name: str | None = None
     model: dict[str, str] = {}
     params: dict[str, object] = {"preset": preset_name} if preset_name else {}
     for key, text in parse_overrides(overrides).items():
+        if key == "preset" and preset_name:
+            msg = f"--set preset:={text}: the preset is already set by --preset; give one"
+            raise ParameterError(msg)
         parse = SIMULATOR_PARAMETERS.get(key)
         if parse is None:
             try:
@@ -151,7 +155,7 @@ def simulator_parameters(overrides: list[str], *, preset_name: str | None = None
             raise ParameterError(msg) from None
     SimulatorOptions(**{k: params[k] for k in ("sample_rate", "max_step", "psi_max")
                         if k in params})
-    resolved = from_mapping(model, base=preset(preset_name or "paper"))
+    resolved = from_mapping(model, base=preset(str(params.get("preset", "paper"))))
     for key in {canonical_name(k) for k in model}:
         if key in ("cn", "c1", "c3"):
             params["cn"] = [float(c) for c in resolved.cn]

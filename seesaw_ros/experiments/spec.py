@@ -108,7 +108,8 @@ def experiment_path(name_or_path: str | Path) -> Path:
     looks_like_path = path.suffix in SUFFIXES or "/" in text or path.exists()
     if looks_like_path:
         if not path.is_file():
-            msg = f"experiment file {text!r} does not exist"
+            what = "is not a regular file" if path.exists() else "does not exist"
+            msg = f"experiment file {text!r} {what}; give the path of a .yaml file"
             raise ExperimentError(msg)
         return path
     for suffix in SUFFIXES:

@@ -73,3 +73,20 @@ def test_rig_processes_get_the_fastdds_profile_unless_the_user_has_one():
         "initialAnnouncements", "leaseAnnouncement"]
     own = rig_environment(base={"FASTDDS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"})
     assert own["FASTDDS_DEFAULT_PROFILES_FILE"] == "/etc/mine.xml"
+
+
+def test_string_parameters_are_quoted_to_arrive_verbatim():
+    """Every ``-p`` value reads back (as YAML, as rcl reads it) exactly as given."""
+    import yaml
+
+    values = {"output": "runs/x #1", "hash": "#x", "colon": "a: b", "bracket": "[",
+              "json": '{"action": "start", "name": "é"}', "quotes": "it's \"q\"",
+              "empty": "", "number_text": "1.5", "true_text": "true", "newline": "a\nb",
+              "topics": ["state", "a:b", "#c"], "n": 3, "x": 0.5, "flag": True}
+    cmd = node_command("recorder", parameters=values)
+    got = {}
+    for i, word in enumerate(cmd):
+        if cmd[i - 1] == "-p" and word.split(":=", 1)[0] in values:
+            key, text = word.split(":=", 1)
+            got[key] = yaml.safe_load(text)
+    assert got == values

@@ -49,3 +49,44 @@ def test_theory_json_matches_the_paper():
     assert set(d["optimum"]) >= {"u", "q", "beta2"}
     r = rig("theory", "--set", "Q=1", "--json")
     assert json.loads(r.stdout)["asymptotic"]["critical_u"] == pytest.approx(10.17, abs=0.01)
+
+
+def test_up_set_is_typed_checked_and_shares_the_model_names():
+    """``up --set``: aliases as in theory, integers for doubles, c3 into cn, unknown refused."""
+    from seesaw_ros.cli.rig import simulator_parameters
+    from seesaw_ros.errors import ParameterError
+
+    p = simulator_parameters(["Q:=1.022", "real_time_factor:=500", "batch_size:=4096",
+                              "c3=5", "epsilon:=0.002", "initial:=psi=0.1,w=0.2",
+                              "variant:=no_absorber"], preset_name="paper")
+    assert p == {"preset": "paper", "q": 1.022, "real_time_factor": 500.0,
+                 "batch_size": 4096, "cn": [-3.0, 5.0], "eps": 0.002,
+                 "initial": "psi=0.1,w=0.2", "variant": "no_absorber"}
+    assert type(p["real_time_factor"]) is float and type(p["batch_size"]) is int
+    assert simulator_parameters(["q=1"]) == {"q": 1.0}
+    with pytest.raises(ParameterError, match=r"unknown parameter 'beta_2' \(known: eps, .*Q=q"
+                                             r".*simulator settings: preset, variant"):
+        simulator_parameters(["beta_2:=0.5"])
+    with pytest.raises(ParameterError, match="'q' is already set by 'Q:=1.1'"):
+        simulator_parameters(["Q:=1.1", "q:=1.2"])
+    with pytest.raises(ParameterError, match="max_step"):
+        simulator_parameters(["max_step:=0"])
+
+
+def test_theory_takes_ros_style_overrides_like_plain_ones():
+    """``--set Q:=1.022`` and ``--set Q=1.022`` are the same override everywhere."""
+    from seesaw_ros.model.parameters import parse_override, resolve
+
+    assert parse_override("Q:=1.022") == parse_override("Q=1.022") == ("Q", "1.022")
+    assert parse_override("cn:=[-3, 5]") == ("cn", "[-3, 5]")
+    assert resolve(overrides=["Q:=1.022"]) == resolve(overrides=["q=1.022"])
+
+
+def test_initial_state_components_are_given_once():
+    """``--initial psi=1,psi=2`` is refused instead of keeping the last."""
+    from seesaw_ros.errors import ParameterError
+    from seesaw_ros.model.simulator import parse_state
+
+    assert list(parse_state("psi=1,dw=2")) == [1.0, 0.0, 0.0, 2.0]
+    with pytest.raises(ParameterError, match="'psi' is given twice"):
+        parse_state("psi=1, psi=2")

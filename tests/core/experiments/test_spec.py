@@ -163,3 +163,17 @@ def test_unknown_name_and_missing_file():
         load_experiment("nope")
     with pytest.raises(ExperimentError, match=r"experiment file '/no/such\.yaml' does not exist"):
         load_experiment("/no/such.yaml")
+
+
+def test_amplitude_thresholds_given_together_are_checked_together(tmp_path):
+    """A valid amplitude_off/amplitude_on pair above the default amplitude_on is accepted;
+    amplitude_off alone above the default amplitude_on is refused, naming it."""
+    pair = tmp_path / "pair.yaml"
+    pair.write_text(_bad("settle_tau: 300", "amplitude_off: 0.06, amplitude_on: 0.08"))
+    spec = load_experiment(pair)
+    assert (spec.analysis.amplitude_off, spec.analysis.amplitude_on) == (0.06, 0.08)
+    alone = tmp_path / "alone.yaml"
+    alone.write_text(_bad("settle_tau: 300", "amplitude_off: 0.06"))
+    with pytest.raises(ExperimentError, match=r"alone\.yaml: analysis\.amplitude_off: "
+                                              r".*amplitude_off < amplitude_on"):
+        load_experiment(alone)
