@@ -170,6 +170,14 @@ def replay_parameters(bag: str, *, rate: float = 1.0, topics: list[str] | None =
 def cmd_replay(args: argparse.Namespace) -> int:
     """Run the replay node in the foreground; returns when the bag is played."""
     open_bag(args.bag).close()  # a bad bag is a one-line error here, not in the child
+    if args.remap:
+        from seesaw_ros.nodes.replay import parse_remaps
+
+        try:
+            parse_remaps(args.remap)
+        except ParameterError as exc:
+            msg = f"--remap: {exc}"
+            raise ParameterError(msg) from None
     params = replay_parameters(args.bag, rate=args.rate, topics=args.topics, remap=args.remap,
                                start_offset=args.start_offset, loop=args.loop,
                                progress=args.progress)

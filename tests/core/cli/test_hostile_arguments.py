@@ -149,6 +149,8 @@ CASES = [
     *[(["replay", "BADCOUNT", "--start-offset", v], "start-offset") for v in NUMBERS],
     *[(["replay", "BADCOUNT", "--progress", v], "progress") for v in NUMBERS],
     (["replay", "BADCOUNT"], "message_count"),
+    (["replay", str(EXAMPLE_BAG), "--remap", "state"], "old:=new"),
+    (["replay", str(EXAMPLE_BAG), "--remap", ":=x"], "old:=new"),
     (["replay", "BIN"], "not a storage file"),
     (["replay", "FIFO"], "not a bag"),
     (["replay", "/dev/zero"], "not a bag"),
