@@ -37,3 +37,7 @@ class ExperimentError(SeesawError, ValueError):
 
 class TheoryError(SeesawError, ValueError):
     """A theory computation was given invalid options or is outside its range of validity."""
+
+
+class MessageError(SeesawError, ValueError):
+    """A received message is malformed: not the JSON, layout or values its topic carries."""
