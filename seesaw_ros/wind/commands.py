@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Mapping
 from dataclasses import KW_ONLY, dataclass
 from pathlib import Path
@@ -34,11 +35,13 @@ SCHEMA_VERSION = 1
 MAX_COMMAND_CHARS = 1_000_000
 #: Longest experiment name (it ends up in logs, bag metadata and file names).
 MAX_NAME_CHARS = 128
+#: Longest command id (echoed in every answer and progress event of the command).
+MAX_ID_CHARS = 128
 ACTIONS = ("start", "stop")
 
 _KEYS = {
-    "start": ("version", "action", "name", "profile", "replace"),
-    "stop": ("version", "action", "name", "u", "ramp_in"),
+    "start": ("version", "id", "action", "name", "profile", "replace"),
+    "stop": ("version", "id", "action", "name", "u", "ramp_in"),
 }
 _WHERE = "wind command"
 
@@ -54,6 +57,8 @@ class WindCommand:
         replace: 'start' only: replace a running experiment (True) or be refused (False).
         u: 'stop' only: wind to go to; None = hold the current wind.
         ramp_in: 'stop' only, with ``u``: ramp time to ``u``, tau; 0 = step.
+        id: the sender's id of this command, echoed in its answer and progress events;
+            '' = none given (the wind node then makes one).
     """
 
     action: str
@@ -63,12 +68,14 @@ class WindCommand:
     replace: bool = True
     u: float | None = None
     ramp_in: float = 0.0
+    id: str = ""
 
     def __post_init__(self) -> None:
         if self.action not in ACTIONS:
             msg = f"{_WHERE}: action must be one of 'start', 'stop', got {_show(self.action)}"
             raise WindSpecError(msg)
         _check_name(self.name)
+        _check_id(self.id)
         if not isinstance(self.replace, bool):
             msg = f"{_WHERE}: replace must be true or false, got {_show(self.replace)}"
             raise WindSpecError(msg)
@@ -110,6 +117,41 @@ def _check_name(name: Any) -> None:
     if not name.isprintable():
         msg = f"{_WHERE}: name must not hold control characters, got {_show(name)}"
         raise WindSpecError(msg)
+
+
+def _check_id(cid: Any) -> None:
+    if not isinstance(cid, str):
+        msg = f"{_WHERE}: id must be a string, got {_show(cid)}"
+        raise WindSpecError(msg)
+    if len(cid) > MAX_ID_CHARS or not cid.isprintable() or '"' in cid or "\\" in cid:
+        msg = (f"{_WHERE}: id must be at most MAX_ID_CHARS = {MAX_ID_CHARS} printable "
+               f"characters without quotes or backslashes, got {_show(cid)}")
+        raise WindSpecError(msg)
+
+
+# An id as the first key: recoverable even when the rest of the text is not valid JSON.
+_LEADING_ID = re.compile(r'\s*\{\s*"id"\s*:\s*"([^"\\]*)"')
+
+
+def command_id(text: Any) -> str | None:
+    """The id a command's text carries, if any, even when the command is invalid.
+
+    The ``id`` of a JSON object (when it is a valid id), else an id given as the first
+    key of text that is not valid JSON (``{"id": "...", ...``). None when there is none.
+    """
+    if not isinstance(text, str) or len(text) > MAX_COMMAND_CHARS:
+        return None
+    try:
+        data = json.loads(text)
+    except (ValueError, RecursionError):
+        m = _LEADING_ID.match(text)
+        data = {"id": m.group(1)} if m else None
+    cid = data.get("id") if isinstance(data, dict) else None
+    try:
+        _check_id(cid)
+    except WindSpecError:
+        return None
+    return cid or None
 
 
 class _NonFinite:
@@ -199,8 +241,10 @@ def command_from_dict(d: Any, *, base_dir: str | Path | None = None) -> WindComm
             msg = f"{_WHERE}: version must be {SCHEMA_VERSION}, got {_show(v)}"
             raise WindSpecError(msg)
     name = d.get("name", "")
+    cid = d.get("id", "")
     if action == "stop":
-        return WindCommand("stop", name=name, u=d.get("u"), ramp_in=d.get("ramp_in", 0.0))
+        return WindCommand("stop", name=name, u=d.get("u"), ramp_in=d.get("ramp_in", 0.0),
+                           id=cid)
     if "profile" not in d:
         msg = f"{_WHERE}: profile is required for 'start'"
         raise WindSpecError(msg)
@@ -209,12 +253,15 @@ def command_from_dict(d: Any, *, base_dir: str | Path | None = None) -> WindComm
     except WindSpecError as exc:
         msg = f"{_WHERE}: {exc}"
         raise WindSpecError(msg) from None
-    return WindCommand("start", profile=profile, name=name, replace=d.get("replace", True))
+    return WindCommand("start", profile=profile, name=name, replace=d.get("replace", True),
+                       id=cid)
 
 
 def command_to_dict(cmd: WindCommand) -> dict[str, Any]:
     """JSON-ready form; :func:`command_from_dict` inverts it."""
     d: dict[str, Any] = {"version": SCHEMA_VERSION, "action": cmd.action}
+    if cmd.id:
+        d["id"] = cmd.id
     if cmd.name:
         d["name"] = cmd.name
     if cmd.action == "start":
