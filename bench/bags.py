@@ -335,13 +335,12 @@ def record_figure(workdir: Path, *, compression: str = "", timeout: float = 600.
                                        topic_qos("recorder/status"))
             if not c.spin_until(lambda: c.node.count_subscribers("state") >= 1, 30.0):
                 raise RigBenchError("the recorder did not subscribe to state")
-            start = len(c.progress)
             t0 = time.perf_counter()
             answer = c.send({"action": "start", "name": "bench", "profile": PAPER_SWEEP},
                             timeout=30)
             if not answer.get("accepted"):
                 raise RigBenchError(f"the wind node refused the sweep: {answer}")
-            c.wait_finished(timeout=timeout, start=start)
+            c.wait_finished(timeout=timeout, command_id=answer["id"])
             wall = time.perf_counter() - t0
             try:
                 sent = int(c.wait_for_final_counts(30.0)["sent"]["state"])

@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 
 class QosSpec(NamedTuple):
-    """A QoS profile in words: reliability, durability, history depth."""
+    """A QoS profile in words: reliability, durability, history depth (0: keep all)."""
 
     reliable: bool = True
     transient_local: bool = False
@@ -76,7 +76,9 @@ TOPICS: tuple[TopicSpec, ...] = (
 
 #: Topics the rig subscribes to (commands), with the node that listens.
 INPUTS: tuple[TopicSpec, ...] = (
-    TopicSpec("wind/command", "std_msgs/msg/String", QosSpec(reliable=True, depth=100), WIND),
+    # Keep all: a burst of commands is queued, never overwritten (keep-last 100 answered
+    # only ~130 of 500 commands sent back to back).
+    TopicSpec("wind/command", "std_msgs/msg/String", QosSpec(reliable=True, depth=0), WIND),
 )
 
 SERVICES: tuple[ServiceSpec, ...] = (

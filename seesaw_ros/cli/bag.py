@@ -304,14 +304,13 @@ def record_example(example: ExampleBag, out: Path, *, command: str, timeout: flo
             if not c.spin_until(lambda: c.node.count_subscribers("state") >= 2, 30.0):
                 msg = f"{example.name}: recorder and analysis did not subscribe to state"
                 raise ExperimentError(msg)
-            start = len(c.progress)
             answer = c.send({"action": "start", "name": example.name,
                              "profile": example.profile}, timeout=30)
             if not answer.get("accepted"):
                 msg = f"{example.name}: the wind node refused the experiment: {answer}"
                 raise ExperimentError(msg)
             try:
-                c.wait_finished(timeout=timeout, start=start)
+                c.wait_finished(timeout=timeout, command_id=answer["id"])
             except RigClientError as exc:
                 msg = f"{example.name}: {exc}"
                 raise ExperimentError(msg) from None

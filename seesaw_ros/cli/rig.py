@@ -138,7 +138,6 @@ def cmd_wind(args: argparse.Namespace) -> int:
     from seesaw_ros.nodes.client import RigClient
 
     with RigClient(args.namespace) as client:
-        start = len(client.progress)
         answer = client.send(wind_command(args))
         if not answer.get("accepted"):
             print(f"rejected: {answer.get('reason')}", file=sys.stderr)
@@ -151,7 +150,8 @@ def cmd_wind(args: argparse.Namespace) -> int:
                           f"({ev['leg']}) at tau = {ev['t']:g}", flush=True)
                 elif ev.get("event") != "started":
                     print(f"  {ev['event']} at tau = {ev['t']:g}", flush=True)
-            client.wait_finished(timeout=args.timeout, on_progress=show, start=start)
+            client.wait_finished(timeout=args.timeout, on_progress=show,
+                                 command_id=answer["id"])
     return 0
 
 

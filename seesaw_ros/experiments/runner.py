@@ -169,7 +169,6 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         timings["startup"] = time.perf_counter() - t_start
 
         t_exp = time.perf_counter()
-        start = len(c.progress)
         try:
             answer = c.send(spec.command(), timeout=STARTUP_TIMEOUT)
         except RigClientError as exc:
@@ -179,7 +178,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
             raise ExperimentError(msg)
         levels = int(answer["levels"])
         end = answer["end"]
-        shown = start
+        shown = 0
         finished: dict | None = None
 
         def progressed() -> bool:
@@ -187,6 +186,8 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
             while shown < len(c.progress):
                 ev = c.progress[shown]
                 shown += 1
+                if ev.get("id") != answer["id"]:
+                    continue  # another command's
                 if on_progress is not None:
                     on_progress(ev)
                 if ev.get("event") in ("finished", "stopped", "replaced"):

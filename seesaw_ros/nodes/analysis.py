@@ -8,7 +8,6 @@ from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from std_msgs.msg import Float64MultiArray, String
 
 from seesaw_ros.analysis import (
@@ -19,8 +18,8 @@ from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.nodes.common import (
-    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, diagnostic, json_message, run_node, state_samples,
-    topic_qos,
+    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, json_message, run_node,
+    state_samples, topic_qos, use_sim_time,
 )
 
 #: Numeric codes of the onset states in ``analysis/estimate`` (column ``state``).
@@ -37,7 +36,8 @@ class AnalysisNode(Node):
 
     def __init__(self) -> None:
         super().__init__("seesaw_analysis")
-        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        self.inputs = Inputs(self)
+        use_sim_time(self, self.inputs)
         defaults = AnalysisSettings().to_dict()
         self.settings = AnalysisSettings.from_dict(
             {k: self.declare_parameter(k, v).value for k, v in defaults.items()})
@@ -52,7 +52,7 @@ class AnalysisNode(Node):
                                                   topic_qos("analysis/plateaus"))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
                                               topic_qos("/diagnostics"))
-        self.create_subscription(Float64MultiArray, "state", self._on_state, topic_qos("state"))
+        self.inputs.subscribe(Float64MultiArray, "state", self._on_state, state_samples)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.received = 0
         self.samples = 0
@@ -81,8 +81,7 @@ class AnalysisNode(Node):
         self.get_logger().info("analysis settings changed: analysis restarted")
         return SetParametersResult(successful=True)
 
-    def _on_state(self, msg: Float64MultiArray) -> None:
-        s = state_samples(msg)
+    def _on_state(self, s) -> None:
         self.received += 1
         self.samples += len(s)
         self._publish(self.stream.feed(s))
@@ -129,7 +128,8 @@ class AnalysisNode(Node):
                   "growth_rate": f"{lt.growth_rate:.6g}", "u": f"{lt.u:.6g}",
                   "t": f"{lt.t:.6g}", "received/state": self.received,
                   "received/samples": self.samples,
-                  **{f"sent/{k}": v for k, v in self.sent.items()}}
+                  **{f"sent/{k}": v for k, v in self.sent.items()},
+                  **self.inputs.diagnostic_values()}
         text = f"{state.value}" + (" (oscillation growing or galloping)" if galloping else "")
         self.pub_diag.publish(diagnostic(self, level=level, message=text, values=values))
         self._last_diag = time.monotonic()

@@ -9,6 +9,7 @@ import os
 import signal
 import sys
 import threading
+import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -27,6 +28,8 @@ from rclpy.executors import (  # noqa: E402
     Executor, ExternalShutdownException, SingleThreadedExecutor,
 )
 from rclpy.node import Node  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rosgraph_msgs.msg import Clock as RosClock  # noqa: E402
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 from rclpy.qos import (  # noqa: E402
     DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
@@ -35,12 +38,13 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String  # noqa:
 
 from seesaw_ros.errors import SeesawError  # noqa: E402
 from seesaw_ros.topics import STATE_LABELS, QosSpec, topic  # noqa: E402
+from seesaw_ros.validate import clock_seconds, json_object, state_rows  # noqa: E402
 
 
 def qos(spec: QosSpec) -> QoSProfile:
-    """The rclpy QoS profile of a :class:`~seesaw_ros.topics.QosSpec`."""
+    """The rclpy QoS profile of a :class:`~seesaw_ros.topics.QosSpec` (depth 0: keep all)."""
     return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST,
+        history=HistoryPolicy.KEEP_ALL if spec.depth == 0 else HistoryPolicy.KEEP_LAST,
         depth=spec.depth,
         reliability=ReliabilityPolicy.RELIABLE if spec.reliable else ReliabilityPolicy.BEST_EFFORT,
         durability=(DurabilityPolicy.TRANSIENT_LOCAL if spec.transient_local
@@ -69,12 +73,21 @@ def state_message(samples: np.ndarray) -> Float64MultiArray:
 
 
 def state_samples(msg: Float64MultiArray) -> np.ndarray:
-    """Rows of (t, psi, psi', w, w', U) from a state block."""
+    """Rows of (t, psi, psi', w, w', U) from a state block.
+
+    Raises:
+        MessageError: a layout that does not describe the data as rows of 6 columns,
+            a non-finite value or times that do not increase (see ``validate.state_rows``).
+    """
     raw = msg.data
     data = (np.frombuffer(raw, dtype=np.float64) if isinstance(raw, array.array)
             else np.asarray(raw, dtype=np.float64))
-    cols = msg.layout.dim[1].size if len(msg.layout.dim) > 1 else 6
-    return data.reshape(-1, cols)
+    return state_rows("state", data, [d.size for d in msg.layout.dim])
+
+
+def json_data(topic: str) -> Callable[[String], dict[str, Any]]:
+    """Validator of a JSON String on ``topic``: the object it carries."""
+    return lambda msg: json_object(topic, msg.data)
 
 
 def json_message(payload: Any) -> String:
@@ -98,6 +111,110 @@ def diagnostic(node: Node, *, level: int, message: str, values: dict[str, Any],
 
 
 OK_LEVEL, WARN_LEVEL, ERROR_LEVEL = 0, 1, 2
+
+_REJECTED = object()
+
+
+class Inputs:
+    """A node's subscriptions, each message validated before its callback sees it.
+
+    A message its validator refuses (with any exception: validators are the pure ones of
+    :mod:`seesaw_ros.validate`), or whose callback raises a
+    :class:`~seesaw_ros.errors.SeesawError`, is dropped and the node carries on: it is
+    counted in ``rejected[topic]`` (``rejected/<topic>`` in the node's ``/diagnostics``)
+    and logged, the first at once and then at most one line per ``log_period`` wall
+    seconds per topic, with the count since the last line.
+    """
+
+    def __init__(self, node: Node, *, log_period: float = 5.0) -> None:
+        self.node = node
+        self.log_period = log_period
+        self.rejected: dict[str, int] = {}
+        self._logged: dict[str, tuple[float, int]] = {}  # topic -> (monotonic s, count then)
+
+    def subscribe(self, msg_type: type, topic: str, callback: Callable[[Any], None],
+                  validate: Callable[[Any], Any] | None = None, *,
+                  qos_profile: QoSProfile | None = None, raw: bool = False):
+        """``node.create_subscription`` whose callback gets ``validate(msg)`` (or ``msg``)."""
+        self.rejected.setdefault(topic, 0)
+
+        def on_message(msg: Any) -> None:
+            value = self.check(topic, validate, msg)
+            if value is _REJECTED:
+                return
+            try:
+                callback(value)
+            except SeesawError as exc:
+                self.reject(topic, exc)
+
+        return self.node.create_subscription(
+            msg_type, topic, on_message, qos_profile or topic_qos(topic), raw=raw)
+
+    def check(self, topic: str, validate: Callable[[Any], Any] | None, msg: Any) -> Any:
+        """``validate(msg)``, or the module's rejected marker after counting and logging."""
+        if validate is None:
+            return msg
+        try:
+            return validate(msg)
+        except Exception as exc:  # noqa: BLE001 - any failure of a validator is a bad message
+            self.reject(topic, exc)
+            return _REJECTED
+
+    @staticmethod
+    def rejected_value(value: Any) -> bool:
+        """True for what :meth:`check` returns for a rejected message."""
+        return value is _REJECTED
+
+    def reject(self, topic: str, exc: BaseException) -> None:
+        """Count a dropped message on ``topic`` and log it (rate-limited)."""
+        self.rejected[topic] = n = self.rejected.get(topic, 0) + 1
+        now = time.monotonic()
+        last = self._logged.get(topic)
+        if last is not None and now - last[0] < self.log_period:
+            return
+        since = "" if last is None or n - last[1] <= 1 else f" ({n - last[1] - 1} more since)"
+        self._logged[topic] = (now, n)
+        text = str(exc) or type(exc).__name__
+        self.node.get_logger().warning(
+            f"rejected a message on {topic} ({n} so far){since}: {text[:300]}")
+
+    def diagnostic_values(self) -> dict[str, int]:
+        """``rejected/<topic>`` counts for a diagnostics status."""
+        return {f"rejected/{t}": n for t, n in self.rejected.items()}
+
+
+def clock_time(msg: RosClock) -> float:
+    """Validator of a ``/clock`` message: its time in seconds (tau)."""
+    return clock_seconds("/clock", msg.clock.sec, msg.clock.nanosec)
+
+
+def use_sim_time(node: Node, inputs: Inputs,
+                 on_clock: Callable[[float], None] | None = None) -> None:
+    """Run ``node`` on ``/clock``, each message validated first (and then ``on_clock(t)``).
+
+    rclpy's own ``/clock`` subscription (its TimeSource) takes any message: one with
+    negative seconds raised ValueError in it and killed the node. Here the TimeSource's
+    callback is wrapped (rclpy has no public hook for it) and its subscription made anew,
+    so a bad ``/clock`` is dropped and counted as ``rejected//clock``, like every input.
+    """
+    source = node._time_source  # no public access to the TimeSource
+    plain = source.clock_callback
+    inputs.rejected.setdefault("/clock", 0)
+
+    def checked(msg: RosClock) -> None:
+        t = inputs.check("/clock", clock_time, msg)
+        if inputs.rejected_value(t):
+            return
+        plain(msg)
+        if on_clock is not None:
+            on_clock(t)
+
+    source.clock_callback = checked
+    if source._clock_sub is not None:  # made with the unchecked callback
+        node.destroy_subscription(source._clock_sub)
+        source._clock_sub = None
+    node.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+    source._subscribe_to_clock_topic()  # a no-op if the parameter subscribed
 
 
 def node_executor() -> Executor:

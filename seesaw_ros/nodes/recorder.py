@@ -30,9 +30,13 @@ from seesaw_ros.bag import BagWriter, TopicHandle
 from seesaw_ros.bag.export import last_sample_time
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.nodes.common import (
-    OK_LEVEL, diagnostic, json_message, qos, run_node, topic_qos,
+    OK_LEVEL, Inputs, diagnostic, json_message, qos, run_node, topic_qos, use_sim_time,
 )
 from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec, recorded_topics
+from seesaw_ros.validate import json_object
+
+#: Topics whose payload also goes into the bag's custom metadata.
+METADATA_TOPICS = ("simulator/status", "wind/schedule")
 
 _NEVER = {"sec": 2147483647, "nsec": 4294967295}
 
@@ -53,7 +57,7 @@ def message_class(msgtype: str) -> type:
 def bag_qos(spec: QosSpec) -> list[dict[str, Any]]:
     """The offered-QoS entry of a rig topic in rosbag2 YAML form."""
     return [{
-        "history": "keep_last", "depth": spec.depth,
+        "history": "keep_all" if spec.depth == 0 else "keep_last", "depth": spec.depth,
         "reliability": "reliable" if spec.reliable else "best_effort",
         "durability": "transient_local" if spec.transient_local else "volatile",
         "deadline": dict(_NEVER), "lifespan": dict(_NEVER), "liveliness": "automatic",
@@ -101,7 +105,10 @@ class RecorderNode(Node):
 
     def __init__(self) -> None:
         super().__init__("seesaw_recorder")
-        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        # Every message is written as received; a malformed one on a metadata topic is
+        # counted (rejected/<topic>) and sets no metadata, a bad /clock is not followed.
+        self.inputs = Inputs(self)
+        use_sim_time(self, self.inputs)
         self.writer: BagWriter | None = None
         output = str(self.declare_parameter("output", "").value)
         storage = str(self.declare_parameter("storage", "mcap").value)
@@ -138,6 +145,8 @@ class RecorderNode(Node):
         self._last_state_ns = 0
         self._subs = []
         for spec in specs:
+            if spec.name in METADATA_TOPICS:
+                self.inputs.rejected[spec.name] = 0
             fqn = self.resolve_topic_name(spec.name)
             handle = self.writer.add_topic(fqn, spec.msgtype, qos=bag_qos(spec.qos))
             self.received[spec.name] = 0
@@ -171,13 +180,13 @@ class RecorderNode(Node):
                     self.writer.write(held, now, held_data)
                 self._pending.clear()
                 self.writer.write(handle, now, data)
-        if spec.name in ("simulator/status", "wind/schedule"):
+        if spec.name in METADATA_TOPICS:
             self._metadata(spec.name, data)
 
     def _metadata(self, name: str, data: bytes) -> None:
-        try:
-            payload = json.loads(deserialize_message(data, String).data)
-        except ValueError:
+        payload = self.inputs.check(
+            name, lambda d: json_object(name, deserialize_message(d, String).data), data)
+        if self.inputs.rejected_value(payload):
             return
         assert self.writer is not None
         if name == "simulator/status":
@@ -210,7 +219,8 @@ class RecorderNode(Node):
             self.pub_status.publish(json_message(st))
             self.pub_diag.publish(diagnostic(self, level=OK_LEVEL, message="recording",
                                               values={"written": st["written"],
-                                                      "held": st["held"]}))
+                                                      "held": st["held"],
+                                                      **self.inputs.diagnostic_values()}))
 
     def close(self) -> None:
         """Write out held messages (at time 0 if no clock ever came) and finalize the bag."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import time
 
@@ -20,9 +19,10 @@ from seesaw_ros import __version__
 from seesaw_ros.errors import ParameterError, SeesawError
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
 from seesaw_ros.nodes.common import (
-    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, diagnostic, json_message, run_node, state_message,
-    topic_qos,
+    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, json_message, run_node,
+    state_message, topic_qos,
 )
+from seesaw_ros.validate import json_object
 from seesaw_ros.nodes.parameters import declare_model_parameters, model_changes
 from seesaw_ros.wind.schedule import WindSchedule
 
@@ -77,8 +77,9 @@ class SimulatorNode(Node):
         self.pub_status = self.create_publisher(String, "simulator/status",
                                                 topic_qos("simulator/status"))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", topic_qos("/diagnostics"))
-        self.create_subscription(String, "wind/schedule", self._on_schedule,
-                                 topic_qos("wind/schedule"))
+        self.inputs = Inputs(self)
+        self.inputs.subscribe(String, "wind/schedule", self._on_schedule, lambda m: (
+            WindSchedule.from_dict(json_object("wind/schedule", m.data))))
         self.create_service(Trigger, "simulator/reset", self._on_reset)
         self.create_service(SetBool, "simulator/pause", self._on_pause)
         self.create_service(Trigger, "simulator/kick", self._on_kick)
@@ -151,18 +152,17 @@ class SimulatorNode(Node):
         return SetParametersResult(successful=True)
 
     # --- inputs ----------------------------------------------------------------------
-    def _on_schedule(self, msg: String) -> None:
-        try:
-            schedule = WindSchedule.from_dict(json.loads(msg.data))
-        except (SeesawError, ValueError) as exc:
-            self.get_logger().error(f"ignoring malformed wind schedule: {exc}")
-            return
+    def _on_schedule(self, schedule: WindSchedule) -> None:
         self.sim.set_schedule(schedule)
         self._wall_ref, self._sim_ref = time.monotonic(), self.sim.time
         self._report()
         self._wake()
 
     def _on_reset(self, _req, resp):
+        if not self._end_marked:
+            # The run ends here: an analyzer closes it and starts afresh with the new one
+            # (after a divergence it would otherwise go on saying 'diverged').
+            self._mark_end()
         self.sim.reset(time=self.sim.time)
         resp.success, resp.message = True, f"state reset at tau = {self.sim.time:g}"
         self._report(force=True)
@@ -229,11 +229,7 @@ class SimulatorNode(Node):
         state = self.run_state()
         if state != "running":
             if state == "idle" and not self._end_marked:
-                # End-of-schedule marker: an empty block, in order with the data, so an
-                # analyzer closes its last plateau the same way live and in replay.
-                self.pub_state.publish(state_message(np.empty((0, 6))))
-                self.sent["state"] += 1
-                self._end_marked = True
+                self._mark_end()
             self._report()
             return False
         n = min(self.batch, self.sim.available())
@@ -269,6 +265,13 @@ class SimulatorNode(Node):
             return False
         self._report()
         return True
+
+    def _mark_end(self) -> None:
+        # End-of-run marker: an empty block, in order with the data, so an analyzer
+        # closes its last plateau the same way live and in replay.
+        self.pub_state.publish(state_message(np.empty((0, 6))))
+        self.sent["state"] += 1
+        self._end_marked = True
 
     def _publish_clock(self) -> None:
         self.pub_clock.publish(Clock(clock=_stamp(self.sim.time)))
@@ -312,7 +315,8 @@ class SimulatorNode(Node):
                 "waiting": f"waiting for {st['waiting_for']}"}.get(state, state)
         values = {"state": state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",
                   "variant": self.sim.variant,
-                  **{f"sent/{k}": v for k, v in self.sent.items()}}
+                  **{f"sent/{k}": v for k, v in self.sent.items()},
+                  **self.inputs.diagnostic_values()}
         self.pub_diag.publish(diagnostic(self, level=level, message=text, values=values))
 
 

@@ -2,20 +2,24 @@
 
 from __future__ import annotations
 
-import json
+import itertools
 import math
+import os
 import time
+import uuid
 
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
-from rosgraph_msgs.msg import Clock as RosClock
 from std_msgs.msg import Float64, String
 
 from seesaw_ros.errors import ParameterError, WindSpecError
-from seesaw_ros.nodes.common import OK_LEVEL, diagnostic, json_message, run_node, topic_qos
-from seesaw_ros.wind.commands import command_schedule, describe, parse_command
+from seesaw_ros.nodes.common import (
+    OK_LEVEL, Inputs, diagnostic, json_data, json_message, run_node, topic_qos, use_sim_time,
+)
+from seesaw_ros.validate import finite_number
+from seesaw_ros.wind.commands import command_id, command_schedule, describe, parse_command
+from seesaw_ros.wind.profiles import U_MAX
 from seesaw_ros.wind.schedule import WindSchedule
 
 
@@ -33,11 +37,16 @@ class WindNode(Node):
     command therefore starts exactly at the published horizon, which the simulator has not
     passed yet, and is spliced onto the old schedule there: nothing already integrated
     changes and no kick is lost.
+
+    Every answer on ``wind/status`` and every ``wind/progress`` event carries the ``id``
+    of its command (the sender's, or one made here), so a client waits for its own.
     """
 
     def __init__(self) -> None:
         super().__init__("seesaw_wind")
-        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, True)])
+        self.inputs = Inputs(self)
+        # The node clock, and _advance_clock, follow each valid /clock message.
+        use_sim_time(self, self.inputs, lambda t: self._advance_clock(t))
         startup = self.declare_parameter("experiment", "").value
         self.lookahead_wall = float(self.declare_parameter("lookahead_wall", 0.5).value)
         self.lookahead_min = float(self.declare_parameter("lookahead_min", 2.0).value)
@@ -53,13 +62,16 @@ class WindNode(Node):
         self.pub_status = self.create_publisher(String, "wind/status", topic_qos("wind/status"))
         self.pub_progress = self.create_publisher(String, "wind/progress",
                                                   topic_qos("wind/progress"))
-        self.create_subscription(String, "wind/command", self._on_command,
-                                 topic_qos("wind/command"))
-        self.create_subscription(Float64, "wind/applied", self._on_applied,
-                                 topic_qos("wind/applied"))
-        self.create_subscription(String, "simulator/status", self._on_sim_status,
-                                 topic_qos("simulator/status"))
-        self.create_subscription(RosClock, "/clock", self._on_clock, topic_qos("/clock"))
+        self.inputs.subscribe(String, "wind/command", self._on_command)
+        self.inputs.subscribe(Float64, "wind/applied", self._on_applied,
+                              lambda m: finite_number("wind/applied", m.data, low=0.0,
+                                                      high=U_MAX))
+        self.inputs.subscribe(String, "simulator/status", self._on_sim_status,
+                              json_data("simulator/status"))
+        # Ids of commands that came without one: unique to this node's run.
+        self._ids = (f"wind-{os.getpid()}-{uuid.uuid4().hex[:6]}-{n}" for n in itertools.count(1))
+        self.id: str | None = None  # the running (or last) experiment's command id
+        self.sim_state: tuple[str, float] | None = None  # the simulator's (state, t)
         self.clock = 0.0
         self.end = math.inf
         self.horizon = -math.inf
@@ -74,7 +86,8 @@ class WindNode(Node):
         self.sent = {"wind/schedule": 0, "wind/status": 0, "wind/progress": 0, "/diagnostics": 0}
         self.create_timer(1.0, self._diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if startup:
-            self._start(parse_command(startup), source="parameter")  # raises: exit 2
+            cmd = parse_command(startup)  # raises: exit 2
+            self._start(cmd, source="parameter", cid=cmd.id or next(self._ids))
 
     def now_tau(self) -> float:
         """Sim time in tau."""
@@ -84,28 +97,31 @@ class WindNode(Node):
         pub.publish(json_message(payload))
         self.sent[topic] += 1
 
-    def _on_applied(self, msg: Float64) -> None:
-        self.u_applied = float(msg.data)
+    def _on_applied(self, u: float) -> None:
+        self.u_applied = u
 
-    def _on_sim_status(self, msg: String) -> None:
+    def _on_sim_status(self, st: dict) -> None:
         # Reliable, and sent on every state change: a simulator waiting at the horizon is
         # seen here even if the best-effort /clock that said so was lost.
-        st = json.loads(msg.data)
         t = float(st["t"])
-        self.sim_idle_at = t if st.get("state") == "idle" else None
+        self.sim_state = (st["state"], t)
+        self.sim_idle_at = t if st["state"] == "idle" else None
         self._advance_clock(t)
 
     def _on_command(self, msg: String) -> None:
+        cid = command_id(msg.data) or next(self._ids)
         try:
-            self._start(parse_command(msg.data), source="topic")
+            cmd = parse_command(msg.data)
+            if cmd.action == "start" and self.sim_state and self.sim_state[0] == "diverged":
+                text = (f"wind command: the simulator diverged at tau = {self.sim_state[1]:g}; "
+                        "call simulator/reset before starting an experiment")
+                raise WindSpecError(text)
+            self._start(cmd, source="topic", cid=cid)
         except WindSpecError as exc:
             self._publish(self.pub_status, "wind/status", {
-                "accepted": False, "reason": str(exc), "t": self.now_tau(),
+                "accepted": False, "id": cid, "reason": str(exc), "t": self.now_tau(),
                 "running": self.name, "command": msg.data[:500]})
-            self.get_logger().warning(f"rejected wind command: {exc}")
-
-    def _on_clock(self, msg: RosClock) -> None:
-        self._advance_clock(msg.clock.sec + msg.clock.nanosec * 1e-9)
+            self.inputs.reject("wind/command", exc)
 
     def _advance_clock(self, t: float) -> None:
         """Note the simulator's time; extend the rolling horizon when it comes near."""
@@ -129,7 +145,7 @@ class WindNode(Node):
         self._publish(self.pub_schedule, "wind/schedule",
                       self.schedule.with_horizon(self.horizon, final=final).to_dict())
 
-    def _start(self, cmd, *, source: str) -> None:
+    def _start(self, cmd, *, source: str, cid: str) -> None:
         # Start where the simulator cannot have been yet: the published horizon.
         t0 = max(self.now_tau(), self.clock,
                  self.horizon if math.isfinite(self.horizon) else -math.inf)
@@ -140,21 +156,22 @@ class WindNode(Node):
         if not self.finished and self.name is not None:
             self._publish(self.pub_progress, "wind/progress", {
                 "event": "replaced" if cmd.action == "start" else "stopped",
-                "name": self.name, "t": t0, "u": u_now})
+                "id": self.id, "by": cid, "name": self.name, "t": t0, "u": u_now})
         self.schedule = new if self.schedule is None else self.schedule.splice(new, t0)
         self.end = max(end, new.end) if math.isfinite(end) else math.inf
         self.level = -1
         self.name = cmd.name if cmd.action == "start" else None
         self.finished = cmd.action == "stop"
+        self.id = cid
         self._publish_schedule()
         self._publish(self.pub_status, "wind/status", {
-            "accepted": True, "action": cmd.action, "name": cmd.name, "t": t0,
+            "accepted": True, "id": cid, "action": cmd.action, "name": cmd.name, "t": t0,
             "source": source, "summary": describe(cmd),
             "end": self.end if math.isfinite(self.end) else None,
             "levels": len(new.plateaus)})
         if cmd.action == "start":
             self._publish(self.pub_progress, "wind/progress", {
-                "event": "started", "name": cmd.name, "t": t0, "u": u_now,
+                "event": "started", "id": cid, "name": cmd.name, "t": t0, "u": u_now,
                 "levels": len(new.plateaus),
                 "end": self.end if math.isfinite(self.end) else None})
         self.get_logger().info(f"{describe(cmd)} at tau = {t0:g}")
@@ -164,7 +181,8 @@ class WindNode(Node):
         self.sent["/diagnostics"] += 1
         values = {"experiment": self.name or "", "running": str(running).lower(),
                   "level": self.level + 1, "u_applied": f"{self.u_applied:.6g}",
-                  **{f"sent/{k}": v for k, v in self.sent.items()}}
+                  **{f"sent/{k}": v for k, v in self.sent.items()},
+                  **self.inputs.diagnostic_values()}
         text = f"running {self.name or '(unnamed)'}" if running else "idle"
         self.pub_diag.publish(diagnostic(self, level=OK_LEVEL, message=text, values=values))
 
@@ -182,7 +200,7 @@ class WindNode(Node):
             self.level += 1
             p = plateaus[self.level]
             self._publish(self.pub_progress, "wind/progress", {
-                "event": "level", "name": self.name, "index": self.level,
+                "event": "level", "id": self.id, "name": self.name, "index": self.level,
                 "levels": len(plateaus), "u": p.u, "leg": p.leg, "t": p.t0})
         # Finished once the simulator is idle on its last sample (at or before the end),
         # not when /clock reaches the end: the last block would still be on its way, and
@@ -191,7 +209,8 @@ class WindNode(Node):
         if idle:
             self.finished = True
             self._publish(self.pub_progress, "wind/progress", {
-                "event": "finished", "name": self.name, "t": t, "u": self.u_applied})
+                "event": "finished", "id": self.id, "name": self.name, "t": t,
+                "u": self.u_applied})
 
 
 def main(args=None) -> int:

@@ -28,7 +28,7 @@ def running_rig(tmp_path, *, nodes=("simulator", "wind", "analysis"), parameters
                 collect_state: bool = False):
     """Start the rig in its own namespace and yield (rig, client)."""
     from seesaw_ros.nodes.client import RigClient
-    from seesaw_ros.nodes.common import state_samples, topic_qos
+    from seesaw_ros.nodes.common import state_samples
     from std_msgs.msg import Float64MultiArray
 
     ns = namespace()
@@ -39,9 +39,8 @@ def running_rig(tmp_path, *, nodes=("simulator", "wind", "analysis"), parameters
         with RigClient(ns) as client:
             client.blocks = []
             if collect_state:
-                sub = client.node.create_subscription(
-                    Float64MultiArray, "state",
-                    lambda m: client.blocks.append(state_samples(m)), topic_qos("state"))
+                sub = client.inputs.subscribe(Float64MultiArray, "state", client.blocks.append,
+                                              state_samples)
                 assert client.spin_until(lambda: sub.get_publisher_count() > 0, 20.0)
             yield rig, client
     finally:
@@ -62,10 +61,9 @@ def samples(client) -> np.ndarray:
 
 def run_experiment(client, profile: dict, *, timeout: float = 120.0, settle: float = 1.0):
     """Start ``profile``, wait for it to finish and for the analysis to close its plateau."""
-    start = len(client.progress)
     answer = client.send({"action": "start", "name": "test", "profile": profile}, timeout=30)
     assert answer["accepted"], answer
-    client.wait_finished(timeout=timeout, start=start)
+    client.wait_finished(timeout=timeout, command_id=answer["id"])
     levels = answer["levels"]
     client.spin_until(lambda: len(client.plateaus) >= levels, settle + 10.0)
     return answer

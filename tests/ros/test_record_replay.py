@@ -195,10 +195,9 @@ def test_sqlite3_zstd_split_recording_keeps_every_state_block(tmp_path):
     with running_rig(tmp_path, nodes=("recorder", "simulator", "wind"),
                      parameters=params) as (_, c):
         assert c.spin_until(lambda: c.node.count_subscribers("state") >= 1, 20.0)
-        start = len(c.progress)
         answer = c.send({"action": "start", "name": "split", "profile": STAIRCASE}, timeout=30)
         assert answer["accepted"], answer
-        c.wait_finished(timeout=120, start=start)
+        c.wait_finished(timeout=120, command_id=answer["id"])
         sent = c.wait_for_final_counts()["sent"]["state"]
     files = sorted(bag.glob("*.db3"))
     assert len(files) >= 3, files

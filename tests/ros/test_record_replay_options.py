@@ -30,10 +30,9 @@ def recorded(tmp_path_factory):
     with running_rig(tmp, nodes=("recorder", "simulator", "wind"), parameters=params) as (_, c):
         recorder = c.recorder
         assert c.spin_until(lambda: c.node.count_subscribers("state") >= 1, 20.0)
-        start = len(c.progress)
         answer = c.send({"action": "start", "name": "options", "profile": STAIRCASE}, timeout=30)
         assert answer["accepted"], answer
-        c.wait_finished(timeout=120, start=start)
+        c.wait_finished(timeout=120, command_id=answer["id"])
         sent = c.wait_for_final_counts()["sent"]["state"]
         # Let the recorder's backlog drain before the rig stops.
         assert c.spin_until(lambda: bool(recorder) and recorder[-1]["received"]["state"] >= sent,

@@ -1,0 +1,171 @@
+"""One bad message never takes a node down: malformed input on every topic the rig (and its
+client) subscribes to, while an experiment runs, changes nothing and is counted."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from seesaw_ros.launcher import rig_environment
+
+from .rig import running_rig, samples
+
+pytestmark = pytest.mark.ros
+
+STAIRS = {"type": "staircase", "levels": [0.6, 1.0, 1.4], "dwell": 1500, "kick": 0.001}
+#: Paced so the 4500 tau experiment takes about 6 s, while the bad messages go out.
+PARAMS = {"simulator": {"q": 1.022, "real_time_factor": 750.0}}
+HUGE = "[" * 1_000_000  # 1 MB: nests too deep to parse
+
+NOT_JSON = ["", "garbage{", "[]", "[1, 2]", '"text"', "null", "42", '{"t": NaN}', HUGE]
+BAD_JSON = {
+    # Nodes' inputs.
+    "wind/schedule": [*NOT_JSON, "{}", '{"times": "abc", "values": []}',
+                      '{"times": [0, 1], "values": [0]}', '{"times": [0], "values": [1e999]}'],
+    "simulator/status": [*NOT_JSON, "{}", '{"state": 1, "t": 0, "u": 0}',
+                         '{"state": "idle", "t": "late", "u": 0, "variant": "x", "sent": {}}'],
+    # The client's inputs (analysis/events crashed `seesaw-rig status` and `wind`).
+    "wind/status": [*NOT_JSON, '{"accepted": "yes", "t": 0}'],
+    "wind/progress": [*NOT_JSON, '{"event": 3, "t": 0}'],
+    "analysis/events": [*NOT_JSON, '{"type": "transition"}'],
+    "analysis/plateaus": [*NOT_JSON, '{"type": "plateau", "u": "high"}'],
+    "recorder/status": [*NOT_JSON, '{"received": []}'],
+}
+#: State blocks as (layout sizes, data): the layout disagrees with the data, a value is not
+#: finite, times go back, or it is huge and shapeless.
+BAD_STATE = [([7, 6], np.arange(6.0)), ([], np.arange(7.0)), ([2, 5], np.arange(10.0)),
+             ([1, 6], np.array([1e3, math.nan, 0, 0, 0, 0.6])),
+             ([2, 6], np.array([2e3, 0, 0, 0, 0, 1, 1e3, 0, 0, 0, 0, 1.0])),
+             ([3], np.arange(3.0)), ([200_000, 1], np.zeros(200_000))]
+BAD_APPLIED = [math.nan, math.inf, -1.0, 1e6]
+#: Negative seconds killed every sim-time node. Best effort: each goes out 5 times.
+BAD_CLOCK = [(-1, 0), (5, 2_000_000_000)] * 5
+BAD_ESTIMATE = [[1.0, 2.0], [math.nan] * 6, [1.0, 0.5, 0, 0, 0, 99.0]]
+BAD_COMMANDS = ["[]", "", '{"action": "start", "profile": {"type": "constant", "u": NaN}}']
+
+
+def _reference(profile: dict, q: float):
+    """The clean run computed with the pure core: samples and analysis payloads."""
+    from seesaw_ros.analysis import (
+        AnalysisSettings, BoundaryEstimate, OnsetEvent, PlateauReport,
+    )
+    from seesaw_ros.analysis.payload import record_payload
+    from seesaw_ros.analysis.stream import StateStream
+    from seesaw_ros.model.parameters import preset
+    from seesaw_ros.model.simulator import Simulator
+    from seesaw_ros.wind.profiles import profile_from_dict
+
+    prof = profile_from_dict(profile, where="profile")
+    sim = Simulator(preset("paper").replace(q=q), schedule=prof.schedule(0.0, 0.0))
+    rows = sim.advance(round(prof.duration * sim.options.sample_rate)).samples
+    stream = StateStream(AnalysisSettings())
+    out = stream.feed(rows) + stream.finish()
+    plateaus = [record_payload(r) for r in out if isinstance(r, PlateauReport)]
+    events = [record_payload(r) for r in out if isinstance(r, (OnsetEvent, BoundaryEstimate))]
+    return rows, json.loads(json.dumps(plateaus)), json.loads(json.dumps(events))
+
+
+def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_path):
+    from builtin_interfaces.msg import Time
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension, String
+
+    from seesaw_ros.nodes.common import topic_qos
+
+    ref_rows, ref_plateaus, ref_events = _reference(STAIRS, 1.022)
+    params = {**PARAMS, "recorder": {"output": str(tmp_path / "bag")}}
+    nodes = ("simulator", "wind", "analysis", "recorder")
+    with running_rig(tmp_path, nodes=nodes, parameters=params, collect_state=True) as (rig, c):
+        ns = rig.namespace.rstrip("/")
+        diags: dict[str, dict[str, str]] = {}
+        c.node.create_subscription(
+            DiagnosticArray, "/diagnostics",
+            lambda m: diags.update({s.name: {kv.key: kv.value for kv in s.values}
+                                    for s in m.status}), topic_qos("/diagnostics"))
+        pubs = {name: c.node.create_publisher(String, name, topic_qos(name)) for name in BAD_JSON}
+        pubs["state"] = c.node.create_publisher(Float64MultiArray, "state", topic_qos("state"))
+        pubs["wind/applied"] = c.node.create_publisher(Float64, "wind/applied",
+                                                       topic_qos("wind/applied"))
+        pubs["analysis/estimate"] = c.node.create_publisher(
+            Float64MultiArray, "analysis/estimate", topic_qos("analysis/estimate"))
+        pubs["/clock"] = c.node.create_publisher(Clock, f"{ns}/clock", topic_qos("/clock"))
+        c.wait_for_publishers(("wind/status", "wind/progress", "simulator/status"))
+        answer = c.send({"action": "start", "name": "hostile", "profile": STAIRS}, timeout=30)
+        assert answer["accepted"], answer
+
+        def block(sizes, data):
+            msg = Float64MultiArray(data=[float(x) for x in data])
+            msg.layout.dim = [MultiArrayDimension(label="x", size=s, stride=s) for s in sizes]
+            return msg
+
+        # Interleaved with the run, in rounds, so each message meets a running rig.
+        batches = [
+            *[("/clock", Clock(clock=Time(sec=s, nanosec=n))) for s, n in BAD_CLOCK],
+            *[("state", block(*b)) for b in BAD_STATE],
+            *[("wind/applied", Float64(data=u)) for u in BAD_APPLIED],
+            *[("analysis/estimate", Float64MultiArray(data=d)) for d in BAD_ESTIMATE],
+            *[(name, String(data=t)) for name, texts in BAD_JSON.items() for t in texts],
+        ]
+        for i, (name, msg) in enumerate(batches):
+            pubs[name].publish(msg)
+            if i % 4 == 3:
+                c.spin_until(lambda: False, 0.03)
+        replies = [c.send(text) for text in BAD_COMMANDS]
+        assert not any(r["accepted"] for r in replies), replies
+        assert c.sim_status["state"] == "running", "the bad messages came too late"
+
+        end = c.wait_finished(timeout=120)
+        assert end["event"] == "finished"
+        levels = answer["levels"]
+        assert c.spin_until(lambda: len(c.plateaus) >= levels, 20.0)
+        assert c.spin_until(lambda: len(samples(c)) >= len(ref_rows), 20.0)
+        # The same run as the clean one computed offline: bit-identical state, equal results.
+        assert np.array_equal(samples(c), ref_rows)
+        assert c.plateaus == ref_plateaus
+        assert c.spin_until(lambda: len(c.events) >= len(ref_events), 10.0)
+        assert c.events == ref_events
+
+        # Every node counted what it dropped (reliable topics: every one).
+        sent = {name: sum(1 for n, _ in batches if n == name) for name in pubs}
+        # RigClient.send puts a fence before text that cannot carry an id.
+        fences = sum(1 for t in BAD_COMMANDS if not t.lstrip().startswith("{"))
+        names = {node: f"{ns}/{node}" for node in ("seesaw_simulator", "seesaw_wind",
+                                                   "seesaw_analysis", "seesaw_recorder")}
+
+        def counted() -> bool:
+            d = {k: diags.get(v, {}) for k, v in names.items()}
+            return (d["seesaw_simulator"].get("rejected/wind/schedule") == str(
+                        sent["wind/schedule"])
+                    and d["seesaw_analysis"].get("rejected/state") == str(sent["state"])
+                    and d["seesaw_wind"].get("rejected/wind/applied") == str(
+                        sent["wind/applied"])
+                    and d["seesaw_wind"].get("rejected/wind/command") == str(
+                        len(BAD_COMMANDS) + fences)
+                    and d["seesaw_recorder"].get("rejected/wind/schedule") == str(
+                        sent["wind/schedule"]))
+
+        assert c.spin_until(counted, 10.0), (sent, {
+            k: {a: b for a, b in diags.get(v, {}).items() if a.startswith("rejected")}
+            for k, v in names.items()})
+        d = {k: diags[v] for k, v in names.items()}
+        # Keep-last-1 and best-effort topics may lose some on the way, but not all.
+        for node, topic in (("seesaw_wind", "simulator/status"), ("seesaw_wind", "/clock"),
+                            ("seesaw_analysis", "/clock"), ("seesaw_recorder", "/clock"),
+                            ("seesaw_recorder", "simulator/status")):
+            assert 1 <= int(d[node][f"rejected/{topic}"]) <= sent[topic], (node, topic, d[node])
+        for topic in ("wind/status", "wind/progress", "analysis/events", "analysis/plateaus",
+                      "recorder/status", "analysis/estimate"):
+            assert c.inputs.rejected[topic] >= 1, (topic, c.inputs.rejected)
+        for topic in ("wind/status", "wind/progress", "analysis/events", "analysis/plateaus"):
+            assert c.inputs.rejected[topic] == sent[topic], (topic, c.inputs.rejected)
+
+        # The CLI's own client survives the latched bad events too.
+        st = subprocess.run([sys.executable, "-m", "seesaw_ros.cli", "status", "--namespace",
+                             ns], check=False, env=rig_environment(), capture_output=True,
+                            text=True, timeout=60)
+        assert st.returncode == 0 and "Traceback" not in st.stderr, st.stderr
+        assert "simulator: idle" in st.stdout, st.stdout
