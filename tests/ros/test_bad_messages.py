@@ -169,3 +169,7 @@ def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_pa
                             text=True, timeout=60)
         assert st.returncode == 0 and "Traceback" not in st.stderr, st.stderr
         assert "simulator: idle" in st.stdout, st.stdout
+    # Logged, but rate-limited: the 13 bad schedules, sent one after another, gave one line.
+    log = (tmp_path / "logs" / "simulator.log").read_text()
+    lines = [x for x in log.splitlines() if "rejected a message on wind/schedule" in x]
+    assert len(lines) == 1 and "(1 so far)" in lines[0], lines
