@@ -50,7 +50,10 @@ BAD_COMMANDS = ["[]", "", '{"action": "start", "profile": {"type": "constant", "
 def _reference(profile: dict, q: float):
     """The clean run computed with the pure core: samples and analysis payloads."""
     from seesaw_ros.analysis import (
-        AnalysisSettings, BoundaryEstimate, OnsetEvent, PlateauReport,
+        AnalysisSettings,
+        BoundaryEstimate,
+        OnsetEvent,
+        PlateauReport,
     )
     from seesaw_ros.analysis.payload import record_payload
     from seesaw_ros.analysis.stream import StateStream
