@@ -181,6 +181,7 @@ class WindNode(Node):
         self.sent["/diagnostics"] += 1
         values = {"experiment": self.name or "", "running": str(running).lower(),
                   "level": self.level + 1, "u_applied": f"{self.u_applied:.6g}",
+                  "simulator": self.sim_state[0] if self.sim_state else "",
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}
         text = f"running {self.name or '(unnamed)'}" if running else "idle"

@@ -119,7 +119,8 @@ def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_pa
                 c.spin_until(lambda: False, 0.03)
         replies = [c.send(text) for text in BAD_COMMANDS]
         assert not any(r["accepted"] for r in replies), replies
-        assert c.sim_status["state"] == "running", "the bad messages came too late"
+        assert not [e for e in c.progress if e.get("id") == answer["id"]
+                    and e["event"] == "finished"], "the bad messages came too late"
 
         end = c.wait_finished(timeout=120)
         assert end["event"] == "finished"
