@@ -18,12 +18,10 @@ STAIRS = {"type": "staircase", "levels": [3.0, 0.5], "dwell": 3500}
 
 
 def test_start_is_refused_while_diverged_and_analysis_recovers_after_reset(tmp_path):
+    from diagnostic_msgs.msg import DiagnosticArray
     from std_srvs.srv import Trigger
 
     from seesaw_ros.analysis import OnsetState
-
-    from diagnostic_msgs.msg import DiagnosticArray
-
     from seesaw_ros.nodes.common import topic_qos
 
     diverged = float(list(OnsetState).index(OnsetState.DIVERGED))
