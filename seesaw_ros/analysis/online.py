@@ -21,9 +21,8 @@ from seesaw_ros.analysis.boundary import boundary_between
 from seesaw_ros.analysis.envelope import Envelope
 from seesaw_ros.analysis.extrema import CycleAssembler, ExtremumDetector
 from seesaw_ros.analysis.onset import OnsetMachine
-from seesaw_ros.analysis.plateau import leg_between, plateau_report
+from seesaw_ros.analysis.plateau import PlateauCycles, leg_between, plateau_report
 from seesaw_ros.analysis.records import (
-    CycleEstimate,
     Latest,
     OnsetState,
     Output,
@@ -68,7 +67,7 @@ class OnlineAnalyzer:
         self._run_u = math.nan
         self._run_start = -1
         self._run_t0 = math.nan
-        self._run_cycles: list[CycleEstimate] = []
+        self._run_cycles = PlateauCycles()
         self._previous: PlateauReport | None = None
         self._previous_amplitude = math.nan
         self._finished = False
@@ -197,7 +196,7 @@ class OnlineAnalyzer:
                 t_end = float(t[i - 1]) if i > 0 else self._last_t
                 self._close_run(out, t_end)
                 self._run_u, self._run_start, self._run_t0 = float(u[i]), g0 + i, float(t[i])
-                self._run_cycles = []
+                self._run_cycles = PlateauCycles()
                 if g0 + i == 0:
                     self._envelope.restart(float(t[0]))
             elif kind == _CONFIRM:

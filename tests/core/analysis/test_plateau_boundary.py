@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 
 from seesaw_ros.analysis.boundary import boundary_between
-from seesaw_ros.analysis.plateau import leg_between, plateau_report
+from seesaw_ros.analysis.plateau import (
+    MAX_PLATEAU_CYCLES, PlateauCycles, leg_between, plateau_report,
+)
 from seesaw_ros.analysis.records import CycleEstimate, OnsetState, PlateauReport
 from seesaw_ros.analysis.settings import AnalysisSettings
 
@@ -159,3 +161,43 @@ def test_amplitude_collapse(u_a: float, u_b: float, kind: str, leg: str) -> None
         assert (b.u, b.u_lo, b.u_hi) == (0.5 * (u_a + u_b), min(u_a, u_b), max(u_a, u_b))
         assert math.isnan(b.u_stderr)
     assert boundary_between(gallop, plateau(u_b, 0.0, final=OnsetState.DIVERGED)) is None
+
+
+def test_plateau_cycles_give_the_same_report_as_the_list() -> None:
+    """The columnar buffer reports bit for bit what the list of cycles does."""
+    rng = np.random.default_rng(7)
+    cyc = cycles(1000.0, 9000.0, lambda t: 1e-3 * math.exp(2e-4 * (t - 1000.0)))
+    cyc = [c._replace(amplitude=c.amplitude * (1 + 0.3 * rng.random()),
+                      period=PERIOD * (1 + 1e-3 * rng.standard_normal())) for c in cyc]
+    buf = PlateauCycles()
+    for c in cyc:
+        buf.append(c)
+    kw = dict(u=1.1, t0=1000.0, t1=9000.0, leg="up", final_state=OnsetState.QUIET, settings=S)
+    assert len(buf) == buf.count == len(cyc)
+    assert plateau_report(cycles=buf, **kw) == plateau_report(cycles=cyc, **kw)
+
+
+@pytest.mark.parametrize("limit", [1, 7, 64])
+def test_plateau_cycles_keep_only_the_newest(limit: int) -> None:
+    """An endless plateau holds at most limit * 9/8 cycles and reports its newest limit."""
+    cyc = cycles(0.0, 3000.0, lambda t: 1e-3 * (2.0 + math.sin(t / 50.0)))
+    buf = PlateauCycles(limit)
+    for i, c in enumerate(cyc):
+        buf.append(c)
+        assert len(buf._cols[0]) <= limit + max(1, limit // 8)
+        assert len(buf) == min(i + 1, limit)
+    assert buf.count == len(cyc)
+    kw = dict(u=1.1, t0=0.0, t1=3000.0, leg="flat", final_state=OnsetState.QUIET, settings=S)
+    assert plateau_report(cycles=buf, **kw) == plateau_report(cycles=cyc[-limit:], **kw)
+
+
+def test_plateau_cycles_limit_must_be_positive() -> None:
+    with pytest.raises(ValueError, match="limit must be a positive number of cycles, got 0"):
+        PlateauCycles(0)
+
+
+def test_plateau_cycles_cover_the_longest_finite_profile() -> None:
+    """No plateau of a finite profile the wind node accepts loses a cycle (period >= 4.8)."""
+    from seesaw_ros.wind.profiles import MAX_DURATION
+
+    assert MAX_PLATEAU_CYCLES * 4.8 >= MAX_DURATION
