@@ -4,12 +4,15 @@ No rclpy here: nodes are started as ``python -m seesaw_ros.nodes.<name> --ros-ar
 Every child runs with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` unless ``network=True``
 is asked for explicitly. Children get their own session (so a terminal Ctrl-C reaches
 the launcher, which stops them in order) and die with the launcher if it is killed.
+:class:`StopSignals` makes SIGINT, SIGTERM and SIGHUP a request to stop, even where SIGINT
+was inherited as ignored (a background job of a script).
 """
 
 from __future__ import annotations
 
 import ctypes
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -110,6 +113,10 @@ def _ros_value(value: object) -> str:
 
 def _die_with_parent() -> None:  # pragma: no cover - runs in the child
     os.setsid()
+    # Stop signals wait (blocked, the mask survives exec) until the node has installed its
+    # handlers (nodes.common.run_node unblocks them): a SIGINT during the imports killed a
+    # simulator with -2 instead of stopping it cleanly.
+    signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
     try:
         libc = ctypes.CDLL("libc.so.6", use_errno=True)
         libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
@@ -174,7 +181,7 @@ class Rig:
         """How many of the nodes started here subscribe to 'state' and 'wind/applied'."""
         counts = {"state": int("analysis" in order) + self.extra_state_subscribers,
                   "wind/applied": int("wind" in order)}
-        if "recorder" in order:
+        if "recorder" in order and "simulator" in order:
             rec = self.parameters.get("recorder") or {}
             recorded = {t.name for t in recorded_topics(
                 rec.get("topics"), regex=str(rec.get("regex", "")),
@@ -186,6 +193,22 @@ class Rig:
     def failed(self) -> dict[str, int]:
         """Nodes that have exited, with their exit codes."""
         return {n: p.returncode for n, p in self.procs.items() if p.poll() is not None}
+
+    def describe_exits(self, codes: Mapping[str, int]) -> str:
+        """One line per node that exited non-zero: its name, exit code and the last error
+        line of its log (when it has a log), e.g. ``recorder exited with code 1: OSError:
+        [Errno 28] No space left on device (log: DIR/recorder.log)``."""
+        lines = []
+        for name, code in codes.items():
+            if code == 0:
+                continue
+            text = f"{name} {exit_text(code)}"
+            if self.log_dir is not None:
+                log = Path(self.log_dir) / f"{name}.log"
+                last = last_error_line(log)
+                text += f": {last} (log: {log})" if last else f" (log: {log})"
+            lines.append(text)
+        return "\n".join(lines)
 
     def stop(self, *, timeout: float = 10.0) -> dict[str, int]:
         """SIGINT every node (reverse start order), then SIGTERM, then SIGKILL stragglers.
@@ -222,6 +245,88 @@ class Rig:
 
     def __exit__(self, *exc: object) -> None:
         self.stop()
+
+
+def exit_text(code: int) -> str:
+    """'exited with code 1' or 'killed by SIGKILL' for a Popen return code."""
+    if code < 0:
+        try:
+            return f"killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"killed by signal {-code}"
+    return f"exited with code {code}"
+
+
+_ERROR_LINE = re.compile(r"error|exception|fatal|no space left|denied|traceback", re.I)
+
+
+def last_error_line(log: str | Path, *, tail_bytes: int = 65536) -> str:
+    """The last line of a node log that reads like an error ('' if none or no log).
+
+    Only the log's last `tail_bytes` are read. A line with 'error', 'exception', 'fatal',
+    'denied' or 'no space left' wins; else the last non-empty line.
+    """
+    try:
+        with open(log, "rb") as f:
+            f.seek(max(0, os.fstat(f.fileno()).st_size - tail_bytes))
+            lines = [ln.strip() for ln in f.read().decode("utf-8", "replace").splitlines()]
+    except OSError:
+        return ""
+    lines = [ln for ln in lines if ln]
+    errors = [ln for ln in lines if _ERROR_LINE.search(ln) and not ln.startswith("Traceback")]
+    return (errors or lines or [""])[-1][:300]
+
+
+#: Signals that ask a rig (or a CLI command that runs nodes) to stop cleanly.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+class StopSignals:
+    """While active, SIGINT, SIGTERM and SIGHUP only record that a stop was asked for.
+
+    Installed whatever the inherited disposition of SIGINT and SIGTERM: a script's
+    background job inherits SIGINT as ignored, and ``seesaw-rig up`` then never stopped on
+    it. SIGHUP stays ignored when it was inherited ignored (``nohup``), as asked for. Use as
+    a context manager; leaving it restores the previous handlers.
+
+    Attributes:
+        received: the first stop signal received, or None.
+    """
+
+    def __init__(self) -> None:
+        self.received: signal.Signals | None = None
+        self._previous: dict[int, object] = {}
+
+    @property
+    def requested(self) -> bool:
+        """True once a stop signal arrived."""
+        return self.received is not None
+
+    def _on_signal(self, signum: int, _frame: object) -> None:
+        if self.received is None:
+            self.received = signal.Signals(signum)
+
+    def __enter__(self) -> StopSignals:
+        for sig in STOP_SIGNALS:
+            if sig == signal.SIGHUP and signal.getsignal(sig) == signal.SIG_IGN:
+                continue
+            self._previous[sig] = signal.signal(sig, self._on_signal)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)  # type: ignore[arg-type]
+        self._previous.clear()
+
+
+def supervise(rig: Rig, stop: StopSignals, *, poll: float = 0.1) -> dict[str, int]:
+    """Wait until a stop signal arrives or a node exits; returns the nodes that exited."""
+    while not stop.requested:
+        dead = rig.failed()
+        if dead:
+            return dead
+        time.sleep(poll)
+    return {}
 
 
 def _wait(p: subprocess.Popen, timeout: float) -> bool:

@@ -6,7 +6,6 @@ import argparse
 import json
 import shlex
 import shutil
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -15,7 +14,7 @@ from typing import Any, NamedTuple
 from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
 from seesaw_ros.errors import BagError, ExperimentError
-from seesaw_ros.launcher import Rig, node_command, rig_environment
+from seesaw_ros.launcher import Rig, StopSignals, exit_text, supervise
 
 
 class ExampleBag(NamedTuple):
@@ -41,6 +40,9 @@ EXAMPLES = (
                 "kick": 0.001}),
 )
 EXAMPLE_NAMESPACE = "/seesaw_example"
+#: Wall seconds ``record`` and ``replay`` give their node to stop after a signal, before
+#: SIGTERM and SIGKILL (a recorder finishing a large bag needs a few).
+CHILD_STOP_TIMEOUT = 30.0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -104,13 +106,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     mk.set_defaults(func=cmd_make_examples)
 
 
-def _run(cmd: list[str], *, network: bool) -> int:
-    proc = subprocess.Popen(cmd, env=rig_environment(network=network))
-    try:
-        return proc.wait()
-    except KeyboardInterrupt:
-        # The child got the terminal's SIGINT too; let it finish the bag.
-        return proc.wait()
+def _run_node(name: str, params: dict[str, object], *, namespace: str, network: bool) -> int:
+    """Run one node in the foreground until it exits or a stop signal arrives.
+
+    SIGINT, SIGTERM and SIGHUP are forwarded to the node as a clean stop (SIGINT), with
+    SIGTERM and SIGKILL after :data:`CHILD_STOP_TIMEOUT`; the node runs in a session of its
+    own and gets SIGTERM should this process die first. Returns the node's exit code
+    (128 + the signal when it was killed).
+    """
+    rig = Rig(nodes=(name,), namespace=namespace, network=network, parameters={name: params})
+    with StopSignals() as stop:
+        try:
+            rig.start()
+            supervise(rig, stop)
+        finally:
+            code = rig.stop(timeout=CHILD_STOP_TIMEOUT)[name]
+    if code < 0:
+        print(f"seesaw-rig: {name} {exit_text(code)}", file=sys.stderr)
+        return 128 - code
+    return code
 
 
 def cmd_record(args: argparse.Namespace) -> int:
@@ -128,8 +142,7 @@ def cmd_record(args: argparse.Namespace) -> int:
         params["topics"] = args.topics
     if args.exclude:
         params["exclude"] = args.exclude
-    cmd = node_command("recorder", namespace=args.namespace, parameters=params)
-    return _run(cmd, network=args.network)
+    return _run_node("recorder", params, namespace=args.namespace, network=args.network)
 
 
 def replay_parameters(bag: str, *, rate: float = 1.0, topics: list[str] | None = None,
@@ -156,8 +169,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
     params = replay_parameters(args.bag, rate=args.rate, topics=args.topics, remap=args.remap,
                                start_offset=args.start_offset, loop=args.loop,
                                progress=args.progress)
-    cmd = node_command("replay", namespace=args.namespace, parameters=params)
-    return _run(cmd, network=args.network)
+    return _run_node("replay", params, namespace=args.namespace, network=args.network)
 
 
 def cmd_info(args: argparse.Namespace) -> int:

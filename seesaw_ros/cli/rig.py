@@ -5,11 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import signal
 import sys
 import time
 
-from seesaw_ros.launcher import DEFAULT_NODES, NODES, Rig, rig_environment
+from seesaw_ros.launcher import (
+    DEFAULT_NODES, NODES, Rig, StopSignals, rig_environment, supervise,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -73,7 +74,7 @@ def _sim_parameters(args: argparse.Namespace) -> dict[str, object]:
 
 
 def cmd_up(args: argparse.Namespace) -> int:
-    """Run the rig in the foreground until Ctrl-C or SIGTERM."""
+    """Run the rig in the foreground until SIGINT (Ctrl-C), SIGTERM or SIGHUP."""
     nodes = [n.strip() for n in args.nodes.split(",") if n.strip()]
     parameters: dict[str, dict[str, object]] = {"simulator": _sim_parameters(args)}
     if args.experiment:
@@ -83,32 +84,28 @@ def cmd_up(args: argparse.Namespace) -> int:
         parameters["recorder"] = {"output": args.record}
     rig = Rig(nodes=nodes, namespace=args.namespace, network=args.network,
               params_file=args.params_file, parameters=parameters, log_dir=args.log_dir)
-    stop = {"now": False}
-
-    def on_term(_sig, _frm) -> None:
-        stop["now"] = True
-
-    signal.signal(signal.SIGTERM, on_term)
     env = rig_environment(network=args.network)
-    rig.start()
-    print(f"rig up in namespace {rig.namespace} (ROS_DOMAIN_ID="
-          f"{env.get('ROS_DOMAIN_ID', '0')}, discovery "
-          f"{env['ROS_AUTOMATIC_DISCOVERY_RANGE']}): "
-          + ", ".join(f"{n}[{p.pid}]" for n, p in rig.procs.items()), flush=True)
     code = 0
-    try:
-        while not stop["now"]:
-            dead = rig.failed()
+    dead: dict[str, int] = {}
+    with StopSignals() as stop:
+        try:
+            rig.start()
+            print(f"rig up in namespace {rig.namespace} (ROS_DOMAIN_ID="
+                  f"{env.get('ROS_DOMAIN_ID', '0')}, discovery "
+                  f"{env['ROS_AUTOMATIC_DISCOVERY_RANGE']}): "
+                  + ", ".join(f"{n}[{p.pid}]" for n, p in rig.procs.items()), flush=True)
+            dead = supervise(rig, stop, poll=0.2)
             if dead:
-                print("node(s) exited: " + ", ".join(f"{n} ({c})" for n, c in dead.items()),
-                      file=sys.stderr)
+                print("node(s) exited:\n  " + (rig.describe_exits(dead) or ", ".join(
+                    f"{n} ({c})" for n, c in dead.items())).replace("\n", "\n  "),
+                    file=sys.stderr, flush=True)
                 code = 1
-                break
-            time.sleep(0.2)
-    except KeyboardInterrupt:
-        pass
-    codes = rig.stop()
+        finally:
+            codes = rig.stop()
     print("rig down: " + ", ".join(f"{n} exit {c}" for n, c in codes.items()), flush=True)
+    failed = rig.describe_exits({n: c for n, c in codes.items() if n not in dead})
+    if failed:
+        print(failed, file=sys.stderr, flush=True)
     return code
 
 

@@ -12,7 +12,7 @@ import threading
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from seesaw_ros.launcher import use_fastdds_profile
+from seesaw_ros.launcher import STOP_SIGNALS, use_fastdds_profile
 
 # Localhost-only discovery unless the user explicitly chose otherwise (DESIGN.md §6).
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -120,7 +120,7 @@ def node_executor() -> Executor:
 
 
 class SignalWake:
-    """Wakes the executor as soon as SIGINT or SIGTERM arrives.
+    """Wakes the executor as soon as SIGINT, SIGTERM or SIGHUP arrives.
 
     Python runs a signal handler only between bytecodes of the main thread, and that thread
     waits inside the executor (rclpy's C++ events queue, or rcl_wait). Those waits take
@@ -162,7 +162,7 @@ class SignalWake:
 
 
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
-    """Init rclpy, build the node, spin until Ctrl-C or SIGTERM, shut down cleanly.
+    """Init rclpy, build the node, spin until SIGINT, SIGTERM or SIGHUP, shut down cleanly.
 
     The signals only set a flag, so no callback is cut short, and the node's ``close()``
     (if any) still runs with a live context: it can publish its last results before the
@@ -176,7 +176,12 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
     def on_signal(_signum: int, _frame: object) -> None:
         stop["now"] = True
 
-    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    # SIGHUP (a closed terminal) too: it used to kill every node at once, leaving the
+    # recorder's bag without metadata.yaml and the analysis without its final output.
+    previous = {sig: signal.signal(sig, on_signal) for sig in STOP_SIGNALS}
+    # The launcher starts nodes with these blocked, so that one sent during start-up waits
+    # for the handlers: it is delivered now.
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
     # SIGUSR1 prints every thread's Python stack to stderr, from the C signal handler, so
     # it works even in a node that is stuck: the launcher sends it before it kills one.
     faulthandler.register(signal.SIGUSR1, all_threads=True)

@@ -73,3 +73,48 @@ def test_rig_processes_get_the_fastdds_profile_unless_the_user_has_one():
         "initialAnnouncements", "leaseAnnouncement"]
     own = rig_environment(base={"FASTDDS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"})
     assert own["FASTDDS_DEFAULT_PROFILES_FILE"] == "/etc/mine.xml"
+
+
+def test_describe_exits_names_the_node_its_code_and_the_last_error_line(tmp_path):
+    """A node that exited non-zero is one line: name, code, last error line of its log."""
+    from seesaw_ros.launcher import last_error_line
+
+    (tmp_path / "recorder.log").write_text(
+        "recording 12 topics\nTraceback (most recent call last):\n  File 'x', line 1\n"
+        "OSError: [Errno 28] No space left on device\n\n", encoding="utf-8")
+    (tmp_path / "wind.log").write_text("started\nstill fine\n", encoding="utf-8")
+    rig = Rig(log_dir=tmp_path)
+    text = rig.describe_exits({"recorder": 1, "simulator": 0, "wind": -9, "analysis": 2})
+    assert text.splitlines() == [
+        f"recorder exited with code 1: OSError: [Errno 28] No space left on device "
+        f"(log: {tmp_path / 'recorder.log'})",
+        f"wind killed by SIGKILL: still fine (log: {tmp_path / 'wind.log'})",
+        f"analysis exited with code 2 (log: {tmp_path / 'analysis.log'})"]
+    assert Rig().describe_exits({"recorder": 1}) == "recorder exited with code 1"
+    assert last_error_line(tmp_path / "missing.log") == ""
+
+
+def test_stop_signals_record_the_first_signal_and_restore_the_handlers():
+    """INT, TERM and HUP only set `received` while active; SIGHUP ignored (nohup) stays so."""
+    import os
+    import signal
+
+    from seesaw_ros.launcher import StopSignals
+
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a script's background job
+        with StopSignals() as stop:
+            assert not stop.requested
+            os.kill(os.getpid(), signal.SIGINT)
+            os.kill(os.getpid(), signal.SIGHUP)
+            assert stop.received == signal.SIGINT
+        assert signal.getsignal(signal.SIGINT) == signal.SIG_IGN
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)  # nohup
+        with StopSignals() as stop:
+            assert signal.getsignal(signal.SIGHUP) == signal.SIG_IGN
+            os.kill(os.getpid(), signal.SIGTERM)
+            assert stop.received == signal.SIGTERM
+    finally:
+        for s, h in before.items():
+            signal.signal(s, h)

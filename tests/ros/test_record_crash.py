@@ -1,4 +1,4 @@
-"""Crash safety of the real recorder node: SIGINT/SIGTERM finalize, SIGKILL is recoverable.
+"""Crash safety of the real recorder node: SIGINT/TERM/HUP finalize, SIGKILL is recoverable.
 
 The rig runs a long staircase at ``real_time_factor`` 20000 so the experiment is still
 running when the recorder gets the signal.
@@ -85,8 +85,9 @@ def _relative(name: str, ns: str) -> str:
     return name[len(ns) + 1:] if name.startswith(ns + "/") else name
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_sigint_and_sigterm_finalize_the_bag(tmp_path, sig):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP],
+                         ids=["SIGINT", "SIGTERM", "SIGHUP"])
+def test_sigint_sigterm_and_sighup_finalize_the_bag(tmp_path, sig):
     """Exit 0, metadata.yaml + footers: AnyReader reads every topic and every message."""
     from seesaw_ros.topics import TOPICS
 

@@ -1,5 +1,6 @@
 """The live rig's behaviour: determinism, rejection of bad input, clean start and stop."""
 
+import contextlib
 import json
 import os
 import signal
@@ -93,22 +94,33 @@ def _children(pid: int) -> list[int]:
     return [int(x) for x in out.stdout.split()]
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
 def test_up_stops_every_child(sig):
-    """``seesaw-rig up`` starts three node processes; SIGINT or SIGTERM leaves none behind."""
+    """``seesaw-rig up`` starts three node processes; SIGINT, SIGTERM or SIGHUP leaves none
+    behind (and whatever is left when the test fails is killed by PID)."""
     env = rig_environment()
     proc = subprocess.Popen([sys.executable, "-m", "seesaw_ros.cli", "up", "--namespace",
                              namespace()], env=env, stdout=subprocess.PIPE, text=True)
-    line = proc.stdout.readline()
-    assert "rig up" in line and "LOCALHOST" in line
-    kids = _children(proc.pid)
-    assert len(kids) == 3
-    time.sleep(2.0)
-    proc.send_signal(sig)
-    assert proc.wait(timeout=30) == 0
-    assert "rig down" in proc.stdout.read()
-    for pid in kids:
-        assert not os.path.exists(f"/proc/{pid}") or open(f"/proc/{pid}/stat").read().split()[2] == "Z"
+    kids: list[int] = []
+    try:
+        line = proc.stdout.readline()
+        assert "rig up" in line and "LOCALHOST" in line
+        kids = _children(proc.pid)
+        assert len(kids) == 3
+        time.sleep(2.0)
+        proc.send_signal(sig)
+        assert proc.wait(timeout=30) == 0
+        assert "rig down" in proc.stdout.read()
+        for pid in kids:
+            assert (not os.path.exists(f"/proc/{pid}")
+                    or open(f"/proc/{pid}/stat").read().split()[2] == "Z")
+    finally:
+        for pid in kids:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+        if proc.poll() is None:
+            proc.kill()
+        proc.communicate(timeout=30)
 
 
 def test_wind_and_status_commands(tmp_path):

@@ -1,0 +1,209 @@
+"""Signals and child processes of the CLI: every stop signal stops cleanly, nothing leaks.
+
+Each test starts real ``seesaw-rig`` processes over real DDS (localhost only) and, in a
+``finally`` block, kills whatever it started that is still alive, checked by PID.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from seesaw_ros.launcher import rig_environment
+
+from .rig import namespace
+
+pytestmark = pytest.mark.ros
+
+ROOT = Path(__file__).resolve().parents[2]
+SIGNALS = [signal.SIGINT, signal.SIGTERM, signal.SIGHUP]
+IDS = ["SIGINT", "SIGTERM", "SIGHUP"]
+
+
+def _cli(*args: str, ignore_sigint: bool = False, **kw) -> subprocess.Popen:
+    """``seesaw-rig ARGS`` as a child; with `ignore_sigint` as a script's background job
+    starts it (SIGINT inherited as ignored)."""
+    def preexec() -> None:  # pragma: no cover - runs in the child
+        if ignore_sigint:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    return subprocess.Popen([sys.executable, "-m", "seesaw_ros.cli", *args],
+                            env=rig_environment(), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, preexec_fn=preexec, **kw)
+
+
+def _children(pid: int) -> list[int]:
+    out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(pid)], capture_output=True,
+                         text=True, check=False)
+    return [int(x) for x in out.stdout.split()]
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def _wait_gone(pids: list[int], timeout: float = 30.0) -> list[int]:
+    """PIDs still alive after `timeout` seconds."""
+    deadline = time.monotonic() + timeout
+    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return [p for p in pids if _alive(p)]
+
+
+def _wait_for(path: Path, timeout: float = 30.0) -> bool:
+    """True once `path` exists (the recorder creates its bag directory at start)."""
+    deadline = time.monotonic() + timeout
+    while not path.exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return path.exists()
+
+
+def _kill_all(proc: subprocess.Popen, pids: list[int]) -> None:
+    """The `finally` of every test: SIGKILL what is left, then reap."""
+    for pid in pids:
+        if _alive(pid):
+            os.kill(pid, signal.SIGKILL)
+    if proc.poll() is None:
+        proc.kill()
+    proc.communicate(timeout=30)
+
+
+def _wait_children(proc: subprocess.Popen, n: int, timeout: float = 30.0) -> list[int]:
+    deadline = time.monotonic() + timeout
+    kids = _children(proc.pid)
+    while len(kids) < n and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.1)
+        kids = _children(proc.pid)
+    assert len(kids) == n, (kids, proc.poll())
+    return kids
+
+
+@pytest.mark.parametrize("sig", SIGNALS, ids=IDS)
+def test_up_started_in_the_background_stops_on_every_signal(tmp_path, sig):
+    """SIGINT inherited as ignored: ``up --record`` still stops on SIGINT, TERM and HUP,
+    every node exits 0, none is left, and the bag is complete (metadata.yaml)."""
+    bag = tmp_path / "bag"
+    proc = _cli("up", "--namespace", namespace(), "--record", str(bag), "--log-dir",
+                str(tmp_path / "logs"), ignore_sigint=True)
+    kids: list[int] = []
+    try:
+        line = proc.stdout.readline()
+        assert "rig up" in line, (line, proc.stderr.read() if proc.poll() is not None else "")
+        kids = _wait_children(proc, 4)
+        assert _wait_for(bag)
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+        assert proc.returncode == 0, (out, err)
+        assert "rig down: " in out and all("exit 0" in p for p in out.split(", ")), out
+        assert _wait_gone(kids) == []
+        assert (bag / "metadata.yaml").exists()
+    finally:
+        _kill_all(proc, kids)
+
+
+def test_sighup_makes_the_analysis_publish_its_open_plateau(tmp_path):
+    """SIGHUP is a clean stop for a node: the analysis closes its plateau and exits 0."""
+    from .rig import running_rig
+
+    with running_rig(tmp_path) as (rig, client):
+        answer = client.send({"action": "start", "name": "hup",
+                              "profile": {"type": "constant", "u": 7.0, "kick": 0.01}},
+                             timeout=30)
+        assert answer["accepted"], answer
+        assert client.spin_until(lambda: (client.sim_status or {}).get("t", 0) > 3000, 60.0)
+        assert client.plateaus == []
+        proc = rig.procs["analysis"]
+        proc.send_signal(signal.SIGHUP)
+        assert proc.wait(timeout=30) == 0
+        assert client.spin_until(lambda: len(client.plateaus) == 1, 10.0)
+        assert client.plateaus[0]["u"] == 7.0 and client.plateaus[0]["n_cycles"] > 0
+
+
+@pytest.mark.parametrize("sig", [*SIGNALS, signal.SIGKILL], ids=[*IDS, "SIGKILL"])
+def test_record_stops_its_recorder_on_every_signal(tmp_path, sig):
+    """``record`` forwards INT/TERM/HUP to its recorder and returns; killed outright, its
+    recorder still stops (it dies with its parent) and finalizes the bag."""
+    bag = tmp_path / "bag"
+    proc = _cli("record", str(bag), "--namespace", namespace())
+    kids: list[int] = []
+    try:
+        kids = _wait_children(proc, 1)
+        assert _wait_for(bag)
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+        assert _wait_gone(kids) == [], f"recorder left running after {sig.name}"
+        if sig != signal.SIGKILL:
+            assert proc.returncode == 0, (out, err)
+        assert _wait_for(bag / "metadata.yaml", 10.0), (out, err)
+    finally:
+        _kill_all(proc, kids)
+
+
+@pytest.mark.parametrize("sig", [*SIGNALS, signal.SIGKILL], ids=[*IDS, "SIGKILL"])
+def test_replay_stops_its_player_on_every_signal(tmp_path, sig):
+    """``replay`` at real speed (the bag lasts ~22 h): every signal stops the player."""
+    proc = _cli("replay", str(ROOT / "bags" / "no-absorber"), "--namespace", namespace(),
+                "--progress", "0")
+    kids: list[int] = []
+    try:
+        kids = _wait_children(proc, 1)
+        time.sleep(1.0)
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=60)
+        assert _wait_gone(kids) == [], f"replay node left running after {sig.name}"
+        if sig != signal.SIGKILL:
+            assert proc.returncode == 0, (out, err)
+            assert "Traceback" not in err, err
+    finally:
+        _kill_all(proc, kids)
+
+
+def _mount_tmpfs(where: Path, size: str) -> str | None:
+    """Mount a tmpfs of `size`; the reason why not, or None."""
+    if os.geteuid() != 0:
+        return "not root: cannot mount a small tmpfs to fill"
+    where.mkdir()
+    out = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(where)],
+                         capture_output=True, text=True, check=False)
+    return None if out.returncode == 0 else f"mount failed: {out.stderr.strip()}"
+
+
+def test_a_full_disk_is_named_on_the_console(tmp_path):
+    """Recording onto a 1 MiB tmpfs: ``up`` reports the recorder, its exit code and the
+    'No space left on device' line of its log, not only {'recorder': 1}."""
+    disk = tmp_path / "disk"
+    why = _mount_tmpfs(disk, "1m")
+    if why:
+        pytest.skip(why)
+    ns = namespace()
+    proc = None
+    kids: list[int] = []
+    try:
+        proc = _cli("up", "--namespace", ns, "--record", str(disk / "bag"), "--log-dir",
+                    str(tmp_path / "logs"))
+        assert "rig up" in proc.stdout.readline()
+        kids = _wait_children(proc, 4)
+        wind = subprocess.run(
+            [sys.executable, "-m", "seesaw_ros.cli", "wind", "--namespace", ns, "--kick",
+             "0.01", "constant", "7"], env=rig_environment(), capture_output=True, text=True,
+            timeout=60, check=False)
+        assert wind.returncode == 0, wind
+        out, err = proc.communicate(timeout=90)
+        assert proc.returncode == 1, (out, err)
+        line = next(ln for ln in err.splitlines() if "recorder exited with code" in ln)
+        assert "No space left on device" in line, err
+        assert _wait_gone(kids) == []
+    finally:
+        if proc is not None:
+            _kill_all(proc, kids)
+        subprocess.run(["umount", "-l", str(disk)], check=False)
