@@ -47,7 +47,10 @@ def run(args: argparse.Namespace) -> int:
     if not args.out:
         msg = "--out DIR is required to run an experiment"
         raise SeesawError(msg)
-    from seesaw_ros.experiments.runner import run_experiment
+    from seesaw_ros.experiments.runner import (
+        ExperimentInterrupted, RunDirectoryInUse, run_experiment,
+    )
+    from seesaw_ros.launcher import StopSignals
 
     stream = sys.stderr if args.json else sys.stdout
     p = spec.params
@@ -58,13 +61,22 @@ def run(args: argparse.Namespace) -> int:
     print(f"  wind: {spec.profile.summary()}", file=stream)
     command = shlex.join(["seesaw-rig", *sys.argv[1:]]) if sys.argv[1:] else \
         f"seesaw-rig experiment {spec.name}"
-    try:
-        result = run_experiment(spec, out_dir=args.out, on_progress=_Progress(stream),
-                                timeout=args.timeout, overwrite=args.overwrite,
-                                command=command)
-    except SeesawError as exc:
-        print(f"\nseesaw-rig experiment: failed: {exc}", file=sys.stderr)
-        return 1
+    with StopSignals() as stop:
+        try:
+            result = run_experiment(
+                spec, out_dir=args.out, on_progress=_Progress(stream), timeout=args.timeout,
+                overwrite=args.overwrite, command=command,
+                interrupted=lambda: stop.received.name if stop.received else None)
+        except RunDirectoryInUse:
+            raise  # a usage error: exit 2
+        except ExperimentInterrupted as exc:
+            where = (f"partial bag in {exc.bag}" if exc.bag.exists()
+                     else "stopped before the bag was created")
+            print(f"\nseesaw-rig experiment: interrupted; {where}", file=sys.stderr)
+            return 128 + int(stop.received or 2)
+        except SeesawError as exc:
+            print(f"\nseesaw-rig experiment: failed: {exc}", file=sys.stderr)
+            return 1
     if args.json:
         print(json.dumps(result, allow_nan=False))
     else:

@@ -6,10 +6,17 @@ processes in a namespace of their own (localhost-only discovery), drives the win
 recorder holds every state block, stops the nodes (each must exit 0) and runs
 :func:`~seesaw_ros.compare.compare_bags` on the bag. rclpy is imported inside the
 function only, so this module imports without ROS.
+
+A run that ends early (a node failed, the simulation diverged, the timeout, a stop signal)
+still writes ``experiment.json``, with ``status`` saying why and what was received. A run
+directory is locked (``experiment.lock``) while a run uses it.
 """
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import fcntl
 import json
 import os
 import shutil
@@ -30,10 +37,57 @@ FOLLOWED = ("wind/status", "wind/progress", "simulator/status", "analysis/platea
 #: Nodes of the rig that subscribe to ``state`` (the simulator waits for them).
 STATE_SUBSCRIBERS = 2
 BAG_DIR, COMPARE_DIR, LOG_DIR, RESULT_FILE = "bag", "compare", "logs", "experiment.json"
+LOCK_FILE = "experiment.lock"
 #: Wall seconds allowed for discovery, for the last plateau report, for the recorder to
 #: catch up, each.
 STARTUP_TIMEOUT = 30.0
 SETTLE_TIMEOUT = 30.0
+
+
+class ExperimentInterrupted(ExperimentError):
+    """A stop signal ended the run early; ``bag`` holds what was recorded."""
+
+    def __init__(self, message: str, *, bag: Path) -> None:
+        super().__init__(message)
+        self.bag = bag
+
+
+class ExperimentDiverged(ExperimentError):
+    """The simulation diverged; the run ended at once."""
+
+
+class RunDirectoryInUse(ExperimentError):
+    """Another run holds the run directory's lock."""
+
+
+@contextlib.contextmanager
+def locked_run_directory(out: Path):
+    """Hold ``out/experiment.lock`` (flock, with our PID in it) for the block.
+
+    Raises:
+        RunDirectoryInUse: another process holds it.
+    """
+    path = out / LOCK_FILE
+    fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as exc:
+            if exc.errno not in (errno.EAGAIN, errno.EACCES):
+                raise
+            holder = os.pread(fd, 32, 0).decode("ascii", "replace").strip() or "?"
+            msg = (f"{out} is in use by PID {holder} (another experiment runs there); "
+                   f"wait for it to end or choose another --out")
+            raise RunDirectoryInUse(msg) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
+        try:
+            yield
+        finally:
+            with contextlib.suppress(OSError):
+                os.unlink(path)
+    finally:
+        os.close(fd)
 
 
 def fresh_namespace(name: str) -> str:
@@ -66,7 +120,8 @@ def rig_parameters(spec: ExperimentSpec, *, bag: Path, command: str = "") -> dic
 def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
                    on_progress: Callable[[dict], None] | None = None,
                    timeout: float = 600.0, overwrite: bool = False,
-                   command: str = "") -> dict[str, Any]:
+                   command: str = "",
+                   interrupted: Callable[[], str | None] | None = None) -> dict[str, Any]:
     """Run ``spec`` on the live rig, record it to ``out_dir/bag``, compare it with theory.
 
     Args:
@@ -78,6 +133,8 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
         timeout: wall seconds the experiment itself may take.
         overwrite: replace an existing run directory's bag and comparison.
         command: provenance stored in the bag (``seesaw/command``).
+        interrupted: polled while the rig runs; a non-empty answer (e.g. 'SIGINT') stops
+            the run, which raises :class:`ExperimentInterrupted`.
 
     Returns:
         JSON-ready result: ``bag``, ``onsets``, ``plateaus``, ``theory``, ``verdict``,
@@ -86,12 +143,29 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
 
     Raises:
         ExperimentError: the bag exists, a node failed or exited non-zero, the wind node
-            refused the experiment, or it did not finish in time.
+            refused the experiment, or it did not finish in time. Once the rig started,
+            ``experiment.json`` is written first, with what is known.
+        ExperimentDiverged: the simulation diverged (reported at once).
+        ExperimentInterrupted: ``interrupted()`` answered.
+        RunDirectoryInUse: another run uses ``out_dir``.
         BagError, TheoryError: from the comparison.
     """
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        msg = f"--out {str(out)!r}: cannot create the run directory ({exc.strerror})"
+        raise ExperimentError(msg) from None
+    with locked_run_directory(out):
+        return _run_locked(spec, out, on_progress=on_progress, timeout=timeout,
+                           overwrite=overwrite, command=command, interrupted=interrupted)
+
+
+def _run_locked(spec: ExperimentSpec, out: Path, *,
+                on_progress: Callable[[dict], None] | None, timeout: float, overwrite: bool,
+                command: str, interrupted: Callable[[], str | None] | None) -> dict[str, Any]:
     from seesaw_ros.compare import compare_bags
 
-    out = Path(out_dir)
     bag = out / BAG_DIR
     compare_dir = out / COMPARE_DIR
     if bag.exists() or compare_dir.exists():
@@ -100,7 +174,6 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
             raise ExperimentError(msg)
         shutil.rmtree(bag, ignore_errors=True)
         shutil.rmtree(compare_dir, ignore_errors=True)
-    out.mkdir(parents=True, exist_ok=True)
     log_dir = out / LOG_DIR
     namespace = fresh_namespace(spec.name)
 
@@ -108,46 +181,96 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
     rig = Rig(nodes=RIG_NODES, namespace=namespace, log_dir=log_dir,
               parameters=rig_parameters(spec, bag=bag, command=command))
     live: dict[str, Any] = {}
+    partial: dict[str, Any] = {}
     timings: dict[str, float] = {}
-    rig.start()
+    codes: dict[str, int] = {}
     try:
-        live = _drive(spec, rig, namespace, on_progress=on_progress, timeout=timeout,
-                      timings=timings, t_start=t_start, log_dir=log_dir)
-    finally:
-        t_stop = time.perf_counter()
-        codes = rig.stop()
-        timings["shutdown"] = time.perf_counter() - t_stop
-    bad = {n: c for n, c in codes.items() if c != 0}
-    if bad:
-        msg = f"{spec.name}: rig node(s) exited with {bad}; logs in {log_dir}"
-        raise ExperimentError(msg)
+        try:
+            rig.start()
+            live = _drive(spec, rig, namespace, on_progress=on_progress, timeout=timeout,
+                          timings=timings, t_start=t_start, log_dir=log_dir,
+                          interrupted=interrupted, partial=partial, bag=bag)
+        finally:
+            t_stop = time.perf_counter()
+            codes = rig.stop()
+            timings["shutdown"] = time.perf_counter() - t_stop
+        bad = {n: c for n, c in codes.items() if c != 0}
+        if bad:
+            msg = (f"{spec.name}: rig node(s) failed: {rig.describe_exits(bad)}; "
+                   f"logs in {log_dir}")
+            raise ExperimentError(msg)
+        _check_interrupted(spec, interrupted, bag)
+    except ExperimentError as exc:
+        _write_partial(out / RESULT_FILE, spec, exc, partial=partial, bag=bag,
+                       namespace=namespace, codes=codes, timings=timings,
+                       wall=time.perf_counter() - t_start)
+        raise
 
     t_cmp = time.perf_counter()
     doc = compare_bags([bag], out_dir=compare_dir, settings=spec.analysis)
     timings["compare"] = time.perf_counter() - t_cmp
     wall = time.perf_counter() - t_start
-    result = _result(spec, doc, live=live, bag=bag, namespace=namespace, codes=codes,
-                     timings=timings, wall=wall)
+    result = {"status": "completed",
+              **_result(spec, doc, live=live, bag=bag, namespace=namespace, codes=codes,
+                        timings=timings, wall=wall)}
     (out / RESULT_FILE).write_text(json.dumps(result, indent=1, allow_nan=False) + "\n",
                                    encoding="utf-8")
     return result
 
 
+def _check_interrupted(spec: ExperimentSpec, interrupted: Callable[[], str | None] | None,
+                       bag: Path) -> None:
+    why = interrupted() if interrupted is not None else None
+    if why:
+        msg = f"{spec.name}: interrupted by {why}; partial bag in {bag}"
+        raise ExperimentInterrupted(msg, bag=bag)
+
+
+def _status_of(exc: ExperimentError) -> str:
+    if isinstance(exc, ExperimentInterrupted):
+        return "interrupted"
+    return "diverged" if isinstance(exc, ExperimentDiverged) else "failed"
+
+
+def _write_partial(path: Path, spec: ExperimentSpec, exc: ExperimentError, *,
+                   partial: dict[str, Any], bag: Path, namespace: str, codes: dict[str, int],
+                   timings: dict[str, float], wall: float) -> None:
+    """experiment.json of a run that ended early: why, and what the client received."""
+    c = partial.get("client")
+    sim = (c.sim_status if c is not None else None) or {}
+    doc = {"status": _status_of(exc), "reason": str(exc), "experiment": spec.to_dict(),
+           "namespace": namespace, "bag": str(bag) if bag.exists() else None,
+           "tau": sim.get("t"), "sim_state": sim.get("state"),
+           "live": {k: list(getattr(c, k)) if c is not None else []
+                    for k in ("events", "plateaus", "progress")},
+           "exit_codes": codes, "wall_seconds": wall, "timings": timings}
+    with contextlib.suppress(OSError, ValueError):
+        path.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n", encoding="utf-8")
+
+
 def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
            on_progress: Callable[[dict], None] | None, timeout: float,
-           timings: dict[str, float], t_start: float, log_dir: Path) -> dict[str, Any]:
-    """Send the experiment, follow it to its end; returns what the client received."""
+           timings: dict[str, float], t_start: float, log_dir: Path,
+           interrupted: Callable[[], str | None] | None, partial: dict[str, Any],
+           bag: Path) -> dict[str, Any]:
+    """Send the experiment, follow it to its end; returns what the client received.
+
+    ``partial['client']`` is the client, whose events, plateaus, progress and simulator
+    status are written should the run end early."""
     # The in-process client discovers localhost-only, like the node processes.
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     from seesaw_ros.nodes.client import RigClient, RigClientError
 
     def alive() -> None:
+        _check_interrupted(spec, interrupted, bag)
         failed = rig.failed()
         if failed:
-            msg = f"{spec.name}: rig node(s) exited early with {failed}; logs in {log_dir}"
+            msg = (f"{spec.name}: rig node(s) exited early: {rig.describe_exits(failed)}; "
+                   f"logs in {log_dir}")
             raise ExperimentError(msg)
 
     with RigClient(namespace, name="seesaw_experiment") as c:
+        partial["client"] = c  # what it received is written should the run end early
         recorder = c.recorder
 
         def wait(done: Callable[[], bool], seconds: float, what: str) -> None:
@@ -192,9 +315,13 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
                 if ev.get("event") in ("finished", "stopped", "replaced"):
                     finished = ev
                     return True
+            # A diverged simulation never reaches the end: say so now, not at the timeout.
+            st = c.sim_status
+            if st is not None and st.get("state") == "diverged":
+                msg = f"{spec.name}: the simulation diverged at τ = {st['t']:g}"
+                raise ExperimentDiverged(msg)
             # The simulator idle at the end of the final schedule also ends it, should the
             # wind node's 'finished' not come (the result says which one ended it).
-            st = c.sim_status
             if (end is not None and st is not None and st.get("state") == "idle"
                     and st["t"] >= end - 1.0):
                 finished = {"event": "idle", "t": st["t"]}
@@ -207,8 +334,8 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
             msg = f"{spec.name}: the experiment was {finished['event']} by another command"
             raise ExperimentError(msg)
         if c.sim_status and c.sim_status.get("state") == "diverged":
-            msg = f"{spec.name}: the simulation diverged at tau = {c.sim_status['t']:g}"
-            raise ExperimentError(msg)
+            msg = f"{spec.name}: the simulation diverged at τ = {c.sim_status['t']:g}"
+            raise ExperimentDiverged(msg)
         wait(lambda: len(c.plateaus) >= levels, SETTLE_TIMEOUT,
              f"the analysis did not report all {levels} plateaus "
              f"(got {len(c.plateaus)})")

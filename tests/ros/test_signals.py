@@ -6,6 +6,7 @@ Each test starts real ``seesaw-rig`` processes over real DDS (localhost only) an
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -166,6 +167,82 @@ def test_replay_stops_its_player_on_every_signal(tmp_path, sig):
             assert "Traceback" not in err, err
     finally:
         _kill_all(proc, kids)
+
+
+def _read_until(proc: subprocess.Popen, text: str, timeout: float = 90.0) -> list[str]:
+    """Lines of stdout up to the first that contains `text`."""
+    lines: list[str] = []
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        if not line:
+            break
+        lines.append(line)
+        if text in line:
+            return lines
+    raise AssertionError((lines, proc.poll()))
+
+
+@pytest.mark.parametrize("sig", SIGNALS, ids=IDS)
+def test_an_interrupted_experiment_says_so_and_writes_what_it_knows(tmp_path, sig):
+    """INT/TERM/HUP mid-experiment: 'interrupted; partial bag in DIR/bag', the bag is
+    complete, experiment.json says 'interrupted'; meanwhile a second run into the same
+    directory is refused with the first one's PID (exit 2)."""
+    out_dir = tmp_path / "run"
+    proc = _cli("experiment", "no-absorber", "--out", str(out_dir), start_new_session=True)
+    kids: list[int] = []
+    try:
+        _read_until(proc, "started:")
+        kids = _children(proc.pid)
+        assert len(kids) == 4, kids
+        if sig == signal.SIGINT:
+            second = subprocess.run(
+                [sys.executable, "-m", "seesaw_ros.cli", "experiment", "no-absorber", "--out",
+                 str(out_dir)], env=rig_environment(), capture_output=True, text=True,
+                timeout=60, check=False)
+            assert second.returncode == 2, second
+            assert f"{out_dir} is in use by PID {proc.pid}" in second.stderr, second.stderr
+            assert second.stderr.count("\n") == 1, second.stderr
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=90)
+        assert proc.returncode == 128 + sig, (out, err)
+        assert f"interrupted; partial bag in {out_dir / 'bag'}" in err, err
+        assert "Traceback" not in err, err
+        assert _wait_gone(kids) == []
+        assert (out_dir / "bag" / "metadata.yaml").exists()
+        doc = json.loads((out_dir / "experiment.json").read_text())
+        assert doc["status"] == "interrupted" and sig.name in doc["reason"], doc
+        assert doc["exit_codes"] == {"recorder": 0, "simulator": 0, "wind": 0,
+                                     "analysis": 0}
+        assert doc["tau"] > 0 and doc["live"]["progress"], doc
+        assert not (out_dir / "experiment.lock").exists()
+    finally:
+        _kill_all(proc, kids)
+
+
+def test_a_diverging_experiment_ends_at_once(tmp_path):
+    """The linear model above its onset runs away: the runner says 'diverged at τ = …'
+    as soon as the simulator reports it, instead of waiting out its 600 s timeout (the
+    profile would take 1e7 tau), exits 1 and writes experiment.json."""
+    spec = tmp_path / "runaway.yaml"
+    spec.write_text("description: linear model above onset\n"
+                    "model: {preset: paper, variant: linear}\n"
+                    "wind: {profile: {type: staircase, u_start: 8.0, u_stop: 8.0, step: 1.0,"
+                    " dwell: 10000000, kick: 0.01}}\n", encoding="utf-8")
+    out_dir = tmp_path / "run"
+    proc = _cli("experiment", str(spec), "--out", str(out_dir), "--timeout", "600",
+                start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=120)
+        assert proc.returncode == 1, (out, err)
+        assert "the simulation diverged at τ = " in err, err
+        doc = json.loads((out_dir / "experiment.json").read_text())
+        assert doc["status"] == "diverged" and doc["sim_state"] == "diverged", doc
+        assert doc["tau"] > 0
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate(timeout=30)
 
 
 def _mount_tmpfs(where: Path, size: str) -> str | None:
