@@ -194,10 +194,10 @@ class Rig:
         """Nodes that have exited, with their exit codes."""
         return {n: p.returncode for n, p in self.procs.items() if p.poll() is not None}
 
-    def describe_exits(self, codes: Mapping[str, int]) -> str:
-        """One line per node that exited non-zero: its name, exit code and the last error
-        line of its log (when it has a log), e.g. ``recorder exited with code 1: OSError:
-        [Errno 28] No space left on device (log: DIR/recorder.log)``."""
+    def describe_exits(self, codes: Mapping[str, int], *, sep: str = "\n") -> str:
+        """Each node that exited non-zero, joined by `sep`: its name, exit code and the
+        last error line of its log (when it has a log), e.g. ``recorder exited with code 1:
+        OSError: [Errno 28] No space left on device (log: DIR/recorder.log)``."""
         lines = []
         for name, code in codes.items():
             if code == 0:
@@ -208,7 +208,7 @@ class Rig:
                 last = last_error_line(log)
                 text += f": {last} (log: {log})" if last else f" (log: {log})"
             lines.append(text)
-        return "\n".join(lines)
+        return sep.join(lines)
 
     def stop(self, *, timeout: float = 10.0) -> dict[str, int]:
         """SIGINT every node (reverse start order), then SIGTERM, then SIGKILL stragglers.

@@ -333,7 +333,8 @@ def record_example(example: ExampleBag, out: Path, *, command: str, timeout: flo
     finally:
         codes = rig.stop()
     if any(code != 0 for code in codes.values()):
-        msg = f"{example.name}: rig nodes exited with {codes}; logs in {log_dir}"
+        exits = rig.describe_exits(codes, sep="; ")
+        msg = f"{example.name}: {exits}"
         raise ExperimentError(msg)
     shutil.rmtree(log_dir, ignore_errors=True)
     return bag

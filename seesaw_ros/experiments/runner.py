@@ -196,8 +196,8 @@ def _run_locked(spec: ExperimentSpec, out: Path, *,
             timings["shutdown"] = time.perf_counter() - t_stop
         bad = {n: c for n, c in codes.items() if c != 0}
         if bad:
-            msg = (f"{spec.name}: rig node(s) failed: {rig.describe_exits(bad)}; "
-                   f"logs in {log_dir}")
+            exits = rig.describe_exits(bad, sep="; ")
+            msg = f"{spec.name}: rig node(s) failed: {exits}; logs in {log_dir}"
             raise ExperimentError(msg)
         _check_interrupted(spec, interrupted, bag)
     except ExperimentError as exc:
@@ -265,8 +265,8 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         _check_interrupted(spec, interrupted, bag)
         failed = rig.failed()
         if failed:
-            msg = (f"{spec.name}: rig node(s) exited early: {rig.describe_exits(failed)}; "
-                   f"logs in {log_dir}")
+            exits = rig.describe_exits(failed, sep="; ")
+            msg = f"{spec.name}: rig node(s) exited early: {exits}; logs in {log_dir}"
             raise ExperimentError(msg)
 
     with RigClient(namespace, name="seesaw_experiment") as c:

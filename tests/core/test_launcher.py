@@ -90,7 +90,8 @@ def test_describe_exits_names_the_node_its_code_and_the_last_error_line(tmp_path
         f"(log: {tmp_path / 'recorder.log'})",
         f"wind killed by SIGKILL: still fine (log: {tmp_path / 'wind.log'})",
         f"analysis exited with code 2 (log: {tmp_path / 'analysis.log'})"]
-    assert Rig().describe_exits({"recorder": 1}) == "recorder exited with code 1"
+    assert Rig().describe_exits({"recorder": 1, "wind": 3}, sep="; ") == (
+        "recorder exited with code 1; wind exited with code 3")
     assert last_error_line(tmp_path / "missing.log") == ""
 
 
