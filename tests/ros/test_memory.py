@@ -1,15 +1,22 @@
 """Memory stays bounded under an endless constant wind: every node's RSS stays flat.
 
 The rig runs a galloping constant wind (U = 7, above the onset at 5.46) as fast as it
-goes, 2e5 tau of warm-up then two halves of 1e6 tau each, while the resident set of each
-node process is read from /proc. The analysis node used to keep every cycle of the open
-plateau, ~340 bytes each: 113 MB in the second half here, 2.3 GB in 150 s in the issue.
-It now keeps 24 bytes per cycle, up to a fixed number of cycles.
+goes: 2e5 tau of warm-up, then six intervals of 3e5 tau (as far as the analysis got), the
+resident set of each node process read from /proc at each interval's end. The analysis
+node used to keep every cycle of the open plateau, ~340 bytes each: 11-142 MB per interval
+here, 2.3 GB in 150 s in the issue. It now keeps 24 bytes per cycle, up to a fixed number
+of cycles.
+
+A leak of that kind grows in every interval; the test takes each node's smallest growth
+over the intervals. A reliable DDS history filling up while a subscriber lags (bounded by
+its depth of 1000 state blocks, ~390 KB each here) adds steps of tens of MB to some
+intervals, at random, which the smallest growth ignores.
 """
 
 from __future__ import annotations
 
 import math
+import statistics
 
 import pytest
 
@@ -17,11 +24,13 @@ from .rig import running_rig
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
-#: Sim time of the warm-up (start-up allocations, the oscillation growing) and of each half.
-WARMUP_TAU, HALF_TAU = 2e5, 1e6
-#: Growth allowed in the second half: allocator and DDS noise, and for the analysis 64
-#: bytes per cycle (it keeps 24 until its fixed limit; the old leak kept ~340).
-SLACK_KIB, PER_CYCLE_BYTES = 8 * 1024, 64
+#: Sim time of the warm-up (start-up allocations, the oscillation growing) and intervals.
+WARMUP_TAU, INTERVAL_TAU, INTERVALS = 2e5, 3e5, 6
+#: Growth allowed in the calmest interval: allocator noise, and for the analysis 48 bytes
+#: per cycle (it keeps 24 until its fixed limit; the old leak kept ~340). Measured with
+#: ~48000 cycles per interval: analysis 0.7-2.8 MB per interval against 2.7 MB allowed;
+#: before the fix 11-142 MB, the smallest 4x over.
+SLACK_KIB, PER_CYCLE_BYTES = 512, 48
 
 
 def rss_kib(pid: int) -> int:
@@ -44,25 +53,26 @@ def test_rss_stays_flat_under_an_endless_constant_wind(tmp_path) -> None:
         assert answer["accepted"], answer
 
         def tau() -> float:
-            return client.sim_status["t"] if client.sim_status else -math.inf
+            """Sim time the analysis has reached (it may lag the simulator)."""
+            return client.estimate["t"] if client.estimate else -math.inf
 
         readings: list[tuple[float, dict[str, int]]] = []
-        target = 0.0
-        for span in (WARMUP_TAU, HALF_TAU, HALF_TAU):
-            target += span
+        target = WARMUP_TAU
+        for _ in range(INTERVALS + 1):
             assert client.spin_until(lambda t=target: tau() >= t, 120.0), (tau(), target)
             assert not rig.failed(), rig.failed()
             readings.append((tau(), {n: rss_kib(p.pid) for n, p in rig.procs.items()}))
-        (tau0, r0), (tau1, r1), (tau2, r2) = readings
-        first = {n: r1[n] - r0[n] for n in nodes}
-        second = {n: r2[n] - r1[n] for n in nodes}
+            target += INTERVAL_TAU
         # Galloping: a cycle every ~6 tau, each of which the old analysis kept.
         est = client.estimate
         assert est is not None and est["amplitude"] > 0.01, est
-        cycles = (tau2 - tau1) * est["frequency"] / (2 * math.pi)
-        print(f"tau {tau0:.4g} -> {tau1:.4g} -> {tau2:.4g} (~{cycles:.0f} cycles in the "
-              f"second half); RSS KiB after warm-up {r0}; growth KiB first half {first}, "
-              f"second half {second}")
-        for n in nodes:
-            allowed = SLACK_KIB + (PER_CYCLE_BYTES * cycles / 1024 if n == "analysis" else 0)
-            assert second[n] <= allowed, (n, first[n], second[n], allowed, readings)
+    period = 2 * math.pi / est["frequency"]
+    steps = list(zip(readings, readings[1:]))
+    cycles = statistics.median((b[0] - a[0]) / period for a, b in steps)
+    growth = {n: [b[1][n] - a[1][n] for a, b in steps] for n in nodes}
+    print(f"tau {readings[0][0]:.4g} -> {readings[-1][0]:.4g}, median {cycles:.0f} cycles "
+          f"per interval; RSS KiB after warm-up {readings[0][1]}; growth KiB per interval "
+          f"{growth}")
+    for n in nodes:
+        allowed = SLACK_KIB + (PER_CYCLE_BYTES * cycles / 1024 if n == "analysis" else 0)
+        assert min(growth[n]) <= allowed, (n, growth[n], allowed)
