@@ -94,10 +94,11 @@ def _children(pid: int) -> list[int]:
     return [int(x) for x in out.stdout.split()]
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_up_stops_every_child(sig):
-    """``seesaw-rig up`` starts three node processes; SIGINT, SIGTERM or SIGHUP leaves none
-    behind (and whatever is left when the test fails is killed by PID)."""
+    """``seesaw-rig up`` starts three node processes; SIGINT or SIGTERM leaves none behind
+    (and whatever is left when the test fails is killed by PID; SIGHUP and a background
+    start are in test_signals.py)."""
     env = rig_environment()
     proc = subprocess.Popen([sys.executable, "-m", "seesaw_ros.cli", "up", "--namespace",
                              namespace()], env=env, stdout=subprocess.PIPE, text=True)

@@ -183,11 +183,12 @@ def _read_until(proc: subprocess.Popen, text: str, timeout: float = 90.0) -> lis
     raise AssertionError((lines, proc.poll()))
 
 
-@pytest.mark.parametrize("sig", SIGNALS, ids=IDS)
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGHUP], ids=["SIGINT", "SIGHUP"])
 def test_an_interrupted_experiment_says_so_and_writes_what_it_knows(tmp_path, sig):
-    """INT/TERM/HUP mid-experiment: 'interrupted; partial bag in DIR/bag', the bag is
+    """INT or HUP mid-experiment: 'interrupted; partial bag in DIR/bag', the bag is
     complete, experiment.json says 'interrupted'; meanwhile a second run into the same
-    directory is refused with the first one's PID (exit 2)."""
+    directory is refused with the first one's PID (exit 2). SIGTERM goes through the same
+    handler (launcher.StopSignals, unit-tested) and is left out to keep the suite lean."""
     out_dir = tmp_path / "run"
     proc = _cli("experiment", "no-absorber", "--out", str(out_dir), start_new_session=True)
     kids: list[int] = []
