@@ -37,7 +37,10 @@ _COS_MAX_TURN = math.cos(math.radians(10.0))
 
 @dataclass(frozen=True)
 class CyclePoint:
-    """One periodic orbit on a branch (see :class:`seesaw_ros.theory.orbits.Orbit`)."""
+    """One periodic orbit on a branch (see :class:`seesaw_ros.theory.orbits.Orbit`).
+
+    ``state0`` is (psi, psi', w, w') at the maximum of psi: an initial state on the cycle.
+    """
 
     u: float
     period: float
@@ -46,6 +49,7 @@ class CyclePoint:
     stable: bool
     max_multiplier: float
     multipliers: tuple[complex, ...]
+    state0: tuple[float, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready ``{u, period, amplitude, amplitude_w, stable, max_multiplier}``."""
@@ -246,7 +250,8 @@ def _hopf_start(p: ModelParameters, variant: str, u: float, free: list[int]
 
 def _point_record(o: Orbit) -> CyclePoint:
     return CyclePoint(u=o.u, period=o.period, amplitude=o.amplitude, amplitude_w=o.amplitude_w,
-                      stable=o.stable, max_multiplier=o.max_multiplier, multipliers=o.multipliers)
+                      stable=o.stable, max_multiplier=o.max_multiplier, multipliers=o.multipliers,
+                      state0=o.state0)
 
 
 def _n_unstable(o: Orbit) -> int:
@@ -277,11 +282,13 @@ class _Continuation:
         self.first_step = first_step
         self.max_points = max_points
 
-    def _locate(self, prev: _Point, ds: float, g) -> _Point | None:
-        """The point on the arc from ``prev`` (0 < s < ds) where g(point) = 0."""
+    def _locate(self, prev: _Point, ds: float, g) -> tuple[_Point, float] | None:
+        """The point on the arc from ``prev`` (0 < s <= ds) where g(point) = 0, and its s."""
         cache: dict[float, _Point] = {}
 
         def f(s: float) -> float:
+            if s == 0.0:
+                return g(prev)
             r = self.tracer.correct(prev.x, prev.tangent, s)
             if r is None:
                 raise TheoryError("no convergence while locating a special point")
@@ -289,15 +296,20 @@ class _Continuation:
             return g(r[0])
 
         try:
-            s = brentq(f, 1e-12 * ds if g(prev) == 0.0 else 0.0, ds, xtol=1e-7, maxiter=60)
+            s = brentq(f, 0.0, ds, xtol=1e-7, maxiter=60)
         except (TheoryError, ValueError):
             return None
-        return cache.get(s) or self.tracer.correct(prev.x, prev.tangent, s)[0]  # type: ignore[index]
+        if s not in cache:
+            r = self.tracer.correct(prev.x, prev.tangent, s) if s > 0.0 else None
+            if r is None:
+                return None
+            cache[s] = r[0]
+        return cache[s], s
 
     def _special_between(self, prev: _Point, new: _Point, ds: float, after: int
                          ) -> list[SpecialPoint]:
         n = self.tracer.n
-        found: list[tuple[str, _Point | None]] = []
+        found: list[tuple[str, tuple[_Point, float] | None]] = []
         if prev.tangent[n] * new.tangent[n] < 0.0:
             found.append(("fold", self._locate(prev, ds, lambda q: q.tangent[n])))
         if _n_unstable(prev.orbit) != _n_unstable(new.orbit) and not found:
@@ -309,10 +321,9 @@ class _Continuation:
             elif c * d < 0.0:
                 found.append(("torus", self._locate(prev, ds, lambda q: _torus_test(q.orbit))))
         out = []
-        for kind, q in found:
-            if q is None:
-                q = new  # could not be located on the arc; report the bracketing point
-            o = q.orbit
+        for kind, located in found:
+            # Not located on the arc (no convergence there): report the bracketing point.
+            o = (new if located is None else located[0]).orbit
             out.append(SpecialPoint(type=kind, u=o.u, amplitude=o.amplitude, period=o.period,
                                     multipliers=o.multipliers, after=after))
         return out
@@ -342,11 +353,9 @@ class _Continuation:
         cur = r[0]
         end = "range"
         lo, hi = self.u_range
+        points.append(_point_record(cur.orbit))
         while True:
             o = cur.orbit
-            if not lo <= o.u <= hi:
-                break
-            points.append(_point_record(o))
             if len(points) >= self.max_points:
                 end = "max_points"
                 break
@@ -372,7 +381,16 @@ class _Continuation:
                                                 multipliers=mult, after=len(points) - 1))
                 end = "hopf"
                 break
+            if not lo <= new.orbit.u <= hi:
+                edge = hi if new.orbit.u > hi else lo
+                located = self._locate(cur, ds, lambda q, e=edge: q.orbit.u - e)
+                if located is not None:
+                    special += self._special_between(cur, located[0], located[1],
+                                                     len(points) - 1)
+                    points.append(_point_record(located[0].orbit))
+                break
             special += self._special_between(cur, new, ds, len(points) - 1)
+            points.append(_point_record(new.orbit))
             cur = new
             if iters <= 3:
                 ds = min(ds * 1.5, self.max_step)

@@ -237,7 +237,7 @@ class Orbit:
     Attributes:
         u: wind speed.
         period: period T in tau.
-        state0: (psi, psi', w, w') at the section psi' = 0 (psi at its maximum).
+        state0: (psi, psi', w, w') at the section psi' = 0 (a turning point of psi).
         amplitude: (max psi - min psi)/2 over the orbit.
         amplitude_w: (max w - min w)/2 over the orbit.
         multipliers: nontrivial Floquet multipliers, largest modulus first.
