@@ -1,4 +1,4 @@
-"""``seesaw-rig theory``: linear boundaries, asymptotic critical wind, optimum tuning."""
+"""``seesaw-rig theory``: linear boundaries, asymptotic critical wind, optimum tuning, cycles."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import argparse
 import json
 
 from seesaw_ros.cli.options import add_model_arguments, model_parameters
+from seesaw_ros.errors import TheoryError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -15,15 +16,53 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--u-max", type=float, default=12.0, help="largest wind to scan (default 12)")
     p.add_argument("--optimum", action="store_true",
                    help="also search (Q, beta2) for the highest first instability")
+    p.add_argument("--branches", action="store_true",
+                   help="also continue the limit cycles from every Hopf point (stability, "
+                        "folds, safe wind)")
+    p.add_argument("--u-range", metavar="LO:HI",
+                   help="wind range of --branches (default 0:U_MAX)")
+    p.add_argument("--plot", metavar="FILE.png", help="with --branches: bifurcation diagram")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
+
+
+def parse_u_range(text: str | None, u_max: float) -> tuple[float, float]:
+    """(LO, HI) from ``'LO:HI'``; (0, u_max) when not given."""
+    if text is None:
+        return 0.0, float(u_max)
+    try:
+        lo, hi = (float(x) for x in text.split(":"))
+    except ValueError:
+        msg = f"--u-range {text!r} must be LO:HI with two numbers, e.g. 3:12"
+        raise TheoryError(msg) from None
+    return lo, hi
 
 
 def run(args: argparse.Namespace) -> int:
     """Print the theory summary."""
     from seesaw_ros.theory.summary import format_summary, theory_summary
 
-    d = theory_summary(model_parameters(args), u_max=args.u_max, variant=args.variant,
-                       optimum=args.optimum)
-    print(json.dumps(d) if args.json else format_summary(d))
+    if (args.plot or args.u_range) and not args.branches:
+        msg = "--plot and --u-range need --branches"
+        raise TheoryError(msg)
+    params = model_parameters(args)
+    d = theory_summary(params, u_max=args.u_max, variant=args.variant, optimum=args.optimum)
+    if args.branches:
+        from seesaw_ros.theory.continuation import format_branches, limit_cycle_branches
+
+        bs = limit_cycle_branches(params, variant=args.variant,
+                                  u_range=parse_u_range(args.u_range, args.u_max))
+        d.update(bs.to_dict())
+        if args.plot:
+            from seesaw_ros.report.bifurcation_plots import save_bifurcation_diagram
+
+            try:
+                save_bifurcation_diagram(bs, params, args.plot)
+            except OSError as exc:
+                msg = f"--plot {args.plot!r} cannot be written: {exc.strerror or exc}"
+                raise TheoryError(msg) from None
+    text = format_summary(d)
+    if args.branches and not args.json:
+        text += "\n" + format_branches(bs)
+    print(json.dumps(d) if args.json else text)
     return 0

@@ -80,8 +80,8 @@ class SpecialPoint:
                 "multipliers": [[m.real, m.imag] for m in self.multipliers]}
 
 
-def _segments(branch: Branch) -> list[tuple[float, float, float, float]]:
-    """Stable pieces (u_a, amp_a, u_b, amp_b) of a branch, special points included."""
+def branch_nodes(branch: Branch) -> list[tuple[float, float, bool | None]]:
+    """(U, amplitude, stable) along the branch, special points in place (stable None)."""
     nodes: list[tuple[float, float, bool | None]] = []
     special = sorted(branch.special, key=lambda s: s.after)
     k = 0
@@ -92,6 +92,12 @@ def _segments(branch: Branch) -> list[tuple[float, float, float, float]]:
         while k < len(special) and special[k].after == i:
             nodes.append((special[k].u, special[k].amplitude, None))
             k += 1
+    return nodes
+
+
+def _segments(branch: Branch) -> list[tuple[float, float, float, float]]:
+    """Stable pieces (u_a, amp_a, u_b, amp_b) of a branch, special points included."""
+    nodes = branch_nodes(branch)
     out = []
     for (ua, aa, sa), (ub, ab, sb) in zip(nodes[:-1], nodes[1:]):
         if sa is False or sb is False or (sa is None and sb is None):
@@ -451,5 +457,22 @@ def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
                      variant=variant, hopf_u=tuple(h[0] for h in hopf))
 
 
-__all__ = ["Branch", "BranchSet", "CyclePoint", "SpecialPoint", "limit_cycle_branches",
-           "safe_wind"]
+def format_branches(bs: BranchSet) -> str:
+    """Compact text: one line per branch, then its special points."""
+    lo, hi = bs.u_range
+    lines = [f"  limit cycles ({bs.variant}, U in [{lo:g}, {hi:g}]):"]
+    for b in bs.branches:
+        amps = [p.amplitude for p in b.points]
+        n_st = sum(p.stable for p in b.points)
+        lines.append(f"    from Hopf U = {b.from_hopf_u:.4f}: {len(b.points)} cycles "
+                     f"({n_st} stable), max amplitude {max(amps, default=0.0):.4f}, "
+                     f"ends: {b.end}")
+        lines += [f"      {s.type} at U = {s.u:.4f}, amplitude {s.amplitude:.4f}, "
+                  f"period {s.period:.4f}" for s in b.special]
+    sw = "none in range" if bs.safe_wind is None else f"{bs.safe_wind:.4f}"
+    lines.append(f"  safe wind (lowest U with a stable galloping cycle): {sw}")
+    return "\n".join(lines)
+
+
+__all__ = ["Branch", "BranchSet", "CyclePoint", "SpecialPoint", "branch_nodes",
+           "format_branches", "limit_cycle_branches", "safe_wind"]
