@@ -9,10 +9,12 @@ fixed-step RK4 over exactly one period, with ``n_steps`` steps of T / n_steps.
 
 Why shooting and not collocation: every multiplier lies within about eps of the unit
 circle or inside it (the absorber's pair near exp(-beta2 T / 2)), so one period of the
-flow is well conditioned and single shooting needs no intermediate nodes; one shot with
-the monodromy costs about 0.3 ms compiled, against tens of ms for one
-``scipy.integrate.solve_bvp`` solve of the same orbit, which would still need the
-monodromy integrated separately (figures in bench/branches.py).
+flow is well conditioned and single shooting needs no intermediate nodes. Measured at
+Q = 1.022, U = 4.5 from a guess on the cycle: Newton by shooting converges in about 4 ms,
+``scipy.integrate.solve_bvp`` (:func:`collocation_orbit`, 64 nodes, tol 1e-8) in about
+60 ms and still needs the monodromy integrated separately; from a crude guess solve_bvp
+falls onto the trivial solution. The two agree to 3e-7 in amplitude (the RK4 error of 256
+steps; 2e-10 against 1024 steps), bench/branches.py prints the figures.
 
 The Jacobian of the accelerations is taken by central differences of the compiled kernel
 (relative step 1e-6, truncation and rounding below 1e-9); the monodromy agrees with a
@@ -31,6 +33,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+
+from scipy.integrate import solve_bvp
 
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.equations import accelerations, pack, variant_code
@@ -309,3 +313,66 @@ def periodic_orbit(params: ModelParameters, u: float, *, variant: str = "full",
            f"psi0 = {float(np.asarray(state0)[0]):.4g}, T = {period:.4g}; "
            "start closer to the branch (e.g. from a simulated cycle)")
     raise TheoryError(msg)
+
+
+@njit(cache=True)
+def _rhs_columns(code, y, u, p, cn):  # pragma: no cover - compiled
+    """f at every column of y (4, m)."""
+    out = np.empty_like(y)
+    for j in range(y.shape[1]):
+        a, b = accelerations(code, y[0, j], y[1, j], y[2, j], y[3, j], u, p, cn)
+        out[0, j] = y[1, j]
+        out[1, j] = a
+        out[2, j] = y[3, j]
+        out[3, j] = b
+    return out
+
+
+def collocation_orbit(params: ModelParameters, u: float, *, variant: str = "full",
+                      state0: np.ndarray | list[float], period: float = 2.0 * math.pi,
+                      tol: float = 1e-8, nodes: int = 64) -> Orbit:
+    """The same orbit by collocation (``scipy.integrate.solve_bvp``), the independent route.
+
+    Time is scaled to s = tau / T on [0, 1] with T an unknown parameter; the boundary
+    conditions are y(1) = y(0) and psi'(0) = 0. The initial mesh is the linear flow of the
+    guess; the multipliers come from one variational shot from the collocation state.
+
+    Raises:
+        TheoryError: if solve_bvp does not converge.
+    """
+    model = Model(params, variant)
+    n = model.n
+    x0 = np.zeros(4)
+    x0[:n] = np.asarray(state0, dtype=float)[:n]
+    x0[SECTION] = 0.0
+    s = np.linspace(0.0, 1.0, nodes)
+    guess = model.shoot(x0, period, u)
+    idx = np.rint(s * model.n_steps).astype(int)
+    # The guess mesh: psi and w from a shot (psi' and w' by differences of them).
+    y = np.zeros((n, nodes))
+    y[0] = guess.psi[idx]
+    y[1] = np.gradient(guess.psi, period / model.n_steps)[idx]
+    if n == 4:
+        y[2] = guess.w[idx]
+        y[3] = np.gradient(guess.w, period / model.n_steps)[idx]
+
+    def fun(_s, yy, p):
+        full = np.zeros((4, yy.shape[1]))
+        full[:n] = yy
+        return p[0] * _rhs_columns(model.code, full, float(u), model.vec, model.cn)[:n]
+
+    def bc(ya, yb, _p):
+        return np.append(yb - ya, ya[SECTION])
+
+    sol = solve_bvp(fun, bc, s, y, p=[period], tol=tol, max_nodes=20000)
+    if not sol.success:
+        msg = f"collocation at U = {u:.6g} ({variant}) did not converge: {sol.message}"
+        raise TheoryError(msg)
+    x = np.zeros(4)
+    x[:n] = sol.y[:, 0]
+    if np.max(np.abs(sol.y[0])) < 1e-8:
+        msg = (f"collocation at U = {u:.6g} ({variant}) converged to the trivial state; "
+               "start closer to the cycle")
+        raise TheoryError(msg)
+    t = float(sol.p[0])
+    return make_orbit(model, x, t, u, model.shoot(x, t, u))

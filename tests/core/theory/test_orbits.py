@@ -13,7 +13,7 @@ from seesaw_ros.model.simulator import Simulator, SimulatorOptions
 from seesaw_ros.theory.asymptotic import amplitude_no_absorber
 from seesaw_ros.theory.continuation import limit_cycle_branches
 from seesaw_ros.theory.direct import _refined
-from seesaw_ros.theory.orbits import Model, periodic_orbit
+from seesaw_ros.theory.orbits import Model, collocation_orbit, periodic_orbit
 from seesaw_ros.wind.schedule import WindSchedule
 
 PAPER = preset("paper")
@@ -127,3 +127,18 @@ def test_bad_orbit_input():
         periodic_orbit(Q1022, 3.0, state0=[0.1, 0.0, 0.0, 0.0])
     with pytest.raises(TheoryError, match="variant 'linear'"):
         periodic_orbit(Q1022, 4.5, variant="linear", state0=[0.1, 0.0, 0.0, 0.0])
+    with pytest.raises(TheoryError, match="converged to the trivial state"):
+        collocation_orbit(Q1022, 4.5, state0=[0.15, 0.0, -2.5, -2.0])
+
+
+@pytest.mark.parametrize(("variant", "p", "u", "a"), [("full", Q1022, 4.5, 0.15),
+                                                      ("reduced", Q1022, 5.0, 0.19),
+                                                      ("no_absorber", PAPER, 3.0, 0.53)])
+def test_collocation_agrees_with_shooting(variant, p, u, a):
+    """solve_bvp (an independent discretization) against shooting: amplitude within 1e-6,
+    period within 1e-7, multipliers within 1e-7 (measured 2e-8 on the absorber pair)."""
+    o = periodic_orbit(p, u, variant=variant, state0=[a, 0.0, 0.0, 0.0])
+    c = collocation_orbit(p, u, variant=variant, state0=o.state0, period=o.period)
+    assert c.amplitude == pytest.approx(o.amplitude, rel=1e-6)
+    assert c.period == pytest.approx(o.period, abs=1e-7)
+    assert np.max(np.abs(np.subtract(c.multipliers, o.multipliers))) < 1e-7
