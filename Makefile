@@ -27,6 +27,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/sim_core.py
 	$(BIN)/python bench/pipeline.py
 	$(BIN)/python bench/bags.py
+	$(BIN)/python bench/branches.py
 
 bags: $(STAMP)
 	$(BIN)/seesaw-rig bag make-examples --out bags

@@ -228,13 +228,14 @@ class _Tracer:
                 dx = np.linalg.solve(a, rhs)
             except np.linalg.LinAlgError:
                 return None
-            x = x + dx
             if np.max(np.abs(dx)) < self.tol and np.max(np.abs(res)) < 1e3 * self.tol:
-                res, jac, shot = self.system(x)
+                # Converged at x: the last update is below tol, so the shot, tangent and
+                # multipliers of x stand for those of x + dx.
                 t = self.tangent(jac, direction)
                 s, period, u = self.state(x)
                 orbit = make_orbit(self.model, s, period, u, shot)
                 return _Point(x=x, tangent=t, shot=shot, orbit=orbit), it
+            x = x + dx
         return None
 
 

@@ -20,11 +20,13 @@ from seesaw_ros.wind.schedule import WindSchedule
 
 
 class SettledAmplitude(NamedTuple):
-    """Amplitude of psi over the final window and over the window before it (its drift)."""
+    """Amplitude of psi over the final window and over the window before it (its drift),
+    the run's status and its final state (psi, psi', w, w')."""
 
     amplitude: float
     previous: float
     status: str
+    state: tuple[float, float, float, float] = (math.nan,) * 4
 
     @property
     def drift(self) -> float:
@@ -68,7 +70,8 @@ def settled_amplitude(params: ModelParameters, u: float, *, state0: np.ndarray |
     tail = sim.run(2.0 * window)
     psi = tail.column("psi")
     half = psi.size // 2
+    end = tuple(float(v) for v in sim.state)
     if tail.status != "ok" or psi.size < 8:
-        return SettledAmplitude(math.nan, math.nan, tail.status)
+        return SettledAmplitude(math.nan, math.nan, tail.status, end)
     return SettledAmplitude(window_amplitude(psi[half:]), window_amplitude(psi[:half]),
-                            tail.status)
+                            tail.status, end)
