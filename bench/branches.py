@@ -14,10 +14,10 @@ Run: ``.venv/bin/python bench/branches.py [--dwell TAU]`` (or ``make bench``).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import time
 
+from figures_out import print_figures
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.theory.continuation import limit_cycle_branches
 from seesaw_ros.theory.direct import settled_amplitude
@@ -114,10 +114,7 @@ def main() -> None:
     out.update({"orbit U=4.5 shooting_s": shoot_wall, "orbit U=4.5 solve_bvp_s": coll_wall,
                 "orbit amplitude shooting": shoot.amplitude,
                 "orbit amplitude solve_bvp": coll.amplitude})
-    width = max(map(len, out))
-    for k, v in out.items():
-        print(f"{k:<{width}}  {v:.6g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
-    print(json.dumps(out))
+    print_figures(out)
 
 
 if __name__ == "__main__":

@@ -6,7 +6,6 @@ time. Run: ``.venv/bin/python bench/sim_core.py`` (or ``make bench``).
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -16,6 +15,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from figures_out import print_figures
 from seesaw_ros.cli.simulate import steady_oscillation
 from seesaw_ros.model.parameters import preset
 from seesaw_ros.model.simulator import Simulator
@@ -83,10 +83,7 @@ def main() -> None:
         "amplitude_core": amp_core, "amplitude_scipy": amp_ref,
         "amplitude_rel_diff": abs(amp_core / amp_ref - 1.0),
     })
-    width = max(map(len, out))
-    for k, v in out.items():
-        print(f"{k:<{width}}  {v:.6g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
-    print(json.dumps(out))
+    print_figures(out)
 
 
 if __name__ == "__main__":
