@@ -6,12 +6,24 @@
 - :mod:`~seesaw_ros.theory.optimum`: first instability and the optimal (Q, beta2);
 - :mod:`~seesaw_ros.theory.asymptotic`: slow-flow critical wind and amplitudes
   (3.42)-(3.45);
+- :mod:`~seesaw_ros.theory.orbits`: periodic orbits (shooting, collocation) and Floquet
+  multipliers;
+- :mod:`~seesaw_ros.theory.continuation`: branches of cycles from the Hopf points, their
+  special points and the safe wind;
+- :mod:`~seesaw_ros.theory.direct`: brute-force settled amplitudes from the simulator;
 - :mod:`~seesaw_ros.theory.summary`: all of it as one JSON-ready record.
 
 Pure numpy/scipy; no ROS.
 """
 
 from seesaw_ros.theory.asymptotic import critical_u
+from seesaw_ros.theory.continuation import (
+    Branch,
+    BranchSet,
+    CyclePoint,
+    SpecialPoint,
+    limit_cycle_branches,
+)
 from seesaw_ros.theory.harmonic_balance import harmonic_balance_boundaries
 from seesaw_ros.theory.linear import (
     Boundary,
@@ -28,15 +40,20 @@ from seesaw_ros.theory.summary import format_summary, theory_summary
 
 __all__ = [
     "Boundary",
+    "Branch",
+    "BranchSet",
+    "CyclePoint",
     "Intervals",
     "LinearMode",
     "Optimum",
+    "SpecialPoint",
     "critical_u",
     "first_instability",
     "format_summary",
     "growth_rate",
     "growth_rates",
     "harmonic_balance_boundaries",
+    "limit_cycle_branches",
     "optimal_tuning",
     "stability_boundaries",
     "stability_intervals",
