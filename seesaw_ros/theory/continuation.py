@@ -3,7 +3,8 @@
 The unknowns are X = (x0 without psi', T, U) (:mod:`seesaw_ros.theory.orbits`); the
 equations are phi(x0, T, U) - x0 = 0 and, at each step, the arclength condition
 t . (X - X_k) = ds along the tangent t, so folds of cycles are passed. Every branch starts
-at a Hopf point of the linear theory, from the critical eigenvector (psi0 > 0, the cycle
+at a Hopf point of the linear theory (:func:`hopf_points`: every crossing of a complex
+pair, not only the stability boundaries), from the critical eigenvector (psi0 > 0, the cycle
 seen at its maximum of psi; the opposite tangent gives the same cycles seen at their
 minimum). Steps adapt to Newton's convergence and to the turn of the tangent. A branch
 that comes back to the trivial state (psi0 crosses 0) ends at the Hopf point where it
@@ -26,8 +27,8 @@ from scipy.optimize import brentq
 
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters
-from seesaw_ros.theory.linear import stability_boundaries, state_matrix
-from seesaw_ros.theory.orbits import N_STEPS, Model, Orbit, Shot, make_orbit
+from seesaw_ros.theory.linear import hurwitz_coefficients, stability_boundaries, state_matrix
+from seesaw_ros.theory.orbits import N_STEPS, Model, Orbit, Shot, make_orbit, periodic_orbit
 
 SPECIAL_TYPES = ("fold", "period_doubling", "torus", "hopf")
 #: Default largest step in the arclength of (psi0, w0, w0', T, U).
@@ -276,7 +277,7 @@ def _torus_test(o: Orbit) -> float:
 
 class _Continuation:
     def __init__(self, params: ModelParameters, variant: str, u_range: tuple[float, float],
-                 hopf: list[tuple[float, float]], *, max_step: float, min_step: float,
+                 hopf: list[float], *, max_step: float, min_step: float,
                  first_step: float, n_steps: int, max_points: int, tol: float) -> None:
         self.params = params
         self.variant = variant
@@ -336,7 +337,7 @@ class _Continuation:
         return out
 
     def branch(self, k: int, used: set[int]) -> Branch:
-        u_h = self.hopf[k][0]
+        u_h = self.hopf[k]
         tr = self.tracer
         n = tr.n
         period, v, mult = _hopf_start(self.params, self.variant, u_h, tr.free)
@@ -382,7 +383,7 @@ class _Continuation:
                 landing = self._landing(cur)
                 if landing is not None:
                     used.add(landing)
-                    u_l = self.hopf[landing][0]
+                    u_l = self.hopf[landing]
                     per, _, mult = _hopf_start(self.params, self.variant, u_l, tr.free)
                     special.append(SpecialPoint(type="hopf", u=u_l, amplitude=0.0, period=per,
                                                 multipliers=mult, after=len(points) - 1))
@@ -394,7 +395,7 @@ class _Continuation:
                 if located is not None:
                     special += self._special_between(cur, located[0], located[1],
                                                      len(points) - 1)
-                    points.append(_point_record(located[0].orbit))
+                    points.append(_point_record(self._at_wind(located[0].orbit, edge)))
                 break
             special += self._special_between(cur, new, ds, len(points) - 1)
             points.append(_point_record(new.orbit))
@@ -405,12 +406,58 @@ class _Continuation:
                 ds *= 0.7
         return Branch(from_hopf_u=u_h, points=tuple(points), special=tuple(special), end=end)
 
+    def _at_wind(self, near: Orbit, u: float) -> Orbit:
+        """The cycle at exactly wind ``u`` from a cycle ``near`` it (itself if Newton fails)."""
+        try:
+            return periodic_orbit(self.params, u, variant=self.variant, state0=near.state0,
+                                  period=near.period, n_steps=self.model.n_steps)
+        except TheoryError:
+            return near
+
     def _landing(self, cur: _Point) -> int | None:
         """Index of the Hopf point nearest to where the branch meets the trivial state."""
         if not self.hopf:
             return None
-        us = [h[0] for h in self.hopf]
-        return int(np.argmin([abs(u - cur.orbit.u) for u in us]))
+        return int(np.argmin([abs(u - cur.orbit.u) for u in self.hopf]))
+
+
+def _axis_real_part(p: ModelParameters, variant: str, u: float) -> float:
+    """Re of the eigenvalue (Im > 0) nearest the imaginary axis at wind ``u``."""
+    lam = np.linalg.eigvals(state_matrix(p, u, variant=variant))
+    up = lam[lam.imag > 0.0]
+    return float(up.real[np.argmin(np.abs(up.real))]) if up.size else math.inf
+
+
+def hopf_points(p: ModelParameters, *, variant: str, u_range: tuple[float, float]
+                ) -> list[float]:
+    """Every U in ``u_range`` where a complex pair of the linearization crosses the axis.
+
+    These are the real roots of the Hurwitz determinant (a quintic in U), so they include
+    crossings of a second pair while the trivial state is already unstable, which
+    :func:`~seesaw_ros.theory.linear.stability_boundaries` (sign changes of max Re) does
+    not list. Stability boundaries are taken from that function (to 1e-12); the others
+    are polished by the secant method on Re(lambda) and kept if |Re| < 1e-9 there.
+    """
+    lo, hi = u_range
+    bounds = [b.u for b in stability_boundaries(p, u_max=hi, u_lo=max(lo, 1e-3),
+                                                variant=variant)]
+    out = list(bounds)
+    for r in np.roots(hurwitz_coefficients(p, variant=variant)[::-1]):
+        if abs(r.imag) > 1e-7 * max(1.0, abs(r)) or not lo <= r.real <= hi:
+            continue
+        u0 = float(r.real)
+        if any(abs(u0 - b) < 1e-6 for b in bounds):
+            continue
+        u1 = u0 + 1e-7
+        g0, g1 = _axis_real_part(p, variant, u0), _axis_real_part(p, variant, u1)
+        for _ in range(20):
+            if g1 == g0 or abs(g1) < 1e-15:
+                break
+            u0, u1, g0 = u1, u1 - g1 * (u1 - u0) / (g1 - g0), g1
+            g1 = _axis_real_part(p, variant, u1)
+        if abs(g1) < 1e-9 and lo <= u1 <= hi:
+            out.append(u1)
+    return sorted(out)
 
 
 def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
@@ -438,8 +485,7 @@ def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
             msg = f"{name} = {v!r} must be finite and > 0"
             raise TheoryError(msg)
     Model(params, variant, n_steps=n_steps)  # validates variant and n_steps
-    bounds = stability_boundaries(params, u_max=hi, u_lo=max(lo, 1e-3), variant=variant)
-    hopf = [(b.u, b.omega) for b in bounds]
+    hopf = hopf_points(params, variant=variant, u_range=(lo, hi))
     if not hopf:
         msg = (f"no Hopf point of the trivial state in U range [{lo:g}, {hi:g}] ({variant}): "
                "no cycle is born there; widen the range (e.g. --u-range 0:12)")
@@ -455,7 +501,7 @@ def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
         used.add(k)
         branches.append(cont.branch(k, used))
     return BranchSet(branches=tuple(branches), safe_wind=safe_wind(branches), u_range=(lo, hi),
-                     variant=variant, hopf_u=tuple(h[0] for h in hopf))
+                     variant=variant, hopf_u=tuple(hopf))
 
 
 def format_branches(bs: BranchSet) -> str:
@@ -476,4 +522,4 @@ def format_branches(bs: BranchSet) -> str:
 
 
 __all__ = ["Branch", "BranchSet", "CyclePoint", "SpecialPoint", "branch_nodes",
-           "format_branches", "limit_cycle_branches", "safe_wind"]
+           "format_branches", "hopf_points", "limit_cycle_branches", "safe_wind"]

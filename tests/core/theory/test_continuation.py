@@ -13,7 +13,7 @@ from seesaw_ros.theory.asymptotic import amplitude_no_absorber
 from seesaw_ros.theory.continuation import limit_cycle_branches
 from seesaw_ros.theory.direct import settled_amplitude
 from seesaw_ros.theory.linear import stability_boundaries
-from seesaw_ros.theory.orbits import Model
+from seesaw_ros.theory.orbits import Model, periodic_orbit
 
 Q1000 = ModelParameters(q=1.0)
 Q1022 = ModelParameters(q=1.022)
@@ -162,3 +162,62 @@ def test_bad_input():
         limit_cycle_branches(Q1022, u_range=(5.0, 4.0))
     with pytest.raises(TheoryError, match="variant 'linear'"):
         limit_cycle_branches(Q1022, variant="linear")
+
+
+LOW_DAMPING = ModelParameters(q=1.02, beta2=0.01)
+
+
+@pytest.fixture(scope="module")
+def low_damping():
+    return limit_cycle_branches(LOW_DAMPING, u_range=(7.0, 9.0), max_step=0.1)
+
+
+def test_hopf_points_beyond_the_stability_boundaries(low_damping):
+    """beta2 = 0.01: the trivial state is unstable on all of [7, 9], yet a second pair
+    crosses the axis at two winds; both start or end branches."""
+    assert stability_boundaries(LOW_DAMPING, u_max=9.0, u_lo=7.0) == ()
+    assert low_damping.hopf_u == pytest.approx((7.29648, 7.64183), abs=1e-5)
+    from seesaw_ros.theory.continuation import _axis_real_part
+
+    for u in low_damping.hopf_u:
+        assert abs(_axis_real_part(LOW_DAMPING, "full", u)) < 1e-9
+    assert [b.from_hopf_u for b in low_damping.branches] == list(low_damping.hopf_u)
+
+
+def _separation_rate(p, u, cycle, perturbed, duration, window):
+    """Growth rate per tau of the windowed maximum of |w - w_cycle| between two runs."""
+    from seesaw_ros.model.simulator import Simulator, SimulatorOptions
+    from seesaw_ros.wind.schedule import WindSchedule
+
+    runs = [Simulator(p, options=SimulatorOptions(sample_rate=4.0),
+                      schedule=WindSchedule.constant(u), initial=np.asarray(x, float)
+                      ).run(duration) for x in (cycle, perturbed)]
+    t = runs[0].column("t")
+    sep = np.abs(runs[1].column("w") - runs[0].column("w"))
+    edges = np.arange(0.1 * duration, duration - window, window)
+    mx = [sep[(t >= a) & (t < a + window)].max() for a in edges]
+    return np.polyfit(edges + 0.5 * window, np.log(mx), 1)[0]
+
+
+def test_torus_point(low_damping):
+    """The branch from 7.296 is unstable by a complex pair (the trivial state's other pair)
+    until a torus point near 8.42, located where that pair has |mu| = 1 (1e-6); in direct
+    simulation a small deviation from the cycle along the pair's eigenvector grows (U = 8.0)
+    or decays (U = 8.8) at ln|mu|/T (5 %)."""
+    b = low_damping.branches[0]
+    (torus,) = [s for s in b.special if s.type == "torus"]
+    assert 8.3 < torus.u < 8.5
+    assert min(abs(abs(m) - 1.0) for m in torus.multipliers if m.imag > 0) < 1e-6
+    assert b.stable_amplitudes_at(torus.u - 0.01) == []
+    assert len(b.stable_amplitudes_at(torus.u + 0.01)) == 1
+    for u in (8.0, 8.8):
+        q = min(b.points, key=lambda q: abs(q.u - u))
+        o = periodic_orbit(LOW_DAMPING, q.u, state0=q.state0, period=q.period)
+        (mu,) = [m for m in o.multipliers if m.imag > 0]
+        expected = math.log(abs(mu)) / o.period
+        # Perturb along the pair's eigenvector of the monodromy, so it alone is excited.
+        lam, vec = np.linalg.eig(Model(LOW_DAMPING).shoot(o.state0, o.period, q.u).monodromy)
+        v = vec[:, np.argmin(np.abs(lam - mu))]
+        x0 = np.asarray(o.state0) + 1e-4 * np.real(v) / np.abs(v).max()
+        rate = _separation_rate(LOW_DAMPING, q.u, o.state0, x0, 4.0 / abs(expected), 400.0)
+        assert rate == pytest.approx(expected, rel=0.05)
