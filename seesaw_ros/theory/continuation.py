@@ -141,7 +141,8 @@ class BranchSet:
     """Every branch found in ``u_range``, and the safe wind.
 
     ``safe_wind`` is the lowest U at which any stable galloping cycle exists in the range
-    (None if no stable cycle exists there).
+    (None if no stable cycle exists there). It equals ``u_range[0]`` when a stable branch
+    leaves the range at its low end: the true safe wind is then lower (widen the range).
     """
 
     branches: tuple[Branch, ...]
@@ -517,6 +518,8 @@ def format_branches(bs: BranchSet) -> str:
         lines += [f"      {s.type} at U = {s.u:.4f}, amplitude {s.amplitude:.4f}, "
                   f"period {s.period:.4f}" for s in b.special]
     sw = "none in range" if bs.safe_wind is None else f"{bs.safe_wind:.4f}"
+    if bs.safe_wind is not None and bs.safe_wind <= lo:
+        sw += " (a stable branch leaves the range here: widen --u-range)"
     lines.append(f"  safe wind (lowest U with a stable galloping cycle): {sw}")
     return "\n".join(lines)
 

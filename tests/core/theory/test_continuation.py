@@ -62,6 +62,12 @@ def test_q1_branch_matches_simulation():
     _check_against_simulation(Q1000, bs, [5.6, 6.0, 6.5, 7.0, 8.0, 9.0])
 
 
+def test_reduced_branch_matches_simulation():
+    """The reduced model (3.29)-(3.30) at Q = 1.022: three winds of its first branch."""
+    bs = limit_cycle_branches(Q1022, variant="reduced", u_range=(3.0, 7.0))
+    _check_against_simulation(Q1022, bs, [4.3, 5.0, 5.7], variant="reduced")
+
+
 def test_no_absorber_branch_matches_simulation_and_a0():
     """No absorber: the branch from U = 1 matches simulation and (3.44) within 0.5 %."""
     p = Q1000
@@ -97,6 +103,12 @@ def test_eta7_0_fold(eta7_0):
     assert finer.folds()[0].u == pytest.approx(fold.u, abs=1e-5)
     (b,) = eta7_0.branches
     assert [s.type for s in b.special] == ["hopf", "fold", "hopf"]
+    # Independently, at fixed U: cycles exist 2e-5 below the fold and none 2e-5 above it.
+    q = min(b.points, key=lambda q: abs(q.u - fold.u) + abs(q.amplitude - fold.amplitude))
+    below = periodic_orbit(Q1022_ETA7_0, fold.u - 2e-5, state0=q.state0, period=q.period)
+    assert below.amplitude == pytest.approx(fold.amplitude, abs=2e-3)
+    with pytest.raises(TheoryError, match="did not converge"):
+        periodic_orbit(Q1022_ETA7_0, fold.u + 2e-5, state0=q.state0, period=q.period)
     assert len(eta7_0.stable_amplitudes_at(6.2)) == 1
     assert eta7_0.stable_amplitudes_at(fold.u + 1e-3) == []
 
