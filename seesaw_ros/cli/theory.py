@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 from seesaw_ros.cli.options import add_model_arguments, model_parameters
 from seesaw_ros.errors import TheoryError
@@ -44,6 +45,9 @@ def run(args: argparse.Namespace) -> int:
 
     if (args.plot or args.u_range) and not args.branches:
         msg = "--plot and --u-range need --branches"
+        raise TheoryError(msg)
+    if args.plot and not Path(args.plot).resolve().parent.is_dir():
+        msg = f"--plot {args.plot!r} cannot be written: its folder does not exist"
         raise TheoryError(msg)
     params = model_parameters(args)
     d = theory_summary(params, u_max=args.u_max, variant=args.variant, optimum=args.optimum)

@@ -28,12 +28,14 @@ def test_branches_json_and_plot(tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_branches_text():
+def test_branches_text(capsys):
     """The text form names each branch, its special points and the safe wind."""
-    r = rig("theory", "--set", "Q=1.022", "--branches", "--u-range", "3:7")
-    assert r.returncode == 0, r.stderr
-    assert "from Hopf U = 4.0480" in r.stdout and "hopf at U = 5.9534" in r.stdout
-    assert "safe wind (lowest U with a stable galloping cycle): 4.0480" in r.stdout
+    from seesaw_ros.cli import main
+
+    assert main(["theory", "--set", "Q=1.022", "--branches", "--u-range", "3:7"]) == 0
+    out = capsys.readouterr().out
+    assert "from Hopf U = 4.0480" in out and "hopf at U = 5.9534" in out
+    assert "safe wind (lowest U with a stable galloping cycle): 4.0480" in out
 
 
 @pytest.mark.parametrize(("args", "message"), [
@@ -43,9 +45,19 @@ def test_branches_text():
     (("--variant", "linear"), "variant 'linear' has no periodic orbits"),
     (("--plot", "/nonexistent-dir/x.png"), "cannot be written"),
 ])
-def test_branches_bad_input(args, message):
-    """Bad input: exit 2 and one line on stderr, no traceback."""
-    r = rig("theory", "--set", "Q=1.022", "--branches", *args)
-    assert r.returncode == 2
-    assert message in r.stderr and "Traceback" not in r.stderr
-    assert len(r.stderr.strip().splitlines()) == 1
+def test_branches_bad_input(args, message, capsys):
+    """Bad input: exit 2 and one line on stderr, no traceback (in process: the same main)."""
+    from seesaw_ros.cli import main
+
+    assert main(["theory", "--set", "Q=1.022", "--branches", *args]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_plot_needs_branches(capsys):
+    """--plot or --u-range without --branches is refused."""
+    from seesaw_ros.cli import main
+
+    assert main(["theory", "--u-range", "3:7"]) == 2
+    assert "need --branches" in capsys.readouterr().err
