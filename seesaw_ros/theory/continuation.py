@@ -34,6 +34,8 @@ SPECIAL_TYPES = ("fold", "period_doubling", "torus", "hopf")
 #: Default largest step in the arclength of (psi0, w0, w0', T, U).
 MAX_STEP = 0.05
 _COS_MAX_TURN = math.cos(math.radians(10.0))
+#: Slack (in U) beyond the last step within which a branch must land at a Hopf point.
+_LANDING_DU = 1e-3
 
 
 @dataclass(frozen=True)
@@ -112,8 +114,7 @@ class Branch:
     """A branch of cycles continued from the Hopf point at ``from_hopf_u``.
 
     ``end`` says why it ends: ``"hopf"`` (back at the trivial state), ``"range"`` (left the
-    U range), ``"max_points"``, ``"diverged"`` (psi beyond 5) or ``"no convergence at U =
-    ..."``.
+    U range), ``"max_points"`` or ``"no convergence at U = ..."`` (also when psi passes 5).
     """
 
     from_hopf_u: float
@@ -382,12 +383,15 @@ class _Continuation:
             new, iters = r
             if new.x[0] <= 0.0:
                 landing = self._landing(cur)
-                if landing is not None:
-                    used.add(landing)
-                    u_l = self.hopf[landing]
-                    per, _, mult = _hopf_start(self.params, self.variant, u_l, tr.free)
-                    special.append(SpecialPoint(type="hopf", u=u_l, amplitude=0.0, period=per,
-                                                multipliers=mult, after=len(points) - 1))
+                u_l = self.hopf[landing]
+                # Zero amplitude lies on the arc of length ds, so within ds of U here.
+                if abs(u_l - o.u) > ds + _LANDING_DU:
+                    end = f"psi0 changed sign at U = {o.u:.6g} away from any Hopf point"
+                    break
+                used.add(landing)
+                per, _, mult = _hopf_start(self.params, self.variant, u_l, tr.free)
+                special.append(SpecialPoint(type="hopf", u=u_l, amplitude=0.0, period=per,
+                                            multipliers=mult, after=len(points) - 1))
                 end = "hopf"
                 break
             if not lo <= new.orbit.u <= hi:
@@ -415,10 +419,8 @@ class _Continuation:
         except TheoryError:
             return near
 
-    def _landing(self, cur: _Point) -> int | None:
+    def _landing(self, cur: _Point) -> int:
         """Index of the Hopf point nearest to where the branch meets the trivial state."""
-        if not self.hopf:
-            return None
         return int(np.argmin([abs(u - cur.orbit.u) for u in self.hopf]))
 
 
