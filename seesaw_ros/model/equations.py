@@ -116,3 +116,97 @@ def rhs(variant: str, p: ModelParameters, u: float, y: np.ndarray) -> np.ndarray
     vec, cn = pack(p)
     a, b = accelerations(variant_code(variant), y[0], y[1], y[2], y[3], float(u), vec, cn)
     return np.array([y[1], a, y[3], b])
+
+
+@njit(cache=True, fastmath=False)
+def _aero_partials(u, psi, dpsi, beta1, cn, u_min):  # pragma: no cover - compiled
+    """(F, dF/dpsi, dF/dpsi', dF/dU) of F = :func:`aero_load`; zeros below ``u_min``."""
+    if u < u_min:
+        return 0.0, 0.0, 0.0, 0.0
+    mu = -beta1 * u / cn[0]
+    mu_u = mu / u
+    alpha = psi - dpsi / mu
+    a2 = alpha * alpha
+    g = 0.0   # G(alpha) / alpha = sum c_k alpha^(2k)
+    dg = 0.0  # G'(alpha) = sum (2k+1) c_k alpha^(2k)
+    for k in range(cn.shape[0] - 1, -1, -1):
+        g = g * a2 + cn[k]
+        dg = dg * a2 + (2 * k + 1) * cn[k]
+    big_g = alpha * g
+    f = mu * mu * big_g
+    return f, mu * mu * dg, -mu * dg, 2.0 * mu * mu_u * big_g + dg * dpsi * mu_u
+
+
+@njit(cache=True, fastmath=False)
+def accelerations_jacobian(variant, psi, dpsi, w, dw, u, p, cn):  # pragma: no cover
+    """(psi'', w'') of :func:`accelerations` and their partial derivatives.
+
+    Returns ``(a, b, a_psi, a_dpsi, a_w, a_dw, a_u, b_psi, b_dpsi, b_w, b_dw, b_u)``, the
+    same terms differentiated by hand (tests/core/model/test_equations.py checks them
+    against central differences of :func:`accelerations` for every variant).
+    """
+    eps = p[P_EPS]
+    beta1 = p[P_BETA1]
+    q2 = p[P_Q] * p[P_Q]
+    beta2 = p[P_BETA2]
+    if variant == NO_ABSORBER:
+        f, f_s, f_d, f_u = _aero_partials(u, psi, dpsi, beta1, cn, p[P_U_MIN])
+        a = -psi + eps * (-beta1 * dpsi + f)
+        return (a, 0.0, -1.0 + eps * f_s, eps * (-beta1 + f_d), 0.0, 0.0, eps * f_u,
+                0.0, 0.0, 0.0, 0.0, 0.0)
+    eta1 = p[P_ETA1]
+    eta2 = p[P_ETA1 + 1]
+    eta3 = p[P_ETA1 + 2]
+    eta4 = p[P_ETA1 + 3]
+    r2 = -q2 * w - beta2 * dw
+    r2_s = 0.0
+    r2_d = 0.0
+    r2_w = -q2
+    if variant == LINEAR:
+        if u < p[P_U_MIN]:
+            f = f_s = f_d = f_u = 0.0
+        else:
+            f = (beta1 * beta1 * u * u / cn[0]) * psi + beta1 * u * dpsi
+            f_s = beta1 * beta1 * u * u / cn[0]
+            f_d = beta1 * u
+            f_u = 2.0 * beta1 * beta1 * u / cn[0] * psi + beta1 * dpsi
+        m11 = 1.0
+        m11_w = 0.0
+        r1 = -psi + eps * (-beta1 * dpsi + f)
+        r1_s = -1.0 + eps * f_s
+        r1_d = eps * (-beta1 + f_d)
+        r1_w = 0.0
+        r1_dw = 0.0
+        r1_u = eps * f_u
+    else:
+        f, f_s, f_d, f_u = _aero_partials(u, psi, dpsi, beta1, cn, p[P_U_MIN])
+        m11 = 1.0 + eps * (eta1 * w * w - eta2 * w)
+        m11_w = eps * (2.0 * eta1 * w - eta2)
+        r1 = -psi + eps * (
+            -2.0 * eta1 * w * dw * dpsi + eta2 * dw * dpsi + eta4 * w * psi
+            - beta1 * dpsi + f
+        )
+        r1_s = -1.0 + eps * (eta4 * w + f_s)
+        r1_d = eps * (-2.0 * eta1 * w * dw + eta2 * dw - beta1 + f_d)
+        r1_w = eps * (-2.0 * eta1 * dw * dpsi + eta4 * psi)
+        r1_dw = eps * (-2.0 * eta1 * w * dpsi + eta2 * dpsi)
+        r1_u = eps * f_u
+        if variant == FULL:
+            eta5 = p[P_ETA1 + 4]
+            eta6 = p[P_ETA1 + 5]
+            eta7 = p[P_ETA1 + 6]
+            dpsi2 = dpsi * dpsi
+            r2 += -eta5 * dpsi2 + eta6 * psi * psi + eta7 * w * dpsi2
+            r2_s = 2.0 * eta6 * psi
+            r2_d = -2.0 * eta5 * dpsi + 2.0 * eta7 * w * dpsi
+            r2_w += eta7 * dpsi2
+    m12 = eps * eta3
+    det = m11 - m12
+    a = (r1 - m12 * r2) / det
+    a_s = (r1_s - m12 * r2_s) / det
+    a_d = (r1_d - m12 * r2_d) / det
+    a_w = (r1_w - m12 * r2_w - a * m11_w) / det
+    a_dw = (r1_dw + m12 * beta2) / det
+    a_u = r1_u / det
+    return (a, r2 - a, a_s, a_d, a_w, a_dw, a_u,
+            r2_s - a_s, r2_d - a_d, r2_w - a_w, -beta2 - a_dw, -a_u)

@@ -16,8 +16,9 @@ Q = 1.022, U = 4.5 from a guess on the cycle: Newton by shooting converges in ab
 falls onto the trivial solution. The two agree to 3e-7 in amplitude (the RK4 error of 256
 steps; 2e-10 against 1024 steps), bench/branches.py prints the figures.
 
-The Jacobian of the accelerations is taken by central differences of the compiled kernel
-(relative step 1e-6, truncation and rounding below 1e-9); the monodromy agrees with a
+The Jacobian of the accelerations is
+:func:`seesaw_ros.model.equations.accelerations_jacobian`, the same terms differentiated by
+hand and checked against central differences of the kernel; the monodromy agrees with a
 finite difference of the whole flow to about 1e-8 (tests/core/theory/test_orbits.py).
 
 Floquet multipliers: the trivial multiplier 1 (along the flow) is removed exactly by
@@ -37,7 +38,7 @@ from numba import njit
 from scipy.integrate import solve_bvp
 
 from seesaw_ros.errors import TheoryError
-from seesaw_ros.model.equations import accelerations, pack, variant_code
+from seesaw_ros.model.equations import accelerations, accelerations_jacobian, pack, variant_code
 from seesaw_ros.model.parameters import ModelParameters
 
 #: Variants with periodic orbits (``linear`` has none of finite amplitude).
@@ -46,7 +47,6 @@ ORBIT_VARIANTS = ("full", "reduced", "no_absorber")
 SECTION = 1
 #: RK4 steps per period (measured in the module's tests: multipliers converge to 1e-10).
 N_STEPS = 256
-_FD_REL = 1e-6
 
 
 def dimension(variant: str) -> int:
@@ -71,46 +71,20 @@ def check_orbit_variant(variant: str) -> None:
 @njit(cache=True)
 def _deriv(code, z, u, p, cn, out):  # pragma: no cover - compiled
     """d/dtau of z = (y[4], V[4x4] row-major, V_U[4]) at wind u."""
-    a, b = accelerations(code, z[0], z[1], z[2], z[3], u, p, cn)
+    (a, b, a0, a1, a2, a3, au,
+     b0, b1, b2, b3, bu) = accelerations_jacobian(code, z[0], z[1], z[2], z[3], u, p, cn)
     out[0] = z[1]
     out[1] = a
     out[2] = z[3]
     out[3] = b
-    # Rows of J for the accelerations, by central differences of the kernel.
-    ja = np.empty(5)
-    jb = np.empty(5)
-    y = np.empty(4)
-    for j in range(4):
-        y[0] = z[0]
-        y[1] = z[1]
-        y[2] = z[2]
-        y[3] = z[3]
-        d = 1e-6 * (1.0 + abs(z[j]))
-        y[j] = z[j] + d
-        ap, bp = accelerations(code, y[0], y[1], y[2], y[3], u, p, cn)
-        y[j] = z[j] - d
-        am, bm = accelerations(code, y[0], y[1], y[2], y[3], u, p, cn)
-        ja[j] = (ap - am) / (2.0 * d)
-        jb[j] = (bp - bm) / (2.0 * d)
-    du = 1e-6 * (1.0 + abs(u))
-    ap, bp = accelerations(code, z[0], z[1], z[2], z[3], u + du, p, cn)
-    am, bm = accelerations(code, z[0], z[1], z[2], z[3], u - du, p, cn)
-    ja[4] = (ap - am) / (2.0 * du)
-    jb[4] = (bp - bm) / (2.0 * du)
     # V' = J V (column k of V is d y / d x0_k), V_U' = J V_U + f_U.
     for k in range(5):
         if k < 4:
-            v0 = z[4 + k]
-            v1 = z[8 + k]
-            v2 = z[12 + k]
-            v3 = z[16 + k]
+            v0, v1, v2, v3 = z[4 + k], z[8 + k], z[12 + k], z[16 + k]
         else:
-            v0 = z[20]
-            v1 = z[21]
-            v2 = z[22]
-            v3 = z[23]
-        da = ja[0] * v0 + ja[1] * v1 + ja[2] * v2 + ja[3] * v3
-        db = jb[0] * v0 + jb[1] * v1 + jb[2] * v2 + jb[3] * v3
+            v0, v1, v2, v3 = z[20], z[21], z[22], z[23]
+        da = a0 * v0 + a1 * v1 + a2 * v2 + a3 * v3
+        db = b0 * v0 + b1 * v1 + b2 * v2 + b3 * v3
         if k < 4:
             out[4 + k] = v1
             out[8 + k] = da
@@ -118,9 +92,9 @@ def _deriv(code, z, u, p, cn, out):  # pragma: no cover - compiled
             out[16 + k] = db
         else:
             out[20] = v1
-            out[21] = da + ja[4]
+            out[21] = da + au
             out[22] = v3
-            out[23] = db + jb[4]
+            out[23] = db + bu
 
 
 @njit(cache=True)

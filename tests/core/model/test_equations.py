@@ -94,3 +94,39 @@ def test_unknown_variant():
     """An unknown variant name is a ParameterError naming the choices."""
     with pytest.raises(ParameterError, match=r"unknown model variant 'ful'.*full, reduced"):
         rhs("ful", P, 1.0, STATES[0])
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_jacobian_matches_differences(variant):
+    """accelerations_jacobian against central differences of accelerations (1e-7 relative),
+    at random states, with a quintic C_N and every eta non-zero, above and below u_min."""
+    from seesaw_ros.model.equations import (
+        accelerations,
+        accelerations_jacobian,
+        pack,
+        variant_code,
+    )
+    from seesaw_ros.model.parameters import ModelParameters
+
+    p = ModelParameters(q=1.022, eta2=0.01, eta4=0.02, eta5=0.03, eta6=0.04,
+                        cn=(-3.0, 5.867, -1.5))
+    vec, cn = pack(p)
+    code = variant_code(variant)
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        y = rng.normal(scale=[0.3, 0.3, 3.0, 3.0])
+        u = float(rng.choice([0.01, rng.uniform(1.0, 12.0)]))
+        out = accelerations_jacobian(code, *y, u, vec, cn)
+        assert out[:2] == pytest.approx(accelerations(code, *y, u, vec, cn), rel=1e-14, abs=1e-15)
+        for j in range(5):
+            x = np.append(y, u)
+            d = 1e-6 * (1.0 + abs(x[j]))
+            hi, lo = x.copy(), x.copy()
+            hi[j] += d
+            lo[j] -= d
+            if j == 4 and lo[4] < p.u_min <= hi[4]:
+                continue
+            fd = (np.array(accelerations(code, *hi[:4], hi[4], vec, cn))
+                  - np.array(accelerations(code, *lo[:4], lo[4], vec, cn))) / (2 * d)
+            assert out[2 + j] == pytest.approx(fd[0], rel=1e-7, abs=1e-9), (j, "a")
+            assert out[7 + j] == pytest.approx(fd[1], rel=1e-7, abs=1e-9), (j, "b")
