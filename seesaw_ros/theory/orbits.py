@@ -10,10 +10,10 @@ fixed-step RK4 over exactly one period, with ``n_steps`` steps of T / n_steps.
 Why shooting and not collocation: every multiplier lies within about eps of the unit
 circle or inside it (the absorber's pair near exp(-beta2 T / 2)), so one period of the
 flow is well conditioned and single shooting needs no intermediate nodes. Measured at
-Q = 1.022, U = 4.5 from a guess on the cycle: Newton by shooting converges in about 4 ms,
-``scipy.integrate.solve_bvp`` (:func:`collocation_orbit`, 64 nodes, tol 1e-8) in about
-60 ms and still needs the monodromy integrated separately; from a crude guess solve_bvp
-falls onto the trivial solution. The two agree to 3e-7 in amplitude (the RK4 error of 256
+Q = 1.022, U = 4.5 from a guess on the cycle: ``scipy.integrate.solve_bvp``
+(:func:`collocation_orbit`, 64 nodes, tol 1e-8) takes 20-50 times as long as Newton by
+shooting (1-3 ms) and still needs the monodromy integrated separately; from a crude guess
+solve_bvp falls onto the trivial solution. The two agree to 3e-7 in amplitude (the RK4 error of 256
 steps; 2e-10 against 1024 steps), bench/branches.py prints the figures.
 
 The Jacobian of the accelerations is
