@@ -510,7 +510,8 @@ def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
 def format_branches(bs: BranchSet) -> str:
     """Compact text: one line per branch, then its special points."""
     lo, hi = bs.u_range
-    lines = [f"  limit cycles ({bs.variant}, U in [{lo:g}, {hi:g}]):"]
+    lines = [f"  limit cycles ({bs.variant}, U in [{lo:g}, {hi:g}]), from the Hopf points "
+             + ", ".join(f"{u:.4f}" for u in bs.hopf_u) + ":"]
     for b in bs.branches:
         amps = [p.amplitude for p in b.points]
         n_st = sum(p.stable for p in b.points)
