@@ -233,3 +233,21 @@ def test_torus_point(low_damping):
         x0 = np.asarray(o.state0) + 1e-4 * np.real(v) / np.abs(v).max()
         rate = _separation_rate(LOW_DAMPING, q.u, o.state0, x0, 4.0 / abs(expected), 400.0)
         assert rate == pytest.approx(expected, rel=0.05)
+
+
+@pytest.mark.slow
+def test_multiplier_next_to_the_subcritical_hopf_point():
+    """eta7 = 0, the unstable cycle at U ~ 5.970 (amplitude 0.055) has mu = 1 + 9.7e-5: in
+    direct simulation a deviation along its eigenvector grows at ln(mu)/T = 1.56e-5 /tau
+    (3 %; measured 1.5 % low, the deviation reaching 1e-2 of the amplitude by the end)."""
+    (b,) = limit_cycle_branches(Q1022_ETA7_0, u_range=(5.9, 6.8)).branches
+    q = min((q for q in b.points if not q.stable), key=lambda q: abs(q.max_multiplier - 1.0001))
+    o = periodic_orbit(Q1022_ETA7_0, q.u, state0=q.state0, period=q.period)
+    mu = o.multipliers[0]
+    assert mu.imag == 0.0 and 5e-5 < mu.real - 1.0 < 2e-4
+    expected = math.log(mu.real) / o.period
+    lam, vec = np.linalg.eig(Model(Q1022_ETA7_0).shoot(o.state0, o.period, q.u).monodromy)
+    v = np.real(vec[:, np.argmin(np.abs(lam - mu))])
+    x0 = np.asarray(o.state0) + 1e-4 * v / np.abs(v).max()
+    rate = _separation_rate(Q1022_ETA7_0, q.u, o.state0, x0, 4.0 / expected, 4000.0)
+    assert rate == pytest.approx(expected, rel=0.03)
