@@ -36,15 +36,16 @@ def _nearest(bs, u):
 
 
 def _check_against_simulation(p, bs, winds, variant="full"):
-    """Each U: two runs, from 0.7 and 1.3 times a state on the cycle, settle within 0.5 %.
+    """Each U: three runs, from 0.4, 0.7 and 1.3 times a state on the cycle, settle within 0.5 %.
 
-    The run lasts 8 e-folds of the slowest multiplier, ln|mu|/T, and at least 4000 tau.
+    The run lasts 12 e-folds of the slowest multiplier, ln|mu|/T, and at least 4000 tau: from
+    0.4 times the cycle the approach starts slower than the linearized rate.
     """
     for u in winds:
         (amp,) = bs.stable_amplitudes_at(u)
         q = _nearest(bs, u)
-        dwell = max(8.0 * q.period / -math.log(q.max_multiplier), 4000.0)
-        for f in (0.7, 1.3):
+        dwell = max(12.0 * q.period / -math.log(q.max_multiplier), 4000.0)
+        for f in (0.4, 0.7, 1.3):
             s = settled_amplitude(p, u, state0=np.multiply(q.state0, f), duration=dwell,
                                   variant=variant)
             assert s.status == "ok"
@@ -53,7 +54,7 @@ def _check_against_simulation(p, bs, winds, variant="full"):
 
 def test_preset_1022_branch_matches_simulation(preset_1022):
     """Q = 1.022 (eta7 = eta1/eta3): six winds across 4.1-5.9, both sides of the peak."""
-    _check_against_simulation(Q1022, preset_1022, [4.2, 4.5, 4.9, 5.3, 5.6, 5.85])
+    _check_against_simulation(Q1022, preset_1022, [4.3, 4.6, 4.9, 5.3, 5.6, 5.8])
 
 
 def test_q1_branch_matches_simulation():
