@@ -23,6 +23,7 @@ from seesaw_ros.errors import (
 from seesaw_ros.model.equations import VARIANTS
 from seesaw_ros.model.parameters import PRESETS, ModelParameters, from_mapping
 from seesaw_ros.textfile import read_text_file
+from seesaw_ros.wind.commands import STATE_KEYS, parse_initial
 from seesaw_ros.wind.profiles import Profile, profile_from_dict
 
 #: Directory of the shipped experiment files.
@@ -31,7 +32,7 @@ SUFFIXES = (".yaml", ".yml")
 #: Allowed keys at each level of an experiment file.
 TOP_KEYS = ("description", "model", "wind", "analysis", "recording")
 MODEL_KEYS = ("preset", "variant", "tuning", "overrides")
-WIND_KEYS = ("profile",)
+WIND_KEYS = ("profile", "initial")
 RECORDING_KEYS = ("storage", "compression")
 TUNINGS = ("none", "optimum")
 STORAGES = ("mcap", "sqlite3")
@@ -54,6 +55,7 @@ class ExperimentSpec:
         overrides: model parameters set on top of the preset (as written in the file).
         params: the resolved model parameters (preset, overrides, tuning).
         profile: the wind profile; its ``kick`` is the seed perturbation.
+        initial: (psi, psi', w, w') set at the start (e.g. on a galloping branch), or None.
         analysis_overrides: analysis settings changed from their defaults.
         analysis: the resolved analysis settings.
         storage: bag storage, 'mcap' or 'sqlite3'.
@@ -73,10 +75,15 @@ class ExperimentSpec:
     analysis: AnalysisSettings = field(default_factory=AnalysisSettings)
     storage: str = "mcap"
     compression: str = "zstd"
+    initial: tuple[float, float, float, float] | None = None
 
     def command(self) -> dict[str, Any]:
         """The wind command that starts this experiment (JSON-ready)."""
-        return {"action": "start", "name": self.name, "profile": self.profile.to_dict()}
+        cmd: dict[str, Any] = {"action": "start", "name": self.name,
+                               "profile": self.profile.to_dict()}
+        if self.initial is not None:
+            cmd["initial"] = dict(zip(STATE_KEYS, self.initial, strict=True))
+        return cmd
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: declared values and resolved parameters."""
@@ -84,6 +91,8 @@ class ExperimentSpec:
                 "preset": self.preset, "variant": self.variant, "tuning": self.tuning,
                 "overrides": dict(self.overrides), "params": self.params.to_dict(),
                 "profile": self.profile.to_dict(), "profile_summary": self.profile.summary(),
+                "initial": (None if self.initial is None
+                            else dict(zip(STATE_KEYS, self.initial, strict=True))),
                 "analysis": dict(self.analysis_overrides),
                 "recording": {"storage": self.storage,
                               "compression": self.compression or "none"}}
@@ -148,7 +157,7 @@ def spec_from_dict(data: Any, *, name: str, source: Path) -> ExperimentSpec:
         msg = f"{label}: description must be a non-empty string, got {description!r}"
         raise ExperimentError(msg)
     preset_name, variant, tuning, overrides, params = _model(label, top["model"])
-    profile = _profile(label, top["wind"])
+    profile, initial = _profile(label, top["wind"])
     analysis_overrides, analysis = _analysis(label, top.get("analysis", {}))
     storage, compression = _recording(label, top.get("recording", {}))
     return ExperimentSpec(
@@ -156,7 +165,7 @@ def spec_from_dict(data: Any, *, name: str, source: Path) -> ExperimentSpec:
         preset=preset_name, variant=variant, tuning=tuning,
         overrides=MappingProxyType(overrides), params=params, profile=profile,
         analysis_overrides=MappingProxyType(analysis_overrides), analysis=analysis,
-        storage=storage, compression=compression)
+        storage=storage, compression=compression, initial=initial)
 
 
 # --- the parts -------------------------------------------------------------------------
@@ -269,8 +278,15 @@ def _optimum(label: str, p: ModelParameters, variant: str) -> ModelParameters:
     return dataclasses.replace(p, q=best.q, beta2=best.beta2)
 
 
-def _profile(label: str, value: Any) -> Profile:
+def _profile(label: str, value: Any
+             ) -> tuple[Profile, tuple[float, float, float, float] | None]:
     w = _mapping(label, "wind", value, WIND_KEYS)
+    initial = None
+    if "initial" in w:
+        try:
+            initial = parse_initial(w["initial"], where="wind.initial")
+        except WindSpecError as exc:
+            raise ExperimentError(f"{label}: {exc}") from None
     if "profile" not in w:
         raise ExperimentError(f"{label}: wind.profile is required")
     try:
@@ -286,7 +302,7 @@ def _profile(label: str, value: Any) -> Profile:
                "gallops, so each plateau needs a seed kick (seeded turbulence is not "
                "supported)")
         raise ExperimentError(msg)
-    return profile
+    return profile, initial
 
 
 def _analysis(label: str, value: Any) -> tuple[dict[str, Any], AnalysisSettings]:

@@ -13,6 +13,7 @@ from seesaw_ros.model.equations import pack, variant_code
 from seesaw_ros.model.integrator import COLUMNS, DIVERGED, integrate
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.wind.schedule import WindSchedule
+from seesaw_ros.wind.settle import is_settled
 
 STATE_KEYS = ("psi", "dpsi", "w", "dw")
 
@@ -92,8 +93,15 @@ class Simulator:
     """Integrates one model variant along a wind schedule and emits samples.
 
     Time is kept as an integer step count, so chunked and single advances agree bit for
-    bit. Kicks in the schedule apply at the first sample time at or after their time.
-    After divergence the simulator stays ``diverged`` (no samples) until :meth:`reset`.
+    bit. State settings and kicks in the schedule apply (in that order) at the first sample
+    time at or after their time. After divergence the simulator stays ``diverged`` (no
+    samples) until :meth:`reset`.
+
+    On a settling plateau (see :mod:`seesaw_ros.wind.settle`) the simulator checks its own
+    last samples at each of the rule's check points; at the first that is settled it
+    records :attr:`settled` = (plateau start, time) and advances no further until the
+    schedule ends that plateau there (or no longer holds it): the decision is taken in sim
+    time from the trajectory alone.
     """
 
     def __init__(self, params: ModelParameters, *, variant: str = "full",
@@ -133,6 +141,18 @@ class Simulator:
         self._ub = schedule.u_array
         now = self.time
         self._kicks = [k for k in schedule.kicks if k.t >= now - 0.5 * self.options.step]
+        self._states = [st for st in schedule.states if st.t >= now - 0.5 * self.options.step]
+        rate = self.options.sample_rate
+        self._checks = sorted(
+            (math.ceil(c * rate - 1e-9), i) for i, p in enumerate(schedule.plateaus)
+            if p.settle is not None for c in p.settle.check_times(p.t0, p.t1)
+            if math.ceil(c * rate - 1e-9) > self._sample)
+        window = max((p.settle.window for p in schedule.plateaus if p.settle is not None),
+                     default=0.0)
+        size = math.ceil(window * rate) + 1 if window else 0
+        if size != self._hist.shape[0]:
+            self._hist = np.full((size, 2), np.nan)
+            self._hist_n = 0
 
     @property
     def schedule(self) -> WindSchedule | None:
@@ -149,6 +169,9 @@ class Simulator:
         self._sample = int(round(time * self.options.sample_rate))
         self._step = self._sample * k
         self.status = "ok"
+        self.settled: tuple[float, float] | None = None
+        self._hist = np.full((0, 2), np.nan)
+        self._hist_n = 0
         if self._schedule is not None:
             self.set_schedule(self._schedule)
 
@@ -183,9 +206,19 @@ class Simulator:
         if self._schedule is None or self.status == "diverged":
             return 0
         h = self._schedule.horizon
+        if self.holding():
+            h = min(h, self.settled[1])  # type: ignore[index]
         if math.isinf(h):
             return 2**62
         return max(0, math.floor((h - self.time) * self.options.sample_rate + 1e-9))
+
+    def holding(self) -> bool:
+        """Whether a settled plateau waits for the schedule to end it at :attr:`settled`."""
+        if self.settled is None or self._schedule is None:
+            return False
+        t0, at = self.settled
+        i = self._schedule.settle_plateau(t0)
+        return i is not None and self._schedule.plateaus[i].t1 > at
 
     # --- integration -----------------------------------------------------------------
     def advance(self, n_samples: int) -> Chunk:
@@ -212,22 +245,57 @@ class Simulator:
         h = self.options.step
         done = 0
         while done < n_samples:
+            while self._states and self._states[0].t <= self.time + 0.5 * h:
+                self._y[:] = self._states.pop(0).state
             while self._kicks and self._kicks[0].t <= self.time + 0.5 * h:
                 self._y[1] += self._kicks.pop(0).dpsi
             todo = n_samples - done
-            if self._kicks:
-                until = math.ceil(self._kicks[0].t * rate - 1e-9) - self._sample
-                todo = min(todo, max(1, until))
+            for t_next in (self._states[0].t if self._states else math.inf,
+                           self._kicks[0].t if self._kicks else math.inf):
+                if math.isfinite(t_next):
+                    todo = min(todo, max(1, math.ceil(t_next * rate - 1e-9) - self._sample))
+            if self._checks:
+                todo = min(todo, max(1, self._checks[0][0] - self._sample))
             written, status = integrate(self._y, self._step, h, k, todo, self._variant,
                                         self._p, self._cn, self._tb, self._ub,
                                         self.options.psi_max, out[done:done + todo])
+            self._remember(out[done:done + written])
             done += written
             self._sample += written
             self._step = self._sample * k
             if status == DIVERGED:
                 self.status = "diverged"
                 break
+            if self._check_settled():
+                break
         return Chunk(out[:done], self.status)
+
+    def _remember(self, rows: np.ndarray) -> None:
+        """Keep the last samples (t, psi) a settle check can look at."""
+        size = self._hist.shape[0]
+        if not size or not len(rows):
+            return
+        keep = rows[-size:, :2]
+        self._hist = np.concatenate((self._hist[len(keep):], keep))
+        self._hist_n = min(size, self._hist_n + len(keep))
+
+    def _check_settled(self) -> bool:
+        """Run the check due at the current sample, if any; True if the plateau settled."""
+        due = None
+        while self._checks and self._checks[0][0] <= self._sample:
+            index, plateau = self._checks.pop(0)
+            if index == self._sample:
+                due = plateau
+        if due is None or self._schedule is None or not self._hist_n:
+            return False
+        p = self._schedule.plateaus[due]
+        hist = self._hist[self._hist.shape[0] - self._hist_n:]
+        t, psi = hist[:, 0], hist[:, 1]
+        inside = t >= self.time - p.settle.window - 1e-9  # type: ignore[union-attr]
+        if not is_settled(p.settle, t[inside], psi[inside]):  # type: ignore[arg-type]
+            return False
+        self.settled = (p.t0, self.time)
+        return True
 
     def run(self, duration: float) -> Chunk:
         """Advance by ``duration`` tau (rounded to whole samples)."""

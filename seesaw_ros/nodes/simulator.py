@@ -199,7 +199,8 @@ class SimulatorNode(Node):
         if self.sim.available() > 0:
             return "running"
         # At the horizon of a rolling schedule more will come: wait; at a final one: done.
-        return "idle" if self.sim.schedule.final else "waiting"
+        # A settled level waits for the rest of the experiment, even in a final schedule.
+        return "idle" if self.sim.schedule.final and not self.sim.holding() else "waiting"
 
     def _subscribers_matched(self) -> bool:
         if self._matched:
@@ -262,6 +263,11 @@ class SimulatorNode(Node):
                 js.header.stamp = _stamp(row[0])
                 self.pub_js.publish(js)
                 self.sent["joint_states"] += 1
+        if self.sim.holding():
+            # The level settled: say so at once (reliable status), the wind node answers
+            # with the rest of the experiment from this time.
+            self._report(force=True)
+            return False
         if chunk.status == "diverged":
             self.get_logger().error(f"diverged at tau = {self.sim.time:g}: |psi| > "
                                     f"{self.sim.options.psi_max:g} or non-finite state")
@@ -282,15 +288,18 @@ class SimulatorNode(Node):
             "variant": self.sim.variant, "params": self.sim.params.to_dict(),
             "sample_rate": self.sim.options.sample_rate, "step": self.sim.options.step,
             "real_time_factor": self.rtf, "version": __version__, "sent": dict(self.sent),
+            "settled": list(self.sim.settled) if self.sim.settled else None,
         }
 
     def waiting_for(self) -> str | None:
-        """What a waiting simulator needs: 'schedule', 'subscribers' or 'horizon'."""
+        """What a waiting simulator needs: 'schedule', 'subscribers', 'settle' or 'horizon'."""
         if self.run_state() != "waiting":
             return None
         if not self._subscribers_matched():
             return "subscribers"
-        return "schedule" if self.sim.schedule is None else "horizon"
+        if self.sim.schedule is None:
+            return "schedule"
+        return "settle" if self.sim.holding() else "horizon"
 
     def _report(self, *, force: bool = False) -> None:
         now = time.monotonic()

@@ -66,6 +66,7 @@ class WindNode(Node):
         self.sim_idle_at: float | None = None
         self.u_applied = 0.0
         self.name: str | None = None
+        self.profile = None
         self.schedule: WindSchedule | None = None
         self.level = -1
         self.finished = True
@@ -93,7 +94,25 @@ class WindNode(Node):
         st = json.loads(msg.data)
         t = float(st["t"])
         self.sim_idle_at = t if st.get("state") == "idle" else None
+        if st.get("settled"):
+            self._on_settled(*map(float, st["settled"]))
         self._advance_clock(t)
+
+    def _on_settled(self, t0: float, at: float) -> None:
+        """The simulator found the level started at ``t0`` settled at ``at``: end it there.
+
+        The later levels move earlier by what the level did not use of its dwell; the
+        simulator waits at ``at`` for exactly this schedule. Repeated reports change nothing.
+        """
+        if self.schedule is None or not hasattr(self.profile, "rest"):
+            return
+        i = self.schedule.settle_plateau(t0)
+        if i is None or self.schedule.plateaus[i].t1 <= at:
+            return
+        self.schedule = self.schedule.end_plateau(i, at, self.profile.rest(i, at))
+        self.end = self.schedule.end
+        self.horizon = min(self.horizon, self.end)
+        self._publish_schedule()
 
     def _on_command(self, msg: String) -> None:
         try:
@@ -145,6 +164,7 @@ class WindNode(Node):
         self.end = max(end, new.end) if math.isfinite(end) else math.inf
         self.level = -1
         self.name = cmd.name if cmd.action == "start" else None
+        self.profile = cmd.profile
         self.finished = cmd.action == "stop"
         self._publish_schedule()
         self._publish(self.pub_status, "wind/status", {

@@ -8,6 +8,7 @@ The schema, its limits and every rejection reason are in msgs_docs/wind_command_
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from collections.abc import Mapping
@@ -26,7 +27,7 @@ from seesaw_ros.wind.profiles import (
     _wind,
     profile_from_dict,
 )
-from seesaw_ros.wind.schedule import WindSchedule
+from seesaw_ros.wind.schedule import StateSet, WindSchedule
 
 #: Version of the command schema; a command may state it as ``"version": 1``.
 SCHEMA_VERSION = 1
@@ -35,9 +36,15 @@ MAX_COMMAND_CHARS = 1_000_000
 #: Longest experiment name (it ends up in logs, bag metadata and file names).
 MAX_NAME_CHARS = 128
 ACTIONS = ("start", "stop")
+#: Components of an initial state, in the simulator's order.
+STATE_KEYS = ("psi", "dpsi", "w", "dw")
+#: Largest |component| of an initial state: psi, psi' as for a kick (the cubic C_N model is
+#: far out of range beyond 1 rad); w, w' as the divergence bound psi_max (absorber cycles
+#: reach |w| ~ 17 |psi| near resonance).
+INITIAL_MAX = {"psi": 1.0, "dpsi": 1.0, "w": 20.0, "dw": 20.0}
 
 _KEYS = {
-    "start": ("version", "action", "name", "profile", "replace"),
+    "start": ("version", "action", "name", "profile", "replace", "initial"),
     "stop": ("version", "action", "name", "u", "ramp_in"),
 }
 _WHERE = "wind command"
@@ -54,6 +61,8 @@ class WindCommand:
         replace: 'start' only: replace a running experiment (True) or be refused (False).
         u: 'stop' only: wind to go to; None = hold the current wind.
         ramp_in: 'stop' only, with ``u``: ramp time to ``u``, tau; 0 = step.
+        initial: 'start' only: (psi, psi', w, w') set when the experiment starts (for
+            example on a galloping branch); None = keep the current state.
     """
 
     action: str
@@ -63,6 +72,7 @@ class WindCommand:
     replace: bool = True
     u: float | None = None
     ramp_in: float = 0.0
+    initial: tuple[float, float, float, float] | None = None
 
     def __post_init__(self) -> None:
         if self.action not in ACTIONS:
@@ -79,7 +89,12 @@ class WindCommand:
             if self.u is not None or self.ramp_in != 0.0:
                 msg = f"{_WHERE}: u and ramp_in belong to 'stop', not 'start'"
                 raise WindSpecError(msg)
+            if self.initial is not None:
+                object.__setattr__(self, "initial", parse_initial(self.initial))
             return
+        if self.initial is not None:
+            msg = f"{_WHERE}: initial belongs to 'start', not 'stop'"
+            raise WindSpecError(msg)
         if self.profile is not None:
             msg = f"{_WHERE}: a 'stop' takes no profile"
             raise WindSpecError(msg)
@@ -97,6 +112,36 @@ class WindCommand:
             msg = f"{_WHERE}: ramp_in = {ramp!r} needs u (the wind to ramp to)"
             raise WindSpecError(msg)
         object.__setattr__(self, "ramp_in", ramp)
+
+
+def parse_initial(value: Any, *, where: str = f"{_WHERE}: initial"
+                  ) -> tuple[float, float, float, float]:
+    """(psi, psi', w, w') from a mapping of some of psi, dpsi, w, dw (the rest 0).
+
+    A 4-sequence in that order is accepted too (the form :func:`command_to_dict` keeps).
+
+    Raises:
+        WindSpecError: not a mapping, an unknown key, or a value that is not a finite
+            number within +-INITIAL_MAX; named with ``where``.
+    """
+    if isinstance(value, (list, tuple)) and len(value) == len(STATE_KEYS):
+        value = dict(zip(STATE_KEYS, value, strict=True))
+    if not isinstance(value, Mapping) or not value:
+        msg = (f"{where} must be a mapping of {', '.join(STATE_KEYS)} (for example "
+               f"{{psi: 0.4}}), got {_show(value)}")
+        raise WindSpecError(msg)
+    state = [0.0, 0.0, 0.0, 0.0]
+    for key, v in value.items():
+        if key not in STATE_KEYS:
+            msg = f"{where}.{key} is not a state component (allowed: {', '.join(STATE_KEYS)})"
+            raise WindSpecError(msg)
+        ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+        if not ok or abs(v) > INITIAL_MAX[key]:
+            msg = (f"{where}.{key} must be a finite number with |{key}| <= "
+                   f"INITIAL_MAX[{key!r}] = {INITIAL_MAX[key]:g}, got {_show(v)}")
+            raise WindSpecError(msg)
+        state[STATE_KEYS.index(key)] = float(v)
+    return (state[0], state[1], state[2], state[3])
 
 
 def _check_name(name: Any) -> None:
@@ -209,7 +254,8 @@ def command_from_dict(d: Any, *, base_dir: str | Path | None = None) -> WindComm
     except WindSpecError as exc:
         msg = f"{_WHERE}: {exc}"
         raise WindSpecError(msg) from None
-    return WindCommand("start", profile=profile, name=name, replace=d.get("replace", True))
+    return WindCommand("start", profile=profile, name=name, replace=d.get("replace", True),
+                       initial=d.get("initial"))
 
 
 def command_to_dict(cmd: WindCommand) -> dict[str, Any]:
@@ -221,6 +267,8 @@ def command_to_dict(cmd: WindCommand) -> dict[str, Any]:
         assert cmd.profile is not None  # noqa: S101 - guaranteed by WindCommand
         d["profile"] = cmd.profile.to_dict()
         d["replace"] = cmd.replace
+        if cmd.initial is not None:
+            d["initial"] = dict(zip(STATE_KEYS, cmd.initial, strict=True))
     else:
         if cmd.u is not None:
             d["u"] = cmd.u
@@ -239,7 +287,9 @@ def describe(cmd: WindCommand) -> str:
     if cmd.action == "start":
         assert cmd.profile is not None  # noqa: S101 - guaranteed by WindCommand
         how = "replaces a running experiment" if cmd.replace else "refused while one runs"
-        return f"start{who}: {cmd.profile.summary()} ({how})"
+        init = ("" if cmd.initial is None else ", from state " + ", ".join(
+            f"{k}={v:.6g}" for k, v in zip(STATE_KEYS, cmd.initial, strict=True) if v))
+        return f"start{who}: {cmd.profile.summary()}{init} ({how})"
     if cmd.u is None:
         return f"stop{who}: hold the current wind"
     if cmd.ramp_in:
@@ -267,6 +317,9 @@ def command_schedule(cmd: WindCommand, *, t0: float, u_now: float,
             who = f" {cmd.name!r}" if cmd.name else ""
             msg = f"{_WHERE}: start{who} has replace=false but experiment {label} is running"
             raise WindSpecError(msg)
-        return cmd.profile.schedule(t0, u_now)
+        schedule = cmd.profile.schedule(t0, u_now)
+        if cmd.initial is not None:
+            schedule = dataclasses.replace(schedule, states=(StateSet(t0, cmd.initial),))
+        return schedule
     points = [] if cmd.u is None else [(cmd.ramp_in, cmd.u)]
     return _assemble(t0, u_now, ramp_in=0.0, points=points, plateaus=[], kick=0.0)

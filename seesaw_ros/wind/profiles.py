@@ -23,6 +23,7 @@ from typing import Any, ClassVar
 from seesaw_ros.errors import WindSpecError
 from seesaw_ros.textfile import read_text_file
 from seesaw_ros.wind.schedule import Kick, Plateau, WindSchedule
+from seesaw_ros.wind.settle import SettleRule, settle_from_dict
 
 #: Largest wind accepted. With the paper's eps = 1.33e-3, beta1 = 1.285, c1 = -3 the
 #: aerodynamic stiffness eps*beta1^2*U^2/|c1| is 1.83 at U = 50, larger than the unit
@@ -168,7 +169,8 @@ def _legs(plateaus: Sequence[tuple[float, float, float]], u_now: float) -> list[
 
 
 def _assemble(t0: float, u_now: float, *, ramp_in: float, points: Sequence[tuple[float, float]],
-              plateaus: Sequence[tuple[float, float, float]], kick: float) -> WindSchedule:
+              plateaus: Sequence[tuple[float, float, float]], kick: float,
+              settle: SettleRule | None = None) -> WindSchedule:
     """Schedule from body-relative breakpoints and plateaus; the body starts at t0 + ramp_in."""
     t0 = _number("schedule", "t0", t0)
     if t0 < 0.0:
@@ -189,7 +191,8 @@ def _assemble(t0: float, u_now: float, *, ramp_in: float, points: Sequence[tuple
         if not pts or p != pts[-1]:
             pts.append(p)
     legs = _legs(plateaus, u_now)
-    plats = tuple(Plateau(at(a), at(b), u, leg) for (a, b, u), leg in zip(plateaus, legs))
+    plats = tuple(Plateau(at(a), at(b), u, leg, settle)
+                  for (a, b, u), leg in zip(plateaus, legs))
     kicks: tuple[Kick, ...] = ()
     if kick != 0.0:
         starts = [p.t0 for p in plats] or [at(0.0)]
@@ -210,12 +213,43 @@ def _stairs(levels: Sequence[float], dwell: float, transition: float
     return points, plateaus
 
 
+def _settle(owner: str, value: Any) -> SettleRule | None:
+    if value is None or isinstance(value, SettleRule):
+        return value
+    try:
+        return settle_from_dict(value, where="settle")
+    except WindSpecError as exc:
+        key, _, problem = str(exc).partition(" ")
+        raise _FieldError(owner, key, problem) from None
+
+
+def _levels_schedule(prof: Staircase | Sweep, t0: float, u_now: float, first: int
+                     ) -> WindSchedule:
+    """Schedule of ``prof``'s levels from ``first`` on, started at ``t0`` from ``u_now``.
+
+    ``first`` > 0 is the rest of an experiment after a level settled: the next level is
+    entered by the profile's transition, as it would have been at the full dwell.
+    """
+    points, plateaus = _stairs(prof.levels[first:], prof.dwell, prof.transition)
+    ramp_in = prof.ramp_in if first == 0 else prof.transition
+    return _assemble(t0, u_now, ramp_in=ramp_in, points=points, plateaus=plateaus,
+                     kick=prof.kick, settle=prof.settle)
+
+
 def _fmt(x: float) -> str:
     return f"{x:.6g}"
 
 
-def _extras(kick: float, ramp_in: float, transition: float = 0.0) -> str:
+def _settle_dict(rule: SettleRule | None) -> dict[str, Any]:
+    return {} if rule is None else {"settle": rule.to_dict()}
+
+
+def _extras(kick: float, ramp_in: float, transition: float = 0.0,
+            settle: SettleRule | None = None) -> str:
     parts = []
+    if settle is not None:
+        parts.append(f", settling (|sigma| <= {settle.tol:.3g}/tau, every "
+                     f"{_fmt(settle.every)} tau from {_fmt(settle.min_dwell)} tau)")
     if transition:
         parts.append(f", transition {_fmt(transition)} tau")
     if kick:
@@ -374,6 +408,7 @@ class Staircase:
         kick: psi' impulse at the start of each level; 0 = none.
         transition: ramp time between levels; 0 = step.
         ramp_in: lead-in ramp time from the current wind to the first level; 0 = step.
+        settle: end each level once settled (``dwell`` is then the longest); None = off.
     """
 
     levels: tuple[float, ...]
@@ -382,6 +417,7 @@ class Staircase:
     kick: float = 0.0
     transition: float = 0.0
     ramp_in: float = 0.0
+    settle: SettleRule | None = None
     kind: ClassVar[str] = "staircase"
 
     def __post_init__(self) -> None:
@@ -397,15 +433,17 @@ class Staircase:
         _set(self, "kick", _kick(self.kind, self.kick))
         _set(self, "transition", _interval(self.kind, "transition", self.transition, zero_ok=True))
         _set(self, "ramp_in", _interval(self.kind, "ramp_in", self.ramp_in, zero_ok=True))
+        _set(self, "settle", _settle(self.kind, self.settle))
         _total(self.kind, self.duration)
 
     @classmethod
     def from_range(cls, u_start: float, u_stop: float, step: float, dwell: float, *,
-                   kick: float = 0.0, transition: float = 0.0, ramp_in: float = 0.0
-                   ) -> Staircase:
+                   kick: float = 0.0, transition: float = 0.0, ramp_in: float = 0.0,
+                   settle: SettleRule | None = None) -> Staircase:
         """Levels u_start, u_start +- step, ..., u_stop (either direction), exact decimals."""
         levels = _grid(cls.kind, ("u_start", "u_stop"), u_start, u_stop, step)
-        return cls(levels, dwell, kick=kick, transition=transition, ramp_in=ramp_in)
+        return cls(levels, dwell, kick=kick, transition=transition, ramp_in=ramp_in,
+                   settle=settle)
 
     @property
     def duration(self) -> float:
@@ -415,21 +453,25 @@ class Staircase:
 
     def schedule(self, t0: float, u_now: float) -> WindSchedule:
         """Schedule of this profile started at ``t0`` while the wind is ``u_now``."""
-        points, plateaus = _stairs(self.levels, self.dwell, self.transition)
-        return _assemble(t0, u_now, ramp_in=self.ramp_in, points=points,
-                         plateaus=plateaus, kick=self.kick)
+        return _levels_schedule(self, t0, u_now, 0)
+
+    def rest(self, index: int, t0: float) -> WindSchedule:
+        """Levels after ``index`` from ``t0``, once level ``index`` settled at ``t0``."""
+        return _levels_schedule(self, t0, self.levels[index], index + 1)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form; :func:`profile_from_dict` inverts it."""
         return {"type": self.kind, "levels": list(self.levels), "dwell": self.dwell,
-                "kick": self.kick, "transition": self.transition, "ramp_in": self.ramp_in}
+                "kick": self.kick, "transition": self.transition, "ramp_in": self.ramp_in,
+                **_settle_dict(self.settle)}
 
     def summary(self) -> str:
         """One-line human description."""
         lv = self.levels
         span = _fmt(lv[0]) if len(lv) == 1 else f"{_fmt(lv[0])} .. {_fmt(lv[-1])}"
         return (f"staircase {len(lv)} level{'s' if len(lv) > 1 else ''} U={span}, dwell "
-                f"{_fmt(self.dwell)} tau{_extras(self.kick, self.ramp_in, self.transition)}, "
+                f"{_fmt(self.dwell)} tau"
+                f"{_extras(self.kick, self.ramp_in, self.transition, self.settle)}, "
                 f"total {_fmt(self.duration)} tau")
 
 
@@ -448,6 +490,7 @@ class Sweep:
         kick: psi' impulse at the start of each level; 0 = none.
         transition: ramp time between levels; 0 = step.
         ramp_in: lead-in ramp time from the current wind to ``u_lo``; 0 = step.
+        settle: end each level once settled (``dwell`` is then the longest); None = off.
     """
 
     u_lo: float
@@ -458,6 +501,7 @@ class Sweep:
     kick: float = 0.0
     transition: float = 0.0
     ramp_in: float = 0.0
+    settle: SettleRule | None = None
     kind: ClassVar[str] = "sweep"
     _levels: tuple[float, ...] = field(init=False, repr=False, compare=False)
 
@@ -479,6 +523,7 @@ class Sweep:
         _set(self, "kick", _kick(self.kind, self.kick))
         _set(self, "transition", _interval(self.kind, "transition", self.transition, zero_ok=True))
         _set(self, "ramp_in", _interval(self.kind, "ramp_in", self.ramp_in, zero_ok=True))
+        _set(self, "settle", _settle(self.kind, self.settle))
         _total(self.kind, self.duration)
 
     @property
@@ -494,21 +539,23 @@ class Sweep:
 
     def schedule(self, t0: float, u_now: float) -> WindSchedule:
         """Schedule of this profile started at ``t0`` while the wind is ``u_now``."""
-        points, plateaus = _stairs(self._levels, self.dwell, self.transition)
-        return _assemble(t0, u_now, ramp_in=self.ramp_in, points=points,
-                         plateaus=plateaus, kick=self.kick)
+        return _levels_schedule(self, t0, u_now, 0)
+
+    def rest(self, index: int, t0: float) -> WindSchedule:
+        """Levels after ``index`` from ``t0``, once level ``index`` settled at ``t0``."""
+        return _levels_schedule(self, t0, self.levels[index], index + 1)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form; :func:`profile_from_dict` inverts it."""
         return {"type": self.kind, "u_lo": self.u_lo, "u_hi": self.u_hi, "step": self.step,
                 "dwell": self.dwell, "kick": self.kick, "transition": self.transition,
-                "ramp_in": self.ramp_in}
+                "ramp_in": self.ramp_in, **_settle_dict(self.settle)}
 
     def summary(self) -> str:
         """One-line human description."""
         return (f"sweep U={_fmt(self.u_lo)} -> {_fmt(self.u_hi)} -> {_fmt(self.u_lo)} step "
                 f"{_fmt(self.step)} ({len(self._levels)} levels), dwell {_fmt(self.dwell)} tau"
-                f"{_extras(self.kick, self.ramp_in, self.transition)}, "
+                f"{_extras(self.kick, self.ramp_in, self.transition, self.settle)}, "
                 f"total {_fmt(self.duration)} tau")
 
 
@@ -714,8 +761,9 @@ _OPTIONAL = {
     "constant": ("kick", "ramp_in"),
     "step": ("u0", "kick", "ramp_in"),
     "ramp": ("u0", "kick"),
-    "staircase": ("levels", "u_start", "u_stop", "step", "kick", "transition", "ramp_in"),
-    "sweep": ("kick", "transition", "ramp_in"),
+    "staircase": ("levels", "u_start", "u_stop", "step", "kick", "transition", "ramp_in",
+                  "settle"),
+    "sweep": ("kick", "transition", "ramp_in", "settle"),
     "csv": ("path", "rows", "source", "kick", "ramp_in"),
 }
 _RANGE_KEYS = ("u_start", "u_stop", "step")
@@ -776,9 +824,9 @@ def _build(kind: str, a: dict[str, Any], where: str, base_dir: str | Path | None
         return Ramp(a.get("u0"), a["u1"], a["duration"], **_opts(a, "kick"))
     if kind == "sweep":
         return Sweep(a["u_lo"], a["u_hi"], a["step"], a["dwell"],
-                     **_opts(a, "kick", "transition", "ramp_in"))
+                     **_opts(a, "kick", "transition", "ramp_in", "settle"))
     if kind == "staircase":
-        opts = _opts(a, "kick", "transition", "ramp_in")
+        opts = _opts(a, "kick", "transition", "ramp_in", "settle")
         given = [k for k in _RANGE_KEYS if k in a]
         if "levels" in a and given:
             msg = (f"{_path(where, given[0])} cannot be combined with levels "

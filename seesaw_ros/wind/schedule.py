@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from seesaw_ros.errors import WindSpecError
+from seesaw_ros.wind.settle import SettleRule, settle_from_dict
 
 
 @dataclass(frozen=True)
@@ -19,13 +21,27 @@ class Kick:
 
 
 @dataclass(frozen=True)
+class StateSet:
+    """The state is set to (psi, psi', w, w') = ``state`` at time ``t`` (before any kick)."""
+
+    t: float
+    state: tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
 class Plateau:
-    """A constant-wind interval [t0, t1) at wind ``u``; ``leg`` is 'up', 'down' or 'flat'."""
+    """A constant-wind interval [t0, t1) at wind ``u``; ``leg`` is 'up', 'down' or 'flat'.
+
+    With ``settle`` the plateau may end earlier than ``t1`` (its longest dwell): at the
+    first of the rule's check points where the simulator finds it settled (see
+    :mod:`seesaw_ros.wind.settle`).
+    """
 
     t0: float
     t1: float
     u: float
     leg: str = "flat"
+    settle: SettleRule | None = None
 
 
 @dataclass(frozen=True)
@@ -41,6 +57,7 @@ class WindSchedule:
         times: breakpoint times, non-decreasing, finite, >= 0.
         values: wind U at each breakpoint, finite and >= 0.
         kicks: velocity impulses, sorted by time.
+        states: state settings (an experiment's initial state), sorted by time.
         plateaus: constant-wind intervals, as declared by the profile that built this.
         horizon: how far the schedule is known.
         final: whether the run ends at ``horizon`` (True) or more schedule will follow
@@ -53,6 +70,7 @@ class WindSchedule:
     plateaus: tuple[Plateau, ...] = ()
     horizon: float = math.inf
     final: bool = True
+    states: tuple[StateSet, ...] = ()
     _t: np.ndarray = field(init=False, repr=False, compare=False)
     _u: np.ndarray = field(init=False, repr=False, compare=False)
 
@@ -79,6 +97,11 @@ class WindSchedule:
         object.__setattr__(self, "times", tuple(float(x) for x in t))
         object.__setattr__(self, "values", tuple(float(x) for x in u))
         object.__setattr__(self, "kicks", tuple(sorted(self.kicks, key=lambda k: k.t)))
+        for st in self.states:
+            if len(st.state) != 4 or not all(math.isfinite(x) for x in (st.t, *st.state)):
+                msg = f"a state setting needs a finite time and 4 finite values, got {st!r}"
+                raise WindSpecError(msg)
+        object.__setattr__(self, "states", tuple(sorted(self.states, key=lambda k: k.t)))
         t.flags.writeable = False
         u.flags.writeable = False
         object.__setattr__(self, "_t", t)
@@ -122,8 +145,10 @@ class WindSchedule:
             "times": list(self.times),
             "values": list(self.values),
             "kicks": [[k.t, k.dpsi] for k in self.kicks],
-            "plateaus": [[p.t0, None if math.isinf(p.t1) else p.t1, p.u, p.leg]
+            "plateaus": [[p.t0, None if math.isinf(p.t1) else p.t1, p.u, p.leg,
+                          *([p.settle.to_dict()] if p.settle else [])]
                          for p in self.plateaus],
+            "states": [[s.t, *s.state] for s in self.states],
             "horizon": None if math.isinf(self.horizon) else self.horizon,
             "final": self.final,
         }
@@ -136,9 +161,9 @@ class WindSchedule:
             return cls(
                 tuple(d["times"]), tuple(d["values"]),
                 kicks=tuple(Kick(float(t), float(v)) for t, v in d.get("kicks", ())),
-                plateaus=tuple(Plateau(float(a), math.inf if b is None else float(b), float(u),
-                                       str(leg))
-                               for a, b, u, leg in d.get("plateaus", ())),
+                plateaus=tuple(_plateau(*row) for row in d.get("plateaus", ())),
+                states=tuple(StateSet(float(row[0]), tuple(float(x) for x in row[1:5]))
+                             for row in d.get("states", ())),
                 horizon=math.inf if horizon is None else float(horizon),
                 final=bool(d.get("final", True)),
             )
@@ -163,9 +188,37 @@ class WindSchedule:
             plateaus=new.plateaus,
             horizon=new.horizon,
             final=new.final,
+            states=tuple(s for s in self.states if s.t < at) + new.states,
         )
+
+    def settle_plateau(self, t0: float) -> int | None:
+        """Index of the settling plateau that starts at ``t0``, None if there is none."""
+        for i, p in enumerate(self.plateaus):
+            if p.t0 == t0 and p.settle is not None:
+                return i
+        return None
+
+    def end_plateau(self, index: int, at: float, rest: WindSchedule) -> WindSchedule:
+        """Plateau ``index`` ended (settled) at ``at``, followed by ``rest``.
+
+        ``rest`` starts at ``at`` (the later levels, moved earlier); the plateaus before
+        ``index`` are kept, so a level keeps its number.
+        """
+        p = self.plateaus[index]
+        if not p.t0 < at <= p.t1:
+            msg = f"plateau {index} [{p.t0!r}, {p.t1!r}) cannot end at {at!r}"
+            raise WindSpecError(msg)
+        cut = self.splice(rest, at)
+        plats = (*self.plateaus[:index], dataclasses.replace(p, t1=at), *rest.plateaus)
+        return dataclasses.replace(cut, plateaus=plats)
 
     def with_horizon(self, horizon: float, *, final: bool = True) -> WindSchedule:
         """The same schedule known up to ``horizon``."""
         return WindSchedule(self.times, self.values, kicks=self.kicks, plateaus=self.plateaus,
-                            horizon=horizon, final=final)
+                            horizon=horizon, final=final, states=self.states)
+
+
+def _plateau(t0: float, t1: float | None, u: float, leg: str, settle: dict | None = None
+             ) -> Plateau:
+    rule = None if settle is None else settle_from_dict(settle, where="plateau settle")
+    return Plateau(float(t0), math.inf if t1 is None else float(t1), float(u), str(leg), rule)
