@@ -17,14 +17,19 @@ Never reported here. Two methods are used instead:
 ``amplitude_collapse``
     The earlier plateau ended galloping and the later one ended out of galloping (its
     running peak fell below ``amplitude_off``): the galloping branch was lost between
-    them. ``u`` is the bracket midpoint and the bracket is the whole uncertainty. For a
-    subcritical bifurcation this locates the end of the galloping branch (fold of limit
-    cycles), not the linear boundary. A slow decay can need more than one plateau to drop
-    below ``amplitude_off``; the bracket then sits one step too far.
+    them. ``u`` is the bracket midpoint and the bracket is the whole uncertainty. A slow
+    decay can need more than one plateau to drop below ``amplitude_off``; the bracket
+    then sits one step too far.
 
-``kind`` is named along increasing U, whatever the leg: 'onset' where the trivial state
-loses stability (sigma goes from - to +, or galloping lies above the bracket) and
-'restabilization' where it regains it.
+``kind`` says what happened to the trivial state as the wind moved along the leg:
+'onset' where it loses stability (sigma goes from - to + along the leg) and
+'restabilization' where it regains it, so one boundary has opposite kinds on the two
+legs (:func:`kind_along_u` names it along increasing U). A lost cycle is a
+'restabilization' when it shrank into a Hopf point there, and a 'collapse' when it
+vanished at a finite amplitude while the trivial state is stable, a fold of cycles:
+the amplitudes A of the last two galloping plateaus, extrapolated linearly in A^2 (the
+law of a cycle born at a Hopf point), reach zero within one bracket width beyond the
+bracket for a Hopf point, and not for a fold.
 """
 
 from __future__ import annotations
@@ -34,8 +39,36 @@ import math
 from seesaw_ros.analysis.records import BoundaryEstimate, OnsetState, PlateauReport
 
 
-def boundary_between(previous: PlateauReport, current: PlateauReport) -> BoundaryEstimate | None:
-    """The boundary crossed between two consecutive plateaus, or None."""
+#: The kinds a boundary can have.
+KINDS = ("onset", "restabilization", "collapse")
+_FLIP = {"onset": "restabilization", "restabilization": "onset"}
+
+
+def kind_along_u(kind: str, direction: str) -> str:
+    """``kind`` as met along increasing U ('onset' on a down leg is a restabilization)."""
+    return _FLIP.get(kind, kind) if direction == "down" else kind
+
+
+def _shrank_to_zero(before: PlateauReport | None, previous: PlateauReport,
+                    current: PlateauReport) -> bool:
+    """Whether A^2 of the last two galloping plateaus reaches 0 by one bracket past it."""
+    if (before is None or before.final_state is not OnsetState.GALLOPING
+            or before.u == previous.u or (before.u < previous.u) != (previous.u < current.u)):
+        return True  # nothing to extrapolate from: the linear boundary, as before
+    a1, a2 = before.amplitude ** 2, previous.amplitude ** 2
+    if not (math.isfinite(a1) and math.isfinite(a2)) or a2 >= a1:
+        return not (math.isfinite(a1) and math.isfinite(a2))
+    zero = previous.u + a2 * (previous.u - before.u) / (a1 - a2)
+    return abs(zero - previous.u) <= 2.0 * abs(current.u - previous.u)
+
+
+def boundary_between(previous: PlateauReport, current: PlateauReport, *,
+                     before: PlateauReport | None = None) -> BoundaryEstimate | None:
+    """The boundary crossed between two consecutive plateaus, or None.
+
+    ``before`` is the plateau before ``previous``; it tells a collapse from a
+    restabilization (without it a lost cycle is a restabilization).
+    """
     if previous.u == current.u:
         return None
     lo, hi = (previous, current) if previous.u < current.u else (current, previous)
@@ -45,12 +78,13 @@ def boundary_between(previous: PlateauReport, current: PlateauReport) -> Boundar
         u = (lo.u * s_hi - hi.u * s_lo) / ds
         u_stderr = abs(du) / ds ** 2 * math.hypot(s_hi * lo.growth_rate_stderr,
                                                   s_lo * hi.growth_rate_stderr)
-        kind = "onset" if s_lo < 0.0 else "restabilization"
+        kind = kind_along_u("onset" if s_lo < 0.0 else "restabilization", current.leg)
         return BoundaryEstimate(u, current.leg, kind, lo.u, hi.u, s_lo, s_hi,
                                 "plateau_sigma_interp", u_stderr, current.t1)
     if (previous.final_state is OnsetState.GALLOPING
             and current.final_state not in (OnsetState.GALLOPING, OnsetState.DIVERGED)):
-        kind = "restabilization" if current.u > previous.u else "onset"
+        kind = ("restabilization" if _shrank_to_zero(before, previous, current)
+                else "collapse")
         return BoundaryEstimate(0.5 * (lo.u + hi.u), current.leg, kind, lo.u, hi.u, s_lo,
                                 s_hi, "amplitude_collapse", math.nan, current.t1)
     return None

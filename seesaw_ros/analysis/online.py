@@ -70,6 +70,7 @@ class OnlineAnalyzer:
         self._run_t0 = math.nan
         self._run_cycles: list[CycleEstimate] = []
         self._previous: PlateauReport | None = None
+        self._before: PlateauReport | None = None
         self._previous_amplitude = math.nan
         self._finished = False
         self._latest = Latest(math.nan, math.nan, math.nan, math.nan, math.nan,
@@ -248,10 +249,10 @@ class OnlineAnalyzer:
             cycles=self._run_cycles, final_state=self._machine.state, settings=self.settings)
         out.append(report)
         if self._previous is not None:
-            boundary = boundary_between(self._previous, report)
+            boundary = boundary_between(self._previous, report, before=self._before)
             if boundary is not None:
                 out.append(boundary)
-        self._previous = report
+        self._before, self._previous = self._previous, report
 
     def _diverge(self, out: list[Output], t: float, u: float, last_good: float) -> None:
         event = self._machine.diverge(t=t, u=u, amplitude=self._latest.amplitude)

@@ -111,8 +111,9 @@ class BoundaryEstimate(NamedTuple):
     Attributes:
         u: the estimated critical wind.
         direction: leg of the later plateau, 'up' or 'down'.
-        kind: named along increasing U: 'onset' where the trivial state loses stability
-            (galloping appears), 'restabilization' where it regains it.
+        kind: what the trivial state did as the wind moved along the leg: 'onset' (lost
+            stability), 'restabilization' (regained it), or 'collapse' (a galloping cycle
+            vanished at a finite amplitude while the trivial state is stable: a fold).
         u_lo: the lower of the two plateau winds.
         u_hi: the higher one.
         sigma_lo: growth rate reported on the plateau at ``u_lo``.

@@ -26,6 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from seesaw_ros.analysis.boundary import kind_along_u
 from seesaw_ros.compare.load import RunData
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters
@@ -295,9 +296,10 @@ def boundary_rows(run: RunData, theory: TheoryCurves, tol: Tolerances
     """Located boundaries against the nearest linear one of the same kind and U_crit."""
     out = []
     for b in run.boundaries:
-        same = [t.u for t in theory.boundaries if t.direction == _KIND_DIRECTION.get(b.kind)]
+        u_kind = kind_along_u(b.kind, b.direction)
+        same = [t.u for t in theory.boundaries if t.direction == _KIND_DIRECTION.get(u_kind)]
         lin = min(same, key=lambda x: abs(x - b.u)) if same else math.nan
-        asym = theory.critical_u if b.kind == "onset" else math.nan
+        asym = theory.critical_u if u_kind == "onset" else math.nan
         out.append(BoundaryRow(
             b.u, b.direction, b.kind, b.method, b.u_lo, b.u_hi, b.u_stderr, lin, b.u - lin,
             _bracket_ok(b.u, b.method, b.u_lo, b.u_hi, lin, tol), asym, b.u - asym,
@@ -362,7 +364,11 @@ def _boundary_line(r: BoundaryRow, theory_u: float, name: str) -> str:
 
 def linear_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[BoundaryRow],
                    rows_g: Sequence[GrowthRow], tol: Tolerances) -> Verdict:
-    """Linear theory: every located boundary and every linear growth rate."""
+    """Linear theory: every located boundary and every linear growth rate.
+
+    A collapse (fold of cycles) is no linear boundary; the limit-cycle verdict judges it.
+    """
+    rows_b = [r for r in rows_b if r.kind != "collapse"]
     fails = [_boundary_line(r, r.linear_u, "linear theory") for r in rows_b
              if not r.agrees_linear]
     fails += [f"growth rate at {_where(r.u, r.leg)}: measured {r.sigma:.4g} /tau, linear "
@@ -401,7 +407,8 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
     checked = 0
     uc = theory.critical_u
     lin_first = next((t.u for t in theory.boundaries if t.direction == DESTABILIZING), math.nan)
-    onsets = sorted((r for r in rows_b if r.kind == "onset"),
+    rows_b = [r for r in rows_b if r.kind != "collapse"]
+    onsets = sorted((r for r in rows_b if kind_along_u(r.kind, r.direction) == "onset"),
                     key=lambda r: (r.method != "plateau_sigma_interp", r.u))
     lo, hi = _wind_range(run)
     if onsets:
@@ -419,7 +426,7 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
         checked += 1
         fails.append(f"asymptotic theory predicts onset at U={uc:.4f}, inside the run's winds "
                      f"{lo:g}..{hi:g}, but no onset was located")
-    restab = [r for r in rows_b if r.kind == "restabilization"]
+    restab = [r for r in rows_b if kind_along_u(r.kind, r.direction) == "restabilization"]
     if restab:
         checked += 1
         us = ", ".join(f"{r.u:.4f} ({r.direction})" for r in restab)

@@ -77,7 +77,8 @@ def test_restabilization_finds_the_three_boundaries(results):
     assert near(up, "onset", 4.048), up
     assert near(up, "onset", 8.507), up
     assert near(up, "restabilization", 5.953), up
-    assert near(down, "restabilization", 5.953), down
+    # Kinds are named along the leg: falling through 5.953 the trivial state loses stability.
+    assert near(down, "onset", 5.953), down
     # Theory in the JSON is the linear theory of the bag's parameters.
     expected = stability_boundaries(load_experiment("restabilization").params, u_max=10.0)
     got = [b["u"] for b in r["theory"]["boundaries"]]

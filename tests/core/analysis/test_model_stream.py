@@ -85,5 +85,5 @@ def test_galloping_up_and_down_at_twenty_times_eps() -> None:
     onset, collapse = r.boundaries
     assert onset.method == "plateau_sigma_interp" and onset.u == pytest.approx(1.0, abs=1e-3)
     assert (collapse.method, collapse.kind, collapse.direction, collapse.u_lo,
-            collapse.u_hi) == ("amplitude_collapse", "onset", "down", 0.9, 1.1)
+            collapse.u_hi) == ("amplitude_collapse", "restabilization", "down", 0.9, 1.1)
     assert r.final_state is OnsetState.RESTABILIZED

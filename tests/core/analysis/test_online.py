@@ -125,8 +125,10 @@ def test_boundary_is_not_where_galloping_becomes_visible(whole: list) -> None:
     assert onset.u == pytest.approx(1.0, abs=1e-3)
     assert onset.u_stderr < 1e-3
     assert (onset.kind, onset.direction, onset.u_lo, onset.u_hi) == ("onset", "up", 0.9, 1.1)
+    # Going down through U = 1 the trivial state regains stability; the cycle shrank into
+    # the Hopf point (no fold), so it is a restabilization, not a collapse.
     assert (collapse.kind, collapse.direction, collapse.u_lo, collapse.u_hi, collapse.u) == (
-        "onset", "down", 0.9, 1.1, 1.0)
+        "restabilization", "down", 0.9, 1.1, 1.0)
 
 
 def test_outputs_are_in_stream_order(whole: list) -> None:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from seesaw_ros.analysis.boundary import boundary_between
+from seesaw_ros.analysis.boundary import boundary_between, kind_along_u
 from seesaw_ros.analysis.plateau import leg_between, plateau_report
 from seesaw_ros.analysis.records import CycleEstimate, OnsetState, PlateauReport
 from seesaw_ros.analysis.settings import AnalysisSettings
@@ -99,15 +99,18 @@ def linear_sigma(u: float) -> float:
     return 3e-3 * (u - 1.0237)
 
 
-@pytest.mark.parametrize(("u_a", "u_b", "leg"), [(0.9, 1.1, "up"), (1.1, 0.9, "down")])
+@pytest.mark.parametrize(("u_a", "u_b", "leg", "kind"), [(0.9, 1.1, "up", "onset"),
+                                                          (1.1, 0.9, "down", "restabilization")])
 def test_sigma_interpolation_finds_the_zero_of_a_linear_rate(u_a: float, u_b: float,
-                                                             leg: str) -> None:
-    """For sigma linear in U, the estimate is its zero (1.0237) on either leg."""
+                                                             leg: str, kind: str) -> None:
+    """For sigma linear in U, the estimate is its zero (1.0237) on either leg; going down
+    through it the trivial state regains stability."""
     b = boundary_between(plateau(u_a, linear_sigma(u_a)), plateau(u_b, linear_sigma(u_b),
                                                                   leg=leg))
     assert b.u == pytest.approx(1.0237, abs=1e-12)
     assert (b.kind, b.direction, b.method, b.u_lo, b.u_hi) == (
-        "onset", leg, "plateau_sigma_interp", 0.9, 1.1)
+        kind, leg, "plateau_sigma_interp", 0.9, 1.1)
+    assert kind_along_u(b.kind, b.direction) == "onset"
     assert (b.sigma_lo, b.sigma_hi) == (linear_sigma(0.9), linear_sigma(1.1))
 
 
@@ -124,12 +127,15 @@ def test_sigma_interpolation_error_matches_monte_carlo() -> None:
     assert b.u_stderr == pytest.approx(spread, rel=0.05)
 
 
-def test_restabilization_is_named_along_increasing_wind() -> None:
-    """sigma going + to - with increasing U is a restabilization, on either leg."""
-    for a, b in ((plateau(8.4, 2e-4), plateau(8.6, -1e-4)),
-                 (plateau(8.6, -1e-4, leg="down"), plateau(8.4, 2e-4, leg="down"))):
+def test_kind_is_named_along_the_leg() -> None:
+    """sigma going + to - with increasing U is a restabilization on the way up and an
+    onset on the way down (the trivial state loses stability as the wind falls)."""
+    for a, b, kind in ((plateau(8.4, 2e-4), plateau(8.6, -1e-4), "restabilization"),
+                       (plateau(8.6, -1e-4, leg="down"), plateau(8.4, 2e-4, leg="down"),
+                        "onset")):
         est = boundary_between(a, b)
-        assert est.kind == "restabilization"
+        assert est.kind == kind
+        assert kind_along_u(est.kind, est.direction) == "restabilization"
         assert est.u == pytest.approx(8.4 + 0.2 * 2 / 3, abs=1e-12)
 
 
@@ -148,9 +154,10 @@ def test_no_boundary(a: PlateauReport, b: PlateauReport) -> None:
 
 
 @pytest.mark.parametrize(("u_a", "u_b", "kind", "leg"), [
-    (1.1, 0.9, "onset", "down"), (8.0, 8.6, "restabilization", "up")])
+    (1.1, 0.9, "restabilization", "down"), (8.0, 8.6, "restabilization", "up")])
 def test_amplitude_collapse(u_a: float, u_b: float, kind: str, leg: str) -> None:
-    """Galloping lost between two plateaus: the midpoint of the bracket, kind by U."""
+    """Galloping lost between two plateaus: the midpoint of the bracket; without the
+    plateau before, the trivial state regained stability there."""
     gallop = plateau(u_a, -3e-5, regime="saturated", final=OnsetState.GALLOPING)
     for end in (OnsetState.DECAYING, OnsetState.RESTABILIZED):
         b = boundary_between(gallop, plateau(u_b, -1e-3, regime="nonlinear", final=end,
@@ -159,3 +166,25 @@ def test_amplitude_collapse(u_a: float, u_b: float, kind: str, leg: str) -> None
         assert (b.u, b.u_lo, b.u_hi) == (0.5 * (u_a + u_b), min(u_a, u_b), max(u_a, u_b))
         assert math.isnan(b.u_stderr)
     assert boundary_between(gallop, plateau(u_b, 0.0, final=OnsetState.DIVERGED)) is None
+
+
+def _gallop(u: float, amplitude: float, leg: str = "up") -> PlateauReport:
+    return PlateauReport(u, 0.0, 1.0, leg, amplitude, 0.0, 0.0, 1e-7, 1.0, 100, "saturated",
+                         OnsetState.GALLOPING)
+
+
+@pytest.mark.parametrize(("a1", "a2", "kind"), [
+    # A^2 falls 0.0167 -> 0.0074 per 0.1: zero at 5.98, inside the bracket (Hopf point).
+    (0.1292, 0.0861, "restabilization"),
+    # A^2 falls 0.186 -> 0.178 per 0.1: zero near 8.9, far beyond (fold of cycles).
+    (0.4313, 0.4216, "collapse"),
+    # The amplitude still grew: the cycle vanished at a finite amplitude.
+    (0.40, 0.42, "collapse")])
+def test_a_lost_cycle_is_a_collapse_unless_it_shrank_to_zero(a1: float, a2: float,
+                                                             kind: str) -> None:
+    """A^2 of the last two galloping plateaus, extrapolated, tells a Hopf point from a fold."""
+    before, previous = _gallop(5.8, a1), _gallop(5.9, a2)
+    quiet = plateau(6.0, -1e-3, regime="nonlinear", final=OnsetState.RESTABILIZED)
+    b = boundary_between(previous, quiet, before=before)
+    assert (b.kind, b.method, b.u_lo, b.u_hi) == (kind, "amplitude_collapse", 5.9, 6.0)
+    assert kind_along_u(b.kind, b.direction) == kind

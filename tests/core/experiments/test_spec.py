@@ -46,7 +46,10 @@ def test_every_shipped_experiment_loads(name):
     assert spec.description
     assert spec.profile.kick != 0.0
     assert spec.storage == "mcap" and spec.compression == "zstd"
-    assert spec.analysis == AnalysisSettings()
+    # The settling experiments count a plateau as saturated only when it is as flat as a
+    # settled level; every other shipped experiment uses the defaults.
+    flat = {"saturation_rate_max": 1e-6} if spec.profile.settle is not None else {}
+    assert spec.analysis == AnalysisSettings().replace(**flat)
     assert spec.command()["profile"] == spec.profile.to_dict()
 
 
@@ -160,7 +163,8 @@ def test_a_bad_file_names_the_key(tmp_path, case):
 
 def test_unknown_name_and_missing_file():
     with pytest.raises(ExperimentError, match=r"unknown experiment 'nope' \(shipped: "
-                                              r"absorber-q1, no-absorber"):
+                                              r"absorber-q1, galloping-branch, hysteresis, "
+                                              r"no-absorber"):
         load_experiment("nope")
     with pytest.raises(ExperimentError, match=r"experiment file '/no/such\.yaml' does not exist"):
         load_experiment("/no/such.yaml")
