@@ -11,6 +11,9 @@ Three tables per run:
    against the asymptotic critical wind (which predicts one onset and no
    re-stabilization).
 
+A fourth check, the ``limit_cycle`` verdict, puts the saturated amplitudes and measured
+collapses against the continued branches of limit cycles (:mod:`.limit_cycle`).
+
 A boundary located by 'plateau_sigma_interp' agrees when it is within ``boundary_u`` of
 theory. One located by 'amplitude_collapse' is only bracketed (galloping was lost
 somewhere between two plateaus, possibly late: the cycle decays slowly), so it agrees
@@ -27,6 +30,7 @@ from typing import NamedTuple
 import numpy as np
 
 from seesaw_ros.analysis.boundary import kind_along_u
+from seesaw_ros.compare.limit_cycle import CycleComparison, compare_cycles, cycle_verdict_parts
 from seesaw_ros.compare.load import RunData
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters
@@ -35,7 +39,7 @@ from seesaw_ros.theory.linear import (
     DESTABILIZING, RESTABILIZING, Boundary, check_variant, growth_rates, stability_boundaries,
 )
 
-THEORIES = ("linear", "asymptotic")
+THEORIES = ("linear", "asymptotic", "limit_cycle")
 AGREES, DISAGREES, UNTESTED = "agrees", "disagrees", "untested"
 _KIND_DIRECTION = {"onset": DESTABILIZING, "restabilization": RESTABILIZING}
 
@@ -50,12 +54,15 @@ class Tolerances:
         sigma_abs: ... or this absolute one in 1/tau, whichever is larger (rates near a
             boundary are near 0, where a relative tolerance means nothing).
         amplitude_rel: relative tolerance of a saturated amplitude.
+        cycle_amplitude_rel: relative tolerance of a saturated amplitude against the
+            continued stable cycle (a settled plateau is within about 0.5 % of it).
     """
 
     boundary_u: float = 0.1
     sigma_rel: float = 0.10
     sigma_abs: float = 1e-5
     amplitude_rel: float = 0.02
+    cycle_amplitude_rel: float = 0.01
 
     def __post_init__(self) -> None:
         for name, v in asdict(self).items():
@@ -72,7 +79,9 @@ class Tolerances:
         """The tolerances in words."""
         return (f"boundaries within ±{self.boundary_u:g} in U, growth rates within "
                 f"{100 * self.sigma_rel:g} % or {self.sigma_abs:g} /tau, saturated amplitudes "
-                f"within {100 * self.amplitude_rel:g} %")
+                f"within {100 * self.amplitude_rel:g} % (slow flow) and "
+                f"{100 * self.cycle_amplitude_rel:g} % (continued cycles), collapses within "
+                "one level spacing of a fold")
 
 
 class AmplitudeRow(NamedTuple):
@@ -157,7 +166,7 @@ class Verdict(NamedTuple):
     """Whether one theory agrees with one run (or all runs).
 
     Attributes:
-        theory: 'linear' or 'asymptotic'.
+        theory: 'linear', 'asymptotic' or 'limit_cycle'.
         status: 'agrees', 'disagrees' or 'untested' (nothing to compare).
         summary: one sentence with the numbers.
         details: one line per failed check, then notes.
@@ -192,6 +201,7 @@ class RunComparison(NamedTuple):
     growth: tuple[GrowthRow, ...]
     boundaries: tuple[BoundaryRow, ...]
     verdicts: dict[str, Verdict]
+    cycles: CycleComparison
 
 
 # --- the predictions -------------------------------------------------------------------
@@ -479,8 +489,23 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
         f"agrees: {p}" for p in parts))
 
 
+def limit_cycle_verdict(cc: CycleComparison, tol: Tolerances) -> Verdict:
+    """Continued cycles: saturated amplitudes and collapses (see :mod:`.limit_cycle`)."""
+    fails, parts, checked = cycle_verdict_parts(cc, tol.cycle_amplitude_rel)
+    status = _status(fails, checked)
+    if status == AGREES:
+        summary = "limit cycles agree: " + "; ".join(parts)
+    elif status == DISAGREES:
+        summary = "limit cycles disagree: " + fails[0]
+    else:
+        why = parts[0] if parts else "no saturated plateau or collapse"
+        summary = f"limit cycles untested ({why})"
+    return Verdict("limit_cycle", status, summary,
+                   tuple(fails) + tuple(f"agrees: {p}" for p in parts if status != UNTESTED))
+
+
 def compare_run(run: RunData, *, tolerances: Tolerances | None = None) -> RunComparison:
-    """The three tables and both verdicts for one run.
+    """The tables and the three verdicts for one run.
 
     Raises:
         TheoryError: the run's variant is unknown or its parameters break the theory.
@@ -494,7 +519,9 @@ def compare_run(run: RunData, *, tolerances: Tolerances | None = None) -> RunCom
         "linear": linear_verdict(run, theory, rows_b, rows_g, tol),
         "asymptotic": asymptotic_verdict(run, theory, rows_b, rows_g, rows_a, tol),
     }
-    return RunComparison(run, theory, rows_a, rows_g, rows_b, verdicts)
+    cycles = compare_cycles(run, run.boundaries, rel_tol=tol.cycle_amplitude_rel)
+    verdicts["limit_cycle"] = limit_cycle_verdict(cycles, tol)
+    return RunComparison(run, theory, rows_a, rows_g, rows_b, verdicts, cycles)
 
 
 def overall_verdict(theory: str, comparisons: Sequence[RunComparison]) -> Verdict:

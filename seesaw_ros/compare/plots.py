@@ -23,6 +23,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from seesaw_ros.compare.compare import (  # noqa: E402
     RunComparison, asymptotic_amplitude, has_absorber, linear_sigma, slow_flow_sigma,
 )
+from seesaw_ros.report.bifurcation_plots import draw_branches  # noqa: E402
 from seesaw_ros.theory import asymptotic  # noqa: E402
 from seesaw_ros.theory.linear import stability_intervals  # noqa: E402
 
@@ -97,7 +98,8 @@ def _finish_with_legs(fig, ax, path: Path) -> Path:
 
 
 def amplitude_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
-    """Measured plateau amplitudes (filled: saturated) with A(U) (3.43) and A0(U) (3.44)."""
+    """Measured plateau amplitudes (filled: saturated) with the continued branches (stable
+    solid, unstable dashed, folds marked), A(U) (3.43) and A0(U) (3.44)."""
     fig, ax = plt.subplots(figsize=(SIZE[0] + 3.0, SIZE[1]))
     u = _grid(comparisons)
     drawn_a0: set[tuple[float, ...]] = set()
@@ -122,11 +124,15 @@ def amplitude_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
                     ls=("--", ":", "-.")[len(drawn_a0) % 3],
                     label=f"A0(U) without absorber (3.44){who}")
             drawn_a0.add(key)
+        if c.cycles.branches is not None:
+            draw_branches(ax, c.cycles.branches, color=col,
+                          label=f"{run.name}: continued cycles")
         ax.plot([], [], ls="", marker="s", color=col, label=f"{run.name} ({run.variant}): "
                 "measured")
     ax.set_xlabel(_U_LABEL)
     ax.set_ylabel("steady amplitude of psi (scaled, (2.19))")
-    ax.set_title("Plateau amplitudes vs slow-flow theory (filled: saturated, hollow: not)")
+    ax.set_title("Plateau amplitudes vs continued cycles (solid: stable, dashed: unstable) "
+                 "and slow flow\n(markers filled: saturated, hollow: not)")
     ax.set_ylim(bottom=0.0)
     return _finish_with_legs(fig, ax, path)
 

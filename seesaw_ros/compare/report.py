@@ -71,6 +71,7 @@ def comparison_json(comparisons: Sequence[RunComparison], *, tolerances: Toleran
         onsets += [_row(r, bag=name) for r in c.boundaries]
         growth = {(r.u, r.leg): r for r in c.growth}
         amps = {(r.u, r.leg): r for r in c.amplitudes}
+        cyc = {(r.u, r.leg): r for r in c.cycles.amplitudes}
         for p in run.plateaus:
             d = {k: v for k, v in record_payload(p).items() if k != "type"}
             g, a = growth.get((p.u, p.leg)), amps.get((p.u, p.leg))
@@ -79,13 +80,16 @@ def comparison_json(comparisons: Sequence[RunComparison], *, tolerances: Toleran
                      sigma_slow_flow=_num(g.slow_flow) if g else None,
                      amplitude_theory=_num(a.theory) if a else None,
                      amplitude_a0=_num(a.a0) if a else None,
-                     amplitude_compared=bool(a.compared) if a else False)
+                     amplitude_compared=bool(a.compared) if a else False,
+                     amplitude_branch=_num(cyc[p.u, p.leg].branch) if (p.u, p.leg) in cyc
+                     else None)
             plateaus.append(d)
         transitions += [{**record_payload(e), "bag": name} for e in run.events]
         bounds += [{"bag": name, "u": b.u, "direction": b.direction, "omega": b.omega,
                     "omega_sq": b.omega_sq} for b in c.theory.boundaries]
         per_bag[name] = {"critical_u": c.theory.critical_u, "u_max": c.theory.u_max,
-                         "linear_boundaries": [b.u for b in c.theory.boundaries]}
+                         "linear_boundaries": [b.u for b in c.theory.boundaries],
+                         "limit_cycles": _cycles_json(c)}
     return {
         "bags": bags,
         "tolerances": {**vars(tolerances), "text": tolerances.describe()},
@@ -94,12 +98,27 @@ def comparison_json(comparisons: Sequence[RunComparison], *, tolerances: Toleran
         "transitions": transitions,
         "growth_rates": [_row(r, bag=c.run.name) for c in comparisons for r in c.growth],
         "amplitudes": [_row(r, bag=c.run.name) for c in comparisons for r in c.amplitudes],
+        "limit_cycle": {
+            "amplitudes": [_row(r, bag=c.run.name) for c in comparisons
+                           for r in c.cycles.amplitudes],
+            "folds": [_row(r, bag=c.run.name) for c in comparisons for r in c.cycles.folds]},
         "theory": {"boundaries": bounds, "asymptotic_critical_u":
                    {c.run.name: c.theory.critical_u for c in comparisons}, "per_bag": per_bag},
         "verdict": {t: _verdict(overall_verdict(t, comparisons)) for t in THEORIES},
         "plots": {k: str(v) for k, v in plots.items()},
         "report": str(report),
     }
+
+
+def _cycles_json(c: RunComparison) -> dict[str, Any]:
+    bs = c.cycles.branches
+    if bs is None:
+        return {"error": c.cycles.error, "u_range": None, "safe_wind": None, "hopf_u": [],
+                "special": []}
+    return {"error": "", "u_range": list(bs.u_range), "safe_wind": bs.safe_wind,
+            "hopf_u": list(bs.hopf_u),
+            "special": [{"type": p.type, "u": p.u, "amplitude": p.amplitude,
+                         "period": p.period} for b in bs.branches for p in b.special]}
 
 
 def _fmt(x: Any, spec: str) -> str:
