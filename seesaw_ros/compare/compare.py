@@ -478,30 +478,30 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
             parts.append(f"{len(compared)} saturated amplitudes within "
                          f"{100 * tol.amplitude_rel:g} % of {label} (largest "
                          f"{100 * abs(w.rel_diff):.2f} % at U={w.u:g})")
+    return _checked_verdict("asymptotic", "asymptotic theory", fails, parts, checked,
+                            "nothing in the run's range to compare")
+
+
+def _checked_verdict(theory: str, name: str, fails: list[str], parts: list[str],
+                     checked: int, untested: str) -> Verdict:
+    """The verdict of ``checked`` checks with these failures and agreements."""
     status = _status(fails, checked)
     if status == AGREES:
-        summary = "asymptotic theory agrees: " + "; ".join(parts)
+        summary = f"{name} agree{'s' if name.endswith('theory') else ''}: " + "; ".join(parts)
     elif status == DISAGREES:
-        summary = "asymptotic theory disagrees: " + fails[0]
+        summary = f"{name} disagree{'s' if name.endswith('theory') else ''}: " + fails[0]
     else:
-        summary = "asymptotic theory untested (nothing in the run's range to compare)"
-    return Verdict("asymptotic", status, summary, tuple(fails) + tuple(
-        f"agrees: {p}" for p in parts))
+        summary = f"{name} untested ({untested})"
+    return Verdict(theory, status, summary, tuple(fails) + tuple(f"agrees: {p}" for p in parts))
 
 
 def limit_cycle_verdict(cc: CycleComparison, tol: Tolerances) -> Verdict:
     """Continued cycles: saturated amplitudes and collapses (see :mod:`.limit_cycle`)."""
     fails, parts, checked = cycle_verdict_parts(cc, tol.cycle_amplitude_rel)
-    status = _status(fails, checked)
-    if status == AGREES:
-        summary = "limit cycles agree: " + "; ".join(parts)
-    elif status == DISAGREES:
-        summary = "limit cycles disagree: " + fails[0]
-    else:
-        why = parts[0] if parts else "no saturated plateau or collapse"
-        summary = f"limit cycles untested ({why})"
-    return Verdict("limit_cycle", status, summary,
-                   tuple(fails) + tuple(f"agrees: {p}" for p in parts if status != UNTESTED))
+    if not checked:
+        why, parts = (parts[0] if parts else "no saturated plateau or collapse"), []
+    return _checked_verdict("limit_cycle", "limit cycles", fails, parts, checked,
+                            why if not checked else "")
 
 
 def compare_run(run: RunData, *, tolerances: Tolerances | None = None) -> RunComparison:
