@@ -16,6 +16,7 @@ from std_msgs.msg import Float64, String
 from seesaw_ros.errors import ParameterError, WindSpecError
 from seesaw_ros.nodes.common import OK_LEVEL, diagnostic, json_message, run_node, topic_qos
 from seesaw_ros.wind.commands import command_schedule, describe, parse_command
+from seesaw_ros.wind.profiles import after_settled
 from seesaw_ros.wind.schedule import WindSchedule
 
 
@@ -104,12 +105,11 @@ class WindNode(Node):
         The later levels move earlier by what the level did not use of its dwell; the
         simulator waits at ``at`` for exactly this schedule. Repeated reports change nothing.
         """
-        if self.schedule is None or not hasattr(self.profile, "rest"):
+        new = None if self.schedule is None else after_settled(self.schedule, self.profile,
+                                                                   t0, at)
+        if new is None:
             return
-        i = self.schedule.settle_plateau(t0)
-        if i is None or self.schedule.plateaus[i].t1 <= at:
-            return
-        self.schedule = self.schedule.end_plateau(i, at, self.profile.rest(i, at))
+        self.schedule = new
         self.end = self.schedule.end
         self.horizon = min(self.horizon, self.end)
         self._publish_schedule()

@@ -236,6 +236,19 @@ def _levels_schedule(prof: Staircase | Sweep, t0: float, u_now: float, first: in
                      kick=prof.kick, settle=prof.settle)
 
 
+def after_settled(schedule: WindSchedule, profile: Any, t0: float, at: float
+                  ) -> WindSchedule | None:
+    """``schedule`` with its settling level started at ``t0`` ended at ``at``, or None.
+
+    None when ``profile`` has no levels to settle, the schedule holds no settling level
+    starting at ``t0``, or that level already ends at or before ``at`` (a repeated report).
+    """
+    i = schedule.settle_plateau(t0)
+    if i is None or not hasattr(profile, "rest") or schedule.plateaus[i].t1 <= at:
+        return None
+    return schedule.end_plateau(i, at, profile.rest(i, at))
+
+
 def _fmt(x: float) -> str:
     return f"{x:.6g}"
 

@@ -168,3 +168,14 @@ def test_unknown_name_and_missing_file():
         load_experiment("nope")
     with pytest.raises(ExperimentError, match=r"experiment file '/no/such\.yaml' does not exist"):
         load_experiment("/no/such.yaml")
+
+
+def test_initial_state_goes_into_the_command_and_bad_ones_name_the_key(tmp_path):
+    """wind.initial is validated with its path and sent with the start command."""
+    good = GOOD.replace("wind:\n", "wind:\n  initial: {psi: 0.05, w: 0.9}\n")
+    spec = load_experiment(_write(tmp_path, good))
+    assert spec.initial == (0.05, 0.0, 0.9, 0.0)
+    assert spec.command()["initial"] == {"psi": 0.05, "dpsi": 0.0, "w": 0.9, "dw": 0.0}
+    bad = GOOD.replace("wind:\n", "wind:\n  initial: {psi: 3}\n")
+    with pytest.raises(ExperimentError, match=r"^mine\.yaml: wind\.initial\.psi must be a finite"):
+        load_experiment(_write(tmp_path, bad))

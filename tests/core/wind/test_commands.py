@@ -316,3 +316,36 @@ def test_schema_document_examples_are_valid(tmp_path: Path) -> None:
     assert by_name["gust-file"].rows == by_name["gust"].rows  # type: ignore[union-attr]
     assert by_name["no-absorber"].duration == 32000.0  # type: ignore[union-attr]
     assert by_name["q1022-sweep"].duration == 117300.0  # type: ignore[union-attr]
+
+
+def test_initial_state_round_trips_and_sets_the_state_at_the_start() -> None:
+    """A start with an initial state keeps it through JSON and puts it in the schedule."""
+    from seesaw_ros.wind.commands import command_schedule, command_to_json, parse_command
+
+    text = ('{"action": "start", "profile": {"type": "constant", "u": 5}, '
+            '"initial": {"psi": 0.4, "w": 6.5}}')
+    cmd = parse_command(text)
+    assert cmd.initial == (0.4, 0.0, 6.5, 0.0)
+    assert parse_command(command_to_json(cmd)) == cmd
+    states = command_schedule(cmd, t0=12.0, u_now=0.0).states
+    assert [(s.t, s.state) for s in states] == [(12.0, (0.4, 0.0, 6.5, 0.0))]
+
+
+@pytest.mark.parametrize(("initial", "match"), [
+    ('{"psi": 2}', r"initial\.psi must be a finite number with \|psi\| <= INITIAL_MAX\['psi'\]"
+                   r" = 1, got 2"),
+    ('{"w": 25}', r"initial\.w must be a finite number with \|w\| <= INITIAL_MAX\['w'\] = 20"),
+    ('{"x": 1}', r"initial\.x is not a state component \(allowed: psi, dpsi, w, dw\)"),
+    ('{}', r"initial must be a mapping of psi, dpsi, w, dw"),
+    ('{"psi": true}', r"initial\.psi must be a finite number"),
+    ('[1, 2]', r"initial must be a mapping"),
+])
+def test_bad_initial_states_name_the_key(initial: str, match: str) -> None:
+    """Each bad initial state is refused with the key, the value and the bound."""
+    from seesaw_ros.wind.commands import parse_command
+
+    with pytest.raises(WindSpecError, match=match):
+        parse_command('{"action": "start", "profile": {"type": "constant", "u": 5}, '
+                      f'"initial": {initial}}}')
+    with pytest.raises(WindSpecError, match="'initial' is not a key of a 'stop' command"):
+        parse_command('{"action": "stop", "initial": {"psi": 0.1}}')
