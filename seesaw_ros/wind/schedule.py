@@ -148,7 +148,7 @@ class WindSchedule:
             "plateaus": [[p.t0, None if math.isinf(p.t1) else p.t1, p.u, p.leg,
                           *([p.settle.to_dict()] if p.settle else [])]
                          for p in self.plateaus],
-            "states": [[s.t, *s.state] for s in self.states],
+            **({"states": [[s.t, *s.state] for s in self.states]} if self.states else {}),
             "horizon": None if math.isinf(self.horizon) else self.horizon,
             "final": self.final,
         }
