@@ -16,7 +16,11 @@ Figure 5 overlays steady amplitudes simulated with the rig's core (full model an
 ``no_absorber`` variant) on the asymptotic curves (3.43)-(3.44). At Q = 1 the
 simulations gallop from just above the linear first instability (5.463), far below the
 asymptotic critical wind 10.17: (3.43) assumes an adiabatic absorber, which is doubtful
-when beta2^2 is of the order of eps (DESIGN.md, erratum 4).
+when beta2^2 is of the order of eps (DESIGN.md, erratum 4). Figure 5 also carries the
+continued limit cycles with the absorber, and three bifurcation diagrams
+(``bifurcation_q1.png``, ``bifurcation_q1022.png``, ``bifurcation_q1022_eta7_0.png``)
+show the cycles of Figure 5's case and of Q = 1.022 with the preset's eta7 and with
+eta7 = 0.
 """
 
 from __future__ import annotations
@@ -38,6 +42,7 @@ from seesaw_ros.errors import ParameterError
 from seesaw_ros.model.parameters import ModelParameters, preset
 from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.report import plotting
+from seesaw_ros.report.bifurcation_plots import draw_branches, save_bifurcation_diagram
 from seesaw_ros.theory.asymptotic import (
     amplitude,
     amplitude_no_absorber,
@@ -56,6 +61,7 @@ from seesaw_ros.theory.linear import (
 from seesaw_ros.theory.optimum import (
     Optimum, first_instability, grid_then_golden_max, optimal_tuning,
 )
+from seesaw_ros.theory.continuation import BranchSet, limit_cycle_branches
 from seesaw_ros.wind.schedule import WindSchedule
 
 #: The paper's own numbers (section 3), drawn as references and listed in figures.json.
@@ -583,8 +589,10 @@ def amplitude_at(theory: Table, u: float) -> float:
                            theory.column("A with absorber (3.43) (psi amplitude)")))
 
 
-def plot_amplitude_comparison(data: AmplitudeComparison, *, q: float, beta2: float):
-    """Figure 5: asymptotic A and A0 against U with the simulated steady amplitudes."""
+def plot_amplitude_comparison(data: AmplitudeComparison, *, q: float, beta2: float,
+                              branches: BranchSet | None = None):
+    """Figure 5: asymptotic A and A0 against U with the simulated steady amplitudes, and
+    the continued limit cycles (stable solid, unstable dashed) when ``branches`` is given."""
     th, sim = data.theory, data.simulation
     u = th.column(U)
     a0 = th.column("A0 without absorber (3.44) (psi amplitude)")
@@ -611,6 +619,9 @@ def plot_amplitude_comparison(data: AmplitudeComparison, *, q: float, beta2: flo
             if np.any(other):
                 ax.plot(us[other], np.nan_to_num(a[other]), "x", color=color, ms=6,
                         label=f"{name}: not settled (amplitude still changing)")
+        if branches is not None:
+            draw_branches(ax, branches, color=plotting.COLORS[2],
+                          label="with absorber, continued cycles")
         ymax = 1.08 * float(np.nanmax(np.r_[a0, 0.5]))
         for x, color, ls, text, side in (
                 (1.0, plotting.COLORS[0], ":", "U = 1: onset without absorber", -1),
@@ -741,11 +752,21 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
 
     u5 = _with_onsets(np.round(np.linspace(0.0, 12.0, 1201), 10)[1:],
                       [1.0, critical_u(p45)])
+    # The continued limit cycles: Figure 5's case, and Q = 1.022 with the preset's eta7
+    # and with eta7 = 0 (the paper gives none): no hysteresis against a fold near 6.72.
+    cycle_cases = {"q1": (p45, (0.5, 12.0)), "q1022": (p3, (3.0, 10.0)),
+                   "q1022_eta7_0": (dataclasses.replace(p3, eta7=0.0), (3.0, 10.0))}
+    cycles = {key: limit_cycle_branches(pk, u_range=rng)
+              for key, (pk, rng) in cycle_cases.items()}
+    for key, bs in cycles.items():
+        files.append(save_bifurcation_diagram(bs, cycle_cases[key][0],
+                                              root / f"bifurcation_{key}.png"))
     fig5 = amplitude_comparison(p45, u_grid=u5, winds=s.sim_winds, duration=s.duration,
                                 window=s.window, initial=s.initial)
     files += [fig5.theory.write_csv(root / "fig5_asymptotic.csv"),
               fig5.simulation.write_csv(root / "fig5_simulation.csv"),
-              plotting.save(plot_amplitude_comparison(fig5, q=1.0, beta2=paper_b2),
+              plotting.save(plot_amplitude_comparison(fig5, q=1.0, beta2=paper_b2,
+                                                      branches=cycles["q1"]),
                             root / "fig5.png")]
 
     o = fig2b.optimum
@@ -778,6 +799,10 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
             "simulation": {"duration_tau": s.duration, "window_tau": s.window,
                            "initial": list(s.initial), "winds": list(s.sim_winds)},
             "simulated_vs_asymptotic": _sim_vs_asymptotic(p45, fig5.simulation)},
+        "limit_cycles": {key: {"q": cycle_cases[key][0].q, "eta7": cycle_cases[key][0].eta7,
+                               "safe_wind": bs.safe_wind, "hopf_u": list(bs.hopf_u),
+                               "folds": [f.u for f in bs.folds()]}
+                         for key, bs in cycles.items()},
     }
     wall = time.perf_counter() - start
     summary["wall_seconds"] = wall

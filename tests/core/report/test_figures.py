@@ -21,7 +21,8 @@ from seesaw_ros.report.figures import (
 )
 from seesaw_ros.theory.asymptotic import amplitude_no_absorber
 
-PNGS = ("fig2a.png", "fig2b.png", "fig3a.png", "fig3b.png", "fig4.png", "fig5.png")
+PNGS = ("fig2a.png", "fig2b.png", "fig3a.png", "fig3b.png", "fig4.png", "fig5.png",
+        "bifurcation_q1.png", "bifurcation_q1022.png", "bifurcation_q1022_eta7_0.png")
 
 
 @pytest.fixture(scope="module")
@@ -181,3 +182,14 @@ def test_table_column_names_the_missing_header():
     t = Table(("a",), (np.zeros(2),))
     with pytest.raises(KeyError, match="'b'.*columns: a"):
         t.column("b")
+
+
+def test_limit_cycles_show_hysteresis_only_with_eta7_zero(out):
+    """At Q = 1.022 the preset's branch has no fold; with eta7 = 0 it folds near 6.72."""
+    cycles = json.loads((out / "figures.json").read_text())["limit_cycles"]
+    assert cycles["q1022"]["folds"] == []
+    assert cycles["q1022"]["hopf_u"][:2] == pytest.approx([4.048, 5.953], abs=1e-3)
+    (fold,) = cycles["q1022_eta7_0"]["folds"]
+    assert 6.6 < fold < 6.8
+    assert cycles["q1022_eta7_0"]["eta7"] == 0.0
+    assert cycles["q1"]["safe_wind"] == pytest.approx(cycles["q1"]["hopf_u"][0], abs=1e-9)
