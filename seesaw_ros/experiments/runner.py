@@ -81,6 +81,8 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
 
     Returns:
         JSON-ready result: ``bag``, ``onsets``, ``plateaus``, ``theory``, ``verdict``,
+        ``limit_cycle``, ``tau`` (the planned end) and ``tau_run`` (where it ended: earlier
+        when levels settled),
         ``report``, ``plots``, ``live`` (the analysis node's events and plateaus as
         received), ``cross_check``, ``exit_codes``, ``wall_seconds`` and ``timings``.
 
@@ -261,6 +263,7 @@ def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], 
         "live": {"events": live["events"], "plateaus": live["plateaus"]},
         "levels": live["levels"],
         "tau": live["end"],
+        "tau_run": live["sim_status"]["t"] if live.get("sim_status") else None,
         "ended_by": live["ended_by"],
         "exit_codes": codes,
         "wall_seconds": wall,

@@ -30,7 +30,8 @@ def results(tmp_path_factory):
         if name not in cache:
             spec = load_experiment(name)
             r = run_experiment(spec, out_dir=tmp_path_factory.mktemp(name), timeout=300)
-            print(f"\n{name}: {r['wall_seconds']:.1f} s wall end to end, {r['tau']:g} tau ("
+            print(f"\n{name}: {r['wall_seconds']:.1f} s wall end to end, {r['tau_run']:g} of "
+                  f"{r['tau']:g} planned tau ("
                   + ", ".join(f"{k} {v:.1f} s" for k, v in r["timings"].items()) + ")")
             cache[name] = (r, limit_cycle_branches(spec.params, u_range=(3.5, 8.0)))
         return cache[name]
@@ -57,7 +58,7 @@ def test_galloping_branch_amplitudes_are_on_the_continued_branch(results):
     assert {p["u"] for p in saturated} >= {4.5, 5.0, 5.5}
     assert r["verdict"]["limit_cycle"]["status"] == "agrees", r["verdict"]["limit_cycle"]
     # Levels settled before their longest dwell: the run is shorter than planned.
-    assert r["plateaus"][-1]["t1"] < r["tau"]
+    assert r["plateaus"][-1]["t1"] <= r["tau_run"] < r["tau"]
 
 
 def test_hysteresis_collapses_at_the_fold_and_sets_in_at_the_boundary(results):
