@@ -99,9 +99,10 @@ class Simulator:
 
     On a settling plateau (see :mod:`seesaw_ros.wind.settle`) the simulator checks its own
     last samples at each of the rule's check points; at the first that is settled it
-    records :attr:`settled` = (plateau start, time) and advances no further until the
-    schedule ends that plateau there (or no longer holds it): the decision is taken in sim
-    time from the trajectory alone.
+    records :attr:`settled` = (plateau start, end) with the end one sample after the
+    check point, and advances no further than the check point until the schedule ends
+    that plateau there (or no longer holds it): the decision is taken in sim time from
+    the trajectory alone, and the run is the one a schedule with that end would give.
     """
 
     def __init__(self, params: ModelParameters, *, variant: str = "full",
@@ -170,6 +171,7 @@ class Simulator:
         self._step = self._sample * k
         self.status = "ok"
         self.settled: tuple[float, float] | None = None
+        self._hold_t = math.inf
         self._hist = np.full((0, 2), np.nan)
         self._hist_n = 0
         if self._schedule is not None:
@@ -207,7 +209,7 @@ class Simulator:
             return 0
         h = self._schedule.horizon
         if self.holding():
-            h = min(h, self.settled[1])  # type: ignore[index]
+            h = min(h, self._hold_t)
         if math.isinf(h):
             return 2**62
         return max(0, math.floor((h - self.time) * self.options.sample_rate + 1e-9))
@@ -294,7 +296,13 @@ class Simulator:
         inside = t >= self.time - p.settle.window - 1e-9  # type: ignore[union-attr]
         if not is_settled(p.settle, t[inside], psi[inside]):  # type: ignore[arg-type]
             return False
-        self.settled = (p.t0, self.time)
+        # The level ends at the next sample: the step from here to there is integrated
+        # only under the schedule that ends it, so the run equals one whose plateau had
+        # that end from the start.
+        at = (self._sample + 1) * self.options.steps_per_sample * self.options.step
+        if at > p.t1:
+            return False
+        self.settled, self._hold_t = (p.t0, at), self.time
         return True
 
     def run(self, duration: float) -> Chunk:

@@ -3,9 +3,10 @@
 A staircase or sweep level with a :class:`SettleRule` lasts at most its ``dwell``. From
 ``min_dwell`` after its start, at the fixed check points ``t0 + min_dwell + k*every``
 (k = 0, 1, ...), the simulator asks :func:`is_settled` about the psi samples of the last
-``window`` tau it integrated; the first check that says yes ends the level there. The
-decision is a pure function of the simulated trajectory at those sim times, so the same
-experiment ends every level at the same sample however the machine is loaded.
+``window`` tau it integrated; the first check that says yes ends the level one sample
+later. The decision is a pure function of the simulated trajectory at those sim times,
+so the same experiment ends every level at the same sample however the machine is
+loaded.
 
 Settled means either of:
 

@@ -46,7 +46,8 @@ def _drive(chunk: int):
 
 def test_levels_end_at_check_points_the_same_for_any_chunking() -> None:
     """Chunks of 777 samples and of 100000 give the same decisions and bit-identical
-    samples; each decision is a check point, and the levels ended early."""
+    samples; each level ends one sample after a check point, earlier than its dwell, and
+    the run equals a plain run of the final schedule (no settle rules)."""
     a, dec_a, sched = _drive(100_000)
     b, dec_b, _ = _drive(777)
     assert dec_a == dec_b
@@ -54,9 +55,13 @@ def test_levels_end_at_check_points_the_same_for_any_chunking() -> None:
     assert len(dec_a) >= 2
     rule = sched.plateaus[0].settle
     for (t0, at), p in zip(dec_a, sched.plateaus, strict=False):
-        assert at in rule.check_times(t0, t0 + STAIRS["dwell"])
+        assert at - 0.125 in rule.check_times(t0, t0 + STAIRS["dwell"])
         assert p.t1 == at
     assert a[-1, 0] == sched.end < profile_from_dict(STAIRS).duration
+    plain = dataclasses.replace(sched, plateaus=tuple(dataclasses.replace(p, settle=None)
+                                                      for p in sched.plateaus))
+    sim = Simulator(PARAMS, schedule=plain.with_horizon(plain.end))
+    assert np.array_equal(sim.advance(sim.available()).samples, a)
 
 
 def test_the_state_setting_applies_at_its_time() -> None:
