@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from seesaw_ros.analysis.extrema import CycleAssembler, ExtremumDetector
+from seesaw_ros.analysis.extrema import ExtremumDetector
 from seesaw_ros.analysis.growth import fit_growth_rate
 from seesaw_ros.errors import WindSpecError
 
@@ -109,18 +109,21 @@ def settle_from_dict(d: Any, *, where: str = "settle") -> SettleRule:
 
 
 def envelope_slope(t: np.ndarray, psi: np.ndarray) -> tuple[float, float, int]:
-    """(sigma, largest cycle amplitude, cycles) of the samples; sigma NaN below 3 cycles."""
+    """(sigma, largest cycle amplitude, cycles) of the samples; sigma NaN below 3 cycles.
+
+    A cycle is a maximum after a minimum after a maximum, as the analysis assembles them
+    (:class:`~seesaw_ros.analysis.extrema.CycleAssembler`), here over whole arrays.
+    """
     ext = ExtremumDetector().push(np.asarray(t, float), np.asarray(psi, float))
-    assembler = CycleAssembler()
-    tm, amp = [], []
-    for kind, index, te, value in zip(ext.kind, ext.index, ext.t, ext.value, strict=True):
-        cycle = assembler.add(int(kind), int(index), float(te), float(value), 0.0)
-        if cycle is not None and cycle.estimate.amplitude > 0.0:
-            tm.append(cycle.estimate.t_mid)
-            amp.append(cycle.estimate.amplitude)
-    if len(amp) < 3:
-        return math.nan, max(amp, default=0.0), len(amp)
-    return fit_growth_rate(np.array(tm), np.array(amp)).slope, max(amp), len(amp)
+    k = ext.kind
+    close = np.flatnonzero((k[2:] > 0) & (k[1:-1] < 0) & (k[:-2] > 0)) + 2
+    amp = 0.5 * (ext.value[close] - ext.value[close - 1])
+    tm = 0.5 * (ext.t[close - 1] + ext.t[close])
+    keep = amp > 0.0
+    amp, tm = amp[keep], tm[keep]
+    if amp.size < 3:
+        return math.nan, float(amp.max(initial=0.0)), int(amp.size)
+    return fit_growth_rate(tm, amp).slope, float(amp.max()), int(amp.size)
 
 
 def is_settled(rule: SettleRule, t: np.ndarray, psi: np.ndarray) -> bool:

@@ -107,3 +107,23 @@ def test_the_rest_enters_the_next_level_by_the_transition() -> None:
     assert rest.times[:3] == (3000.0, 3050.0, 8050.0)
     assert rest.values[:3] == (4.0, 4.5, 4.5)
     assert rest.plateaus[0].leg == "up"
+
+
+def test_envelope_slope_uses_the_analysis_cycles() -> None:
+    """The array form gives the cycles CycleAssembler gives, so the same slope."""
+    from seesaw_ros.analysis.extrema import CycleAssembler, ExtremumDetector
+    from seesaw_ros.analysis.growth import fit_growth_rate
+
+    t = np.arange(0.0, 600.0, 0.125)
+    psi = 0.2 * np.exp(1e-4 * t) * np.cos(1.01 * t) + 0.01 * np.cos(1.03 * t + 1.0)
+    ext = ExtremumDetector().push(t, psi)
+    assembler, tm, amp = CycleAssembler(), [], []
+    for kind, index, te, value in zip(ext.kind, ext.index, ext.t, ext.value, strict=True):
+        cycle = assembler.add(int(kind), int(index), float(te), float(value), 0.0)
+        if cycle is not None:
+            tm.append(cycle.estimate.t_mid)
+            amp.append(cycle.estimate.amplitude)
+    sigma, largest, n = envelope_slope(t, psi)
+    assert n == len(amp) == 95
+    assert sigma == fit_growth_rate(np.array(tm), np.array(amp)).slope
+    assert largest == max(amp)
