@@ -485,7 +485,7 @@ class Staircase:
         return (f"staircase {len(lv)} level{'s' if len(lv) > 1 else ''} U={span}, dwell "
                 f"{_fmt(self.dwell)} tau"
                 f"{_extras(self.kick, self.ramp_in, self.transition, self.settle)}, "
-                f"total {_fmt(self.duration)} tau")
+                f"total {'at most ' if self.settle else ''}{_fmt(self.duration)} tau")
 
 
 @dataclass(frozen=True)
@@ -569,7 +569,7 @@ class Sweep:
         return (f"sweep U={_fmt(self.u_lo)} -> {_fmt(self.u_hi)} -> {_fmt(self.u_lo)} step "
                 f"{_fmt(self.step)} ({len(self._levels)} levels), dwell {_fmt(self.dwell)} tau"
                 f"{_extras(self.kick, self.ramp_in, self.transition, self.settle)}, "
-                f"total {_fmt(self.duration)} tau")
+                f"total {'at most ' if self.settle else ''}{_fmt(self.duration)} tau")
 
 
 _CSV_T = ("t", "tau")
