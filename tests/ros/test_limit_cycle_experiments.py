@@ -50,7 +50,7 @@ def _check_saturated(r: dict, branches) -> list[dict]:
 
 
 def test_galloping_branch_amplitudes_are_on_the_continued_branch(results):
-    """Every saturated plateau (30 of 37 measured) is within 1 % of the stable cycle."""
+    """Every saturated plateau (32 of 37 in a run) is within 1 % of the stable cycle."""
     r, branches = results("galloping-branch")
     assert set(r["exit_codes"].values()) == {0}
     saturated = _check_saturated(r, branches)
