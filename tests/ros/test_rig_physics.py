@@ -55,14 +55,18 @@ def test_restabilizing_absorber_up_and_down(tmp_path):
         assert all(e["method"] == "plateau_sigma_interp" for e in up_on)
         up_re = boundaries(c, "restabilization", "up")
         assert [e["u"] for e in up_re] == pytest.approx([theory[1]], abs=0.1)
-        down_re = boundaries(c, "restabilization", "down")
-        assert [e["u"] for e in down_re] == pytest.approx([theory[1]], abs=0.1)
-        down_on = sorted(boundaries(c, "onset", "down"), key=lambda e: e["u"])
-        assert down_on[0]["u"] == pytest.approx(theory[0], abs=0.1)
+        # Kinds are named along the leg: going down, the trivial state regains stability
+        # at U3 and U1 and loses it at U2.
+        down_on = boundaries(c, "onset", "down")
+        assert [e["u"] for e in down_on] == pytest.approx([theory[1]], abs=0.1)
+        down_re = sorted(boundaries(c, "restabilization", "down"), key=lambda e: e["u"])
+        assert down_re[0]["u"] == pytest.approx(theory[0], abs=0.1)
         # What the simulation shows at U3 on the way down: the limit cycle outlives the
-        # linear boundary by one plateau (slow decay), reported as amplitude collapse.
-        assert down_on[-1]["method"] == "amplitude_collapse"
-        assert down_on[-1]["u_lo"] < theory[2] < down_on[-1]["u_hi"] + 0.25
+        # linear boundary by one plateau (slow decay), reported as amplitude collapse; it
+        # shrank into the Hopf point, so it is a restabilization, not a collapse (fold).
+        assert down_re[-1]["method"] == "amplitude_collapse"
+        assert down_re[-1]["u_lo"] < theory[2] < down_re[-1]["u_hi"] + 0.25
+        assert not boundaries(c, "collapse", "down")
         kinds = [e["kind"] for e in c.events if e["type"] == "transition"]
         assert "galloping" in kinds and ("restabilized" in kinds or "quiet" in kinds)
         for e in c.events:
