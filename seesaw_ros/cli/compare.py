@@ -13,8 +13,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "compare", help="compare recorded rig bags with the theory (tables, verdicts, plots)",
         description="Recompute the analysis of each bag (as the live analysis node does), "
                     "compare amplitudes, growth rates and stability boundaries with the "
-                    "linear and asymptotic theories, and write report.md, compare.json and "
-                    "PNG figures.")
+                    "linear and asymptotic theories and with the continued limit cycles "
+                    "(saturated amplitudes, collapses against folds), and write report.md, "
+                    "compare.json and PNG figures.")
     p.add_argument("bags", nargs="+", metavar="BAG", help="rig bag directory or storage file")
     p.add_argument("--out", metavar="DIR",
                    help="output directory (default: ./compare-<first bag name>)")

@@ -182,6 +182,20 @@ def _run_section(c: RunComparison) -> list[str]:
           _fmt(r.theory, ".4f"), _fmt(100 * r.rel_diff, "+.2f") + " %",
           _fmt(r.agrees, "") if r.compared else "not compared", _fmt(r.a0, ".4f"),
           _fmt(100 * r.rel_diff_a0, "+.2f") + " %"] for r in c.amplitudes])
+    lines += ["### Limit cycles (saturated plateaus against the continued stable cycle; "
+              "collapses against the folds)", ""]
+    if c.cycles.branches is None:
+        lines += [f"No continued branches: {c.cycles.error}", ""]
+        return lines
+    lines += _table(
+        ["U", "leg", "amplitude", "stable cycle", "Δ rel", "ok"],
+        [[f"{r.u:g}", r.leg, _fmt(r.amplitude, ".5f"), _fmt(r.branch, ".5f"),
+          _fmt(100 * r.rel_diff, "+.2f") + " %", _fmt(r.agrees, "")]
+         for r in c.cycles.amplitudes])
+    lines += _table(
+        ["collapse U", "leg", "bracket", "fold U", "ΔU", "ok"],
+        [[_fmt(r.u, ".4f"), r.direction, f"{r.u_lo:g}–{r.u_hi:g}", _fmt(r.fold_u, ".4f"),
+          _fmt(r.diff, "+.4f"), _fmt(r.agrees, "")] for r in c.cycles.folds])
     return lines
 
 

@@ -79,6 +79,8 @@ def test_hysteresis_collapses_at_the_fold_and_sets_in_at_the_boundary(results):
     assert r["verdict"]["limit_cycle"]["status"] == "agrees", r["verdict"]["limit_cycle"]
     (row,) = r["limit_cycle"]["folds"]
     assert row["agrees"] and row["fold_u"] == pytest.approx(fold.u, abs=1e-6)
+    report = Path(r["report"]).read_text(encoding="utf-8")
+    assert f"| {row['u']:.4f} | up | {row['u_lo']:g}–{row['u_hi']:g} | {fold.u:.4f} |" in report
 
 
 SHORT = {
