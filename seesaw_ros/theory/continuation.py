@@ -3,7 +3,8 @@
 The unknowns are X = (x0 without psi', T, U) (:mod:`seesaw_ros.theory.orbits`); the
 equations are phi(x0, T, U) - x0 = 0 and, at each step, the arclength condition
 t . (X - X_k) = ds along the tangent t, so folds of cycles are passed. Every branch starts
-at a Hopf point of the linear theory, from the critical eigenvector (psi0 > 0, the cycle
+at a Hopf point of the linear theory (:func:`hopf_points`: every crossing of a complex
+pair, not only the stability boundaries), from the critical eigenvector (psi0 > 0, the cycle
 seen at its maximum of psi; the opposite tangent gives the same cycles seen at their
 minimum). Steps adapt to Newton's convergence and to the turn of the tangent. A branch
 that comes back to the trivial state (psi0 crosses 0) ends at the Hopf point where it
@@ -26,13 +27,15 @@ from scipy.optimize import brentq
 
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters
-from seesaw_ros.theory.linear import stability_boundaries, state_matrix
-from seesaw_ros.theory.orbits import N_STEPS, Model, Orbit, Shot, make_orbit
+from seesaw_ros.theory.linear import hurwitz_coefficients, stability_boundaries, state_matrix
+from seesaw_ros.theory.orbits import N_STEPS, Model, Orbit, Shot, make_orbit, periodic_orbit
 
 SPECIAL_TYPES = ("fold", "period_doubling", "torus", "hopf")
 #: Default largest step in the arclength of (psi0, w0, w0', T, U).
 MAX_STEP = 0.05
 _COS_MAX_TURN = math.cos(math.radians(10.0))
+#: Slack (in U) beyond the last step within which a branch must land at a Hopf point.
+_LANDING_DU = 1e-3
 
 
 @dataclass(frozen=True)
@@ -111,8 +114,7 @@ class Branch:
     """A branch of cycles continued from the Hopf point at ``from_hopf_u``.
 
     ``end`` says why it ends: ``"hopf"`` (back at the trivial state), ``"range"`` (left the
-    U range), ``"max_points"``, ``"diverged"`` (psi beyond 5) or ``"no convergence at U =
-    ..."``.
+    U range), ``"max_points"`` or ``"no convergence at U = ..."`` (also when psi passes 5).
     """
 
     from_hopf_u: float
@@ -140,7 +142,8 @@ class BranchSet:
     """Every branch found in ``u_range``, and the safe wind.
 
     ``safe_wind`` is the lowest U at which any stable galloping cycle exists in the range
-    (None if no stable cycle exists there).
+    (None if no stable cycle exists there). It equals ``u_range[0]`` when a stable branch
+    leaves the range at its low end: the true safe wind is then lower (widen the range).
     """
 
     branches: tuple[Branch, ...]
@@ -228,13 +231,14 @@ class _Tracer:
                 dx = np.linalg.solve(a, rhs)
             except np.linalg.LinAlgError:
                 return None
-            x = x + dx
             if np.max(np.abs(dx)) < self.tol and np.max(np.abs(res)) < 1e3 * self.tol:
-                res, jac, shot = self.system(x)
+                # Converged at x: the last update is below tol, so the shot, tangent and
+                # multipliers of x stand for those of x + dx.
                 t = self.tangent(jac, direction)
                 s, period, u = self.state(x)
                 orbit = make_orbit(self.model, s, period, u, shot)
                 return _Point(x=x, tangent=t, shot=shot, orbit=orbit), it
+            x = x + dx
         return None
 
 
@@ -275,7 +279,7 @@ def _torus_test(o: Orbit) -> float:
 
 class _Continuation:
     def __init__(self, params: ModelParameters, variant: str, u_range: tuple[float, float],
-                 hopf: list[tuple[float, float]], *, max_step: float, min_step: float,
+                 hopf: list[float], *, max_step: float, min_step: float,
                  first_step: float, n_steps: int, max_points: int, tol: float) -> None:
         self.params = params
         self.variant = variant
@@ -335,7 +339,7 @@ class _Continuation:
         return out
 
     def branch(self, k: int, used: set[int]) -> Branch:
-        u_h = self.hopf[k][0]
+        u_h = self.hopf[k]
         tr = self.tracer
         n = tr.n
         period, v, mult = _hopf_start(self.params, self.variant, u_h, tr.free)
@@ -379,12 +383,15 @@ class _Continuation:
             new, iters = r
             if new.x[0] <= 0.0:
                 landing = self._landing(cur)
-                if landing is not None:
-                    used.add(landing)
-                    u_l = self.hopf[landing][0]
-                    per, _, mult = _hopf_start(self.params, self.variant, u_l, tr.free)
-                    special.append(SpecialPoint(type="hopf", u=u_l, amplitude=0.0, period=per,
-                                                multipliers=mult, after=len(points) - 1))
+                u_l = self.hopf[landing]
+                # Zero amplitude lies on the arc of length ds, so within ds of U here.
+                if abs(u_l - o.u) > ds + _LANDING_DU:
+                    end = f"psi0 changed sign at U = {o.u:.6g} away from any Hopf point"
+                    break
+                used.add(landing)
+                per, _, mult = _hopf_start(self.params, self.variant, u_l, tr.free)
+                special.append(SpecialPoint(type="hopf", u=u_l, amplitude=0.0, period=per,
+                                            multipliers=mult, after=len(points) - 1))
                 end = "hopf"
                 break
             if not lo <= new.orbit.u <= hi:
@@ -393,7 +400,7 @@ class _Continuation:
                 if located is not None:
                     special += self._special_between(cur, located[0], located[1],
                                                      len(points) - 1)
-                    points.append(_point_record(located[0].orbit))
+                    points.append(_point_record(self._at_wind(located[0].orbit, edge)))
                 break
             special += self._special_between(cur, new, ds, len(points) - 1)
             points.append(_point_record(new.orbit))
@@ -404,12 +411,56 @@ class _Continuation:
                 ds *= 0.7
         return Branch(from_hopf_u=u_h, points=tuple(points), special=tuple(special), end=end)
 
-    def _landing(self, cur: _Point) -> int | None:
+    def _at_wind(self, near: Orbit, u: float) -> Orbit:
+        """The cycle at exactly wind ``u`` from a cycle ``near`` it (itself if Newton fails)."""
+        try:
+            return periodic_orbit(self.params, u, variant=self.variant, state0=near.state0,
+                                  period=near.period, n_steps=self.model.n_steps)
+        except TheoryError:
+            return near
+
+    def _landing(self, cur: _Point) -> int:
         """Index of the Hopf point nearest to where the branch meets the trivial state."""
-        if not self.hopf:
-            return None
-        us = [h[0] for h in self.hopf]
-        return int(np.argmin([abs(u - cur.orbit.u) for u in us]))
+        return int(np.argmin([abs(u - cur.orbit.u) for u in self.hopf]))
+
+
+def _axis_real_part(p: ModelParameters, variant: str, u: float) -> float:
+    """Re of the eigenvalue (Im > 0) nearest the imaginary axis at wind ``u``."""
+    lam = np.linalg.eigvals(state_matrix(p, u, variant=variant))
+    up = lam[lam.imag > 0.0]
+    return float(up.real[np.argmin(np.abs(up.real))]) if up.size else math.inf
+
+
+def hopf_points(p: ModelParameters, *, variant: str, u_range: tuple[float, float]
+                ) -> list[float]:
+    """Every U in ``u_range`` where a complex pair of the linearization crosses the axis.
+
+    These are the real roots of the Hurwitz determinant (a quintic in U), so they include
+    crossings of a second pair while the trivial state is already unstable, which
+    :func:`~seesaw_ros.theory.linear.stability_boundaries` (sign changes of max Re) does
+    not list. Stability boundaries are taken from that function (to 1e-12); the others
+    are polished by the secant method on Re(lambda) and kept if |Re| < 1e-9 there.
+    """
+    lo, hi = u_range
+    bounds = [b.u for b in stability_boundaries(p, u_max=hi, u_lo=max(lo, 1e-3),
+                                                variant=variant)]
+    out = list(bounds)
+    for r in np.roots(hurwitz_coefficients(p, variant=variant)[::-1]):
+        if abs(r.imag) > 1e-7 * max(1.0, abs(r)) or not lo <= r.real <= hi:
+            continue
+        u0 = float(r.real)
+        if any(abs(u0 - b) < 1e-6 for b in bounds):
+            continue
+        u1 = u0 + 1e-7
+        g0, g1 = _axis_real_part(p, variant, u0), _axis_real_part(p, variant, u1)
+        for _ in range(20):
+            if g1 == g0 or abs(g1) < 1e-15:
+                break
+            u0, u1, g0 = u1, u1 - g1 * (u1 - u0) / (g1 - g0), g1
+            g1 = _axis_real_part(p, variant, u1)
+        if abs(g1) < 1e-9 and lo <= u1 <= hi:
+            out.append(u1)
+    return sorted(out)
 
 
 def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
@@ -437,8 +488,7 @@ def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
             msg = f"{name} = {v!r} must be finite and > 0"
             raise TheoryError(msg)
     Model(params, variant, n_steps=n_steps)  # validates variant and n_steps
-    bounds = stability_boundaries(params, u_max=hi, u_lo=max(lo, 1e-3), variant=variant)
-    hopf = [(b.u, b.omega) for b in bounds]
+    hopf = hopf_points(params, variant=variant, u_range=(lo, hi))
     if not hopf:
         msg = (f"no Hopf point of the trivial state in U range [{lo:g}, {hi:g}] ({variant}): "
                "no cycle is born there; widen the range (e.g. --u-range 0:12)")
@@ -454,13 +504,14 @@ def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
         used.add(k)
         branches.append(cont.branch(k, used))
     return BranchSet(branches=tuple(branches), safe_wind=safe_wind(branches), u_range=(lo, hi),
-                     variant=variant, hopf_u=tuple(h[0] for h in hopf))
+                     variant=variant, hopf_u=tuple(hopf))
 
 
 def format_branches(bs: BranchSet) -> str:
     """Compact text: one line per branch, then its special points."""
     lo, hi = bs.u_range
-    lines = [f"  limit cycles ({bs.variant}, U in [{lo:g}, {hi:g}]):"]
+    lines = [f"  limit cycles ({bs.variant}, U in [{lo:g}, {hi:g}]), from the Hopf points "
+             + ", ".join(f"{u:.4f}" for u in bs.hopf_u) + ":"]
     for b in bs.branches:
         amps = [p.amplitude for p in b.points]
         n_st = sum(p.stable for p in b.points)
@@ -470,9 +521,11 @@ def format_branches(bs: BranchSet) -> str:
         lines += [f"      {s.type} at U = {s.u:.4f}, amplitude {s.amplitude:.4f}, "
                   f"period {s.period:.4f}" for s in b.special]
     sw = "none in range" if bs.safe_wind is None else f"{bs.safe_wind:.4f}"
+    if bs.safe_wind is not None and bs.safe_wind <= lo:
+        sw += " (a stable branch leaves the range here: widen --u-range)"
     lines.append(f"  safe wind (lowest U with a stable galloping cycle): {sw}")
     return "\n".join(lines)
 
 
 __all__ = ["Branch", "BranchSet", "CyclePoint", "SpecialPoint", "branch_nodes",
-           "format_branches", "limit_cycle_branches", "safe_wind"]
+           "format_branches", "hopf_points", "limit_cycle_branches", "safe_wind"]

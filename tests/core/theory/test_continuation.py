@@ -13,7 +13,7 @@ from seesaw_ros.theory.asymptotic import amplitude_no_absorber
 from seesaw_ros.theory.continuation import limit_cycle_branches
 from seesaw_ros.theory.direct import settled_amplitude
 from seesaw_ros.theory.linear import stability_boundaries
-from seesaw_ros.theory.orbits import Model
+from seesaw_ros.theory.orbits import Model, periodic_orbit
 
 Q1000 = ModelParameters(q=1.0)
 Q1022 = ModelParameters(q=1.022)
@@ -36,15 +36,16 @@ def _nearest(bs, u):
 
 
 def _check_against_simulation(p, bs, winds, variant="full"):
-    """Each U: two runs, from 0.7 and 1.3 times a state on the cycle, settle within 0.5 %.
+    """Each U: three runs, from 0.4, 0.7 and 1.3 times a state on the cycle, settle within 0.5 %.
 
-    The run lasts 8 e-folds of the slowest multiplier, ln|mu|/T, and at least 4000 tau.
+    The run lasts 12 e-folds of the slowest multiplier, ln|mu|/T, and at least 4000 tau: from
+    0.4 times the cycle the approach starts slower than the linearized rate.
     """
     for u in winds:
         (amp,) = bs.stable_amplitudes_at(u)
         q = _nearest(bs, u)
-        dwell = max(8.0 * q.period / -math.log(q.max_multiplier), 4000.0)
-        for f in (0.7, 1.3):
+        dwell = max(12.0 * q.period / -math.log(q.max_multiplier), 4000.0)
+        for f in (0.4, 0.7, 1.3):
             s = settled_amplitude(p, u, state0=np.multiply(q.state0, f), duration=dwell,
                                   variant=variant)
             assert s.status == "ok"
@@ -53,13 +54,19 @@ def _check_against_simulation(p, bs, winds, variant="full"):
 
 def test_preset_1022_branch_matches_simulation(preset_1022):
     """Q = 1.022 (eta7 = eta1/eta3): six winds across 4.1-5.9, both sides of the peak."""
-    _check_against_simulation(Q1022, preset_1022, [4.2, 4.5, 4.9, 5.3, 5.6, 5.85])
+    _check_against_simulation(Q1022, preset_1022, [4.3, 4.6, 4.9, 5.3, 5.6, 5.8])
 
 
 def test_q1_branch_matches_simulation():
     """Q = 1: the branch born at 5.463, six winds up to 9."""
     bs = limit_cycle_branches(Q1000, u_range=(5.0, 9.0))
     _check_against_simulation(Q1000, bs, [5.6, 6.0, 6.5, 7.0, 8.0, 9.0])
+
+
+def test_reduced_branch_matches_simulation():
+    """The reduced model (3.29)-(3.30) at Q = 1.022: three winds of its first branch."""
+    bs = limit_cycle_branches(Q1022, variant="reduced", u_range=(3.0, 7.0))
+    _check_against_simulation(Q1022, bs, [4.3, 5.0, 5.7], variant="reduced")
 
 
 def test_no_absorber_branch_matches_simulation_and_a0():
@@ -97,6 +104,12 @@ def test_eta7_0_fold(eta7_0):
     assert finer.folds()[0].u == pytest.approx(fold.u, abs=1e-5)
     (b,) = eta7_0.branches
     assert [s.type for s in b.special] == ["hopf", "fold", "hopf"]
+    # Independently, at fixed U: cycles exist 2e-5 below the fold and none 2e-5 above it.
+    q = min(b.points, key=lambda q: abs(q.u - fold.u) + abs(q.amplitude - fold.amplitude))
+    below = periodic_orbit(Q1022_ETA7_0, fold.u - 2e-5, state0=q.state0, period=q.period)
+    assert below.amplitude == pytest.approx(fold.amplitude, abs=2e-3)
+    with pytest.raises(TheoryError, match="did not converge"):
+        periodic_orbit(Q1022_ETA7_0, fold.u + 2e-5, state0=q.state0, period=q.period)
     assert len(eta7_0.stable_amplitudes_at(6.2)) == 1
     assert eta7_0.stable_amplitudes_at(fold.u + 1e-3) == []
 
@@ -162,3 +175,80 @@ def test_bad_input():
         limit_cycle_branches(Q1022, u_range=(5.0, 4.0))
     with pytest.raises(TheoryError, match="variant 'linear'"):
         limit_cycle_branches(Q1022, variant="linear")
+
+
+LOW_DAMPING = ModelParameters(q=1.02, beta2=0.01)
+
+
+@pytest.fixture(scope="module")
+def low_damping():
+    return limit_cycle_branches(LOW_DAMPING, u_range=(7.0, 9.0), max_step=0.1)
+
+
+def test_hopf_points_beyond_the_stability_boundaries(low_damping):
+    """beta2 = 0.01: the trivial state is unstable on all of [7, 9], yet a second pair
+    crosses the axis at two winds; both start or end branches."""
+    assert stability_boundaries(LOW_DAMPING, u_max=9.0, u_lo=7.0) == ()
+    assert low_damping.hopf_u == pytest.approx((7.29648, 7.64183), abs=1e-5)
+    from seesaw_ros.theory.continuation import _axis_real_part
+
+    for u in low_damping.hopf_u:
+        assert abs(_axis_real_part(LOW_DAMPING, "full", u)) < 1e-9
+    assert [b.from_hopf_u for b in low_damping.branches] == list(low_damping.hopf_u)
+
+
+def _separation_rate(p, u, cycle, perturbed, duration, window):
+    """Growth rate per tau of the windowed maximum of |w - w_cycle| between two runs."""
+    from seesaw_ros.model.simulator import Simulator, SimulatorOptions
+    from seesaw_ros.wind.schedule import WindSchedule
+
+    runs = [Simulator(p, options=SimulatorOptions(sample_rate=4.0),
+                      schedule=WindSchedule.constant(u), initial=np.asarray(x, float)
+                      ).run(duration) for x in (cycle, perturbed)]
+    t = runs[0].column("t")
+    sep = np.abs(runs[1].column("w") - runs[0].column("w"))
+    edges = np.arange(0.1 * duration, duration - window, window)
+    mx = [sep[(t >= a) & (t < a + window)].max() for a in edges]
+    return np.polyfit(edges + 0.5 * window, np.log(mx), 1)[0]
+
+
+def test_torus_point(low_damping):
+    """The branch from 7.296 is unstable by a complex pair (the trivial state's other pair)
+    until a torus point near 8.42, located where that pair has |mu| = 1 (1e-6); in direct
+    simulation a small deviation from the cycle along the pair's eigenvector grows (U = 8.0)
+    or decays (U = 8.8) at ln|mu|/T (5 %)."""
+    b = low_damping.branches[0]
+    (torus,) = [s for s in b.special if s.type == "torus"]
+    assert 8.3 < torus.u < 8.5
+    assert min(abs(abs(m) - 1.0) for m in torus.multipliers if m.imag > 0) < 1e-6
+    assert b.stable_amplitudes_at(torus.u - 0.01) == []
+    assert len(b.stable_amplitudes_at(torus.u + 0.01)) == 1
+    for u in (8.0, 8.8):
+        q = min(b.points, key=lambda q: abs(q.u - u))
+        o = periodic_orbit(LOW_DAMPING, q.u, state0=q.state0, period=q.period)
+        (mu,) = [m for m in o.multipliers if m.imag > 0]
+        expected = math.log(abs(mu)) / o.period
+        # Perturb along the pair's eigenvector of the monodromy, so it alone is excited.
+        lam, vec = np.linalg.eig(Model(LOW_DAMPING).shoot(o.state0, o.period, q.u).monodromy)
+        v = vec[:, np.argmin(np.abs(lam - mu))]
+        x0 = np.asarray(o.state0) + 1e-4 * np.real(v) / np.abs(v).max()
+        rate = _separation_rate(LOW_DAMPING, q.u, o.state0, x0, 4.0 / abs(expected), 400.0)
+        assert rate == pytest.approx(expected, rel=0.05)
+
+
+@pytest.mark.slow
+def test_multiplier_next_to_the_subcritical_hopf_point():
+    """eta7 = 0, the unstable cycle at U ~ 5.970 (amplitude 0.055) has mu = 1 + 9.7e-5: in
+    direct simulation a deviation along its eigenvector grows at ln(mu)/T = 1.56e-5 /tau
+    (3 %; measured 1.5 % low, the deviation reaching 1e-2 of the amplitude by the end)."""
+    (b,) = limit_cycle_branches(Q1022_ETA7_0, u_range=(5.9, 6.8)).branches
+    q = min((q for q in b.points if not q.stable), key=lambda q: abs(q.max_multiplier - 1.0001))
+    o = periodic_orbit(Q1022_ETA7_0, q.u, state0=q.state0, period=q.period)
+    mu = o.multipliers[0]
+    assert mu.imag == 0.0 and 5e-5 < mu.real - 1.0 < 2e-4
+    expected = math.log(mu.real) / o.period
+    lam, vec = np.linalg.eig(Model(Q1022_ETA7_0).shoot(o.state0, o.period, q.u).monodromy)
+    v = np.real(vec[:, np.argmin(np.abs(lam - mu))])
+    x0 = np.asarray(o.state0) + 1e-4 * v / np.abs(v).max()
+    rate = _separation_rate(Q1022_ETA7_0, q.u, o.state0, x0, 4.0 / expected, 4000.0)
+    assert rate == pytest.approx(expected, rel=0.03)
