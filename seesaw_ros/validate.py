@@ -65,8 +65,20 @@ def _schedule(data: dict[str, Any]) -> None:
     WindSchedule.from_dict(data)
 
 
+def _sim_status(data: dict[str, Any]) -> None:
+    settled = data.get("settled")
+    if settled is None:
+        return
+    if (not isinstance(settled, list) or len(settled) != 2
+            or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                       and math.isfinite(x) for x in settled)):
+        msg = f"'settled' must be [t0, t] (two finite numbers), got {_show(repr(settled))}"
+        raise ValueError(msg)
+
+
 #: Whole-payload checks beyond the keys, per topic: raise on a bad payload.
-_PAYLOAD_CHECKS: dict[str, Callable[[dict[str, Any]], None]] = {"wind/schedule": _schedule}
+_PAYLOAD_CHECKS: dict[str, Callable[[dict[str, Any]], None]] = {
+    "wind/schedule": _schedule, "simulator/status": _sim_status}
 
 
 def json_object(topic: str, text: Any) -> dict[str, Any]:

@@ -11,6 +11,9 @@ Three tables per run:
    against the asymptotic critical wind (which predicts one onset and no
    re-stabilization).
 
+A fourth check, the ``limit_cycle`` verdict, puts the saturated amplitudes and measured
+collapses against the continued branches of limit cycles (:mod:`.limit_cycle`).
+
 A boundary located by 'plateau_sigma_interp' agrees when it is within ``boundary_u`` of
 theory. One located by 'amplitude_collapse' is only bracketed (galloping was lost
 somewhere between two plateaus, possibly late: the cycle decays slowly), so it agrees
@@ -26,6 +29,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from seesaw_ros.analysis.boundary import kind_along_u
+from seesaw_ros.compare.limit_cycle import CycleComparison, compare_cycles, cycle_verdict_parts
 from seesaw_ros.compare.load import RunData
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters
@@ -34,7 +39,7 @@ from seesaw_ros.theory.linear import (
     DESTABILIZING, RESTABILIZING, Boundary, check_variant, growth_rates, stability_boundaries,
 )
 
-THEORIES = ("linear", "asymptotic")
+THEORIES = ("linear", "asymptotic", "limit_cycle")
 AGREES, DISAGREES, UNTESTED = "agrees", "disagrees", "untested"
 _KIND_DIRECTION = {"onset": DESTABILIZING, "restabilization": RESTABILIZING}
 
@@ -49,12 +54,15 @@ class Tolerances:
         sigma_abs: ... or this absolute one in 1/tau, whichever is larger (rates near a
             boundary are near 0, where a relative tolerance means nothing).
         amplitude_rel: relative tolerance of a saturated amplitude.
+        cycle_amplitude_rel: relative tolerance of a saturated amplitude against the
+            continued stable cycle (a settled plateau is within about 0.5 % of it).
     """
 
     boundary_u: float = 0.1
     sigma_rel: float = 0.10
     sigma_abs: float = 1e-5
     amplitude_rel: float = 0.02
+    cycle_amplitude_rel: float = 0.01
 
     def __post_init__(self) -> None:
         for name, v in asdict(self).items():
@@ -71,7 +79,9 @@ class Tolerances:
         """The tolerances in words."""
         return (f"boundaries within ±{self.boundary_u:g} in U, growth rates within "
                 f"{100 * self.sigma_rel:g} % or {self.sigma_abs:g} /tau, saturated amplitudes "
-                f"within {100 * self.amplitude_rel:g} %")
+                f"within {100 * self.amplitude_rel:g} % (slow flow) and "
+                f"{100 * self.cycle_amplitude_rel:g} % (continued cycles), collapses within "
+                "one level spacing of a fold")
 
 
 class AmplitudeRow(NamedTuple):
@@ -156,7 +166,7 @@ class Verdict(NamedTuple):
     """Whether one theory agrees with one run (or all runs).
 
     Attributes:
-        theory: 'linear' or 'asymptotic'.
+        theory: 'linear', 'asymptotic' or 'limit_cycle'.
         status: 'agrees', 'disagrees' or 'untested' (nothing to compare).
         summary: one sentence with the numbers.
         details: one line per failed check, then notes.
@@ -191,6 +201,7 @@ class RunComparison(NamedTuple):
     growth: tuple[GrowthRow, ...]
     boundaries: tuple[BoundaryRow, ...]
     verdicts: dict[str, Verdict]
+    cycles: CycleComparison
 
 
 # --- the predictions -------------------------------------------------------------------
@@ -295,9 +306,10 @@ def boundary_rows(run: RunData, theory: TheoryCurves, tol: Tolerances
     """Located boundaries against the nearest linear one of the same kind and U_crit."""
     out = []
     for b in run.boundaries:
-        same = [t.u for t in theory.boundaries if t.direction == _KIND_DIRECTION.get(b.kind)]
+        u_kind = kind_along_u(b.kind, b.direction)
+        same = [t.u for t in theory.boundaries if t.direction == _KIND_DIRECTION.get(u_kind)]
         lin = min(same, key=lambda x: abs(x - b.u)) if same else math.nan
-        asym = theory.critical_u if b.kind == "onset" else math.nan
+        asym = theory.critical_u if u_kind == "onset" else math.nan
         out.append(BoundaryRow(
             b.u, b.direction, b.kind, b.method, b.u_lo, b.u_hi, b.u_stderr, lin, b.u - lin,
             _bracket_ok(b.u, b.method, b.u_lo, b.u_hi, lin, tol), asym, b.u - asym,
@@ -362,7 +374,11 @@ def _boundary_line(r: BoundaryRow, theory_u: float, name: str) -> str:
 
 def linear_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[BoundaryRow],
                    rows_g: Sequence[GrowthRow], tol: Tolerances) -> Verdict:
-    """Linear theory: every located boundary and every linear growth rate."""
+    """Linear theory: every located boundary and every linear growth rate.
+
+    A collapse (fold of cycles) is no linear boundary; the limit-cycle verdict judges it.
+    """
+    rows_b = [r for r in rows_b if r.kind != "collapse"]
     fails = [_boundary_line(r, r.linear_u, "linear theory") for r in rows_b
              if not r.agrees_linear]
     fails += [f"growth rate at {_where(r.u, r.leg)}: measured {r.sigma:.4g} /tau, linear "
@@ -401,7 +417,8 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
     checked = 0
     uc = theory.critical_u
     lin_first = next((t.u for t in theory.boundaries if t.direction == DESTABILIZING), math.nan)
-    onsets = sorted((r for r in rows_b if r.kind == "onset"),
+    rows_b = [r for r in rows_b if r.kind != "collapse"]
+    onsets = sorted((r for r in rows_b if kind_along_u(r.kind, r.direction) == "onset"),
                     key=lambda r: (r.method != "plateau_sigma_interp", r.u))
     lo, hi = _wind_range(run)
     if onsets:
@@ -419,7 +436,7 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
         checked += 1
         fails.append(f"asymptotic theory predicts onset at U={uc:.4f}, inside the run's winds "
                      f"{lo:g}..{hi:g}, but no onset was located")
-    restab = [r for r in rows_b if r.kind == "restabilization"]
+    restab = [r for r in rows_b if kind_along_u(r.kind, r.direction) == "restabilization"]
     if restab:
         checked += 1
         us = ", ".join(f"{r.u:.4f} ({r.direction})" for r in restab)
@@ -461,19 +478,34 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
             parts.append(f"{len(compared)} saturated amplitudes within "
                          f"{100 * tol.amplitude_rel:g} % of {label} (largest "
                          f"{100 * abs(w.rel_diff):.2f} % at U={w.u:g})")
+    return _checked_verdict("asymptotic", "asymptotic theory", fails, parts, checked,
+                            "nothing in the run's range to compare")
+
+
+def _checked_verdict(theory: str, name: str, fails: list[str], parts: list[str],
+                     checked: int, untested: str) -> Verdict:
+    """The verdict of ``checked`` checks with these failures and agreements."""
     status = _status(fails, checked)
     if status == AGREES:
-        summary = "asymptotic theory agrees: " + "; ".join(parts)
+        summary = f"{name} agree{'s' if name.endswith('theory') else ''}: " + "; ".join(parts)
     elif status == DISAGREES:
-        summary = "asymptotic theory disagrees: " + fails[0]
+        summary = f"{name} disagree{'s' if name.endswith('theory') else ''}: " + fails[0]
     else:
-        summary = "asymptotic theory untested (nothing in the run's range to compare)"
-    return Verdict("asymptotic", status, summary, tuple(fails) + tuple(
-        f"agrees: {p}" for p in parts))
+        summary = f"{name} untested ({untested})"
+    return Verdict(theory, status, summary, tuple(fails) + tuple(f"agrees: {p}" for p in parts))
+
+
+def limit_cycle_verdict(cc: CycleComparison, tol: Tolerances) -> Verdict:
+    """Continued cycles: saturated amplitudes and collapses (see :mod:`.limit_cycle`)."""
+    fails, parts, checked = cycle_verdict_parts(cc, tol.cycle_amplitude_rel)
+    if not checked:
+        why, parts = (parts[0] if parts else "no saturated plateau or collapse"), []
+    return _checked_verdict("limit_cycle", "limit cycles", fails, parts, checked,
+                            why if not checked else "")
 
 
 def compare_run(run: RunData, *, tolerances: Tolerances | None = None) -> RunComparison:
-    """The three tables and both verdicts for one run.
+    """The tables and the three verdicts for one run.
 
     Raises:
         TheoryError: the run's variant is unknown or its parameters break the theory.
@@ -487,7 +519,9 @@ def compare_run(run: RunData, *, tolerances: Tolerances | None = None) -> RunCom
         "linear": linear_verdict(run, theory, rows_b, rows_g, tol),
         "asymptotic": asymptotic_verdict(run, theory, rows_b, rows_g, rows_a, tol),
     }
-    return RunComparison(run, theory, rows_a, rows_g, rows_b, verdicts)
+    cycles = compare_cycles(run, run.boundaries, rel_tol=tol.cycle_amplitude_rel)
+    verdicts["limit_cycle"] = limit_cycle_verdict(cycles, tol)
+    return RunComparison(run, theory, rows_a, rows_g, rows_b, verdicts, cycles)
 
 
 def overall_verdict(theory: str, comparisons: Sequence[RunComparison]) -> Verdict:

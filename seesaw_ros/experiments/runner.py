@@ -138,6 +138,8 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
 
     Returns:
         JSON-ready result: ``bag``, ``onsets``, ``plateaus``, ``theory``, ``verdict``,
+        ``limit_cycle``, ``tau`` (the planned end) and ``tau_run`` (where it ended: earlier
+        when levels settled),
         ``report``, ``plots``, ``live`` (the analysis node's events and plateaus as
         received), ``cross_check``, ``exit_codes``, ``wall_seconds`` and ``timings``.
 
@@ -377,9 +379,11 @@ def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], 
         "onsets": [strip(r) for r in doc["onsets"]],
         "plateaus": [strip(r) for r in doc["plateaus"]],
         "transitions": [strip(r) for r in doc["transitions"]],
+        "limit_cycle": {k: [strip(r) for r in v] for k, v in doc["limit_cycle"].items()},
         "theory": {"boundaries": [strip(b) for b in doc["theory"]["boundaries"]],
                    "asymptotic_critical_u":
-                       doc["theory"]["per_bag"][bag_doc["name"]]["critical_u"]},
+                       doc["theory"]["per_bag"][bag_doc["name"]]["critical_u"],
+                   "limit_cycles": doc["theory"]["per_bag"][bag_doc["name"]]["limit_cycles"]},
         "verdict": doc["verdict"],
         "cross_check": bag_doc["cross_check"],
         "report": doc["report"],
@@ -387,6 +391,7 @@ def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], 
         "live": {"events": live["events"], "plateaus": live["plateaus"]},
         "levels": live["levels"],
         "tau": live["end"],
+        "tau_run": live["sim_status"]["t"] if live.get("sim_status") else None,
         "ended_by": live["ended_by"],
         "exit_codes": codes,
         "wall_seconds": wall,

@@ -20,6 +20,7 @@ from seesaw_ros.nodes.common import (
 from seesaw_ros.validate import finite_number
 from seesaw_ros.wind.commands import command_id, command_schedule, describe, parse_command
 from seesaw_ros.wind.profiles import U_MAX
+from seesaw_ros.wind.profiles import after_settled
 from seesaw_ros.wind.schedule import WindSchedule
 
 
@@ -78,6 +79,7 @@ class WindNode(Node):
         self.sim_idle_at: float | None = None
         self.u_applied = 0.0
         self.name: str | None = None
+        self.profile = None
         self.schedule: WindSchedule | None = None
         self.level = -1
         self.finished = True
@@ -106,7 +108,24 @@ class WindNode(Node):
         t = float(st["t"])
         self.sim_state = (st["state"], t)
         self.sim_idle_at = t if st["state"] == "idle" else None
+        if st.get("settled"):
+            self._on_settled(*map(float, st["settled"]))
         self._advance_clock(t)
+
+    def _on_settled(self, t0: float, at: float) -> None:
+        """The simulator found the level started at ``t0`` settled at ``at``: end it there.
+
+        The later levels move earlier by what the level did not use of its dwell; the
+        simulator waits at ``at`` for exactly this schedule. Repeated reports change nothing.
+        """
+        new = None if self.schedule is None else after_settled(self.schedule, self.profile,
+                                                                   t0, at)
+        if new is None:
+            return
+        self.schedule = new
+        self.end = self.schedule.end
+        self.horizon = min(self.horizon, self.end)
+        self._publish_schedule()
 
     def _on_command(self, msg: String) -> None:
         cid = command_id(msg.data) or next(self._ids)
@@ -161,6 +180,7 @@ class WindNode(Node):
         self.end = max(end, new.end) if math.isfinite(end) else math.inf
         self.level = -1
         self.name = cmd.name if cmd.action == "start" else None
+        self.profile = cmd.profile
         self.finished = cmd.action == "stop"
         self.id = cid
         self._publish_schedule()

@@ -13,7 +13,8 @@ from seesaw_ros.model.parameters import preset
 from seesaw_ros.theory.linear import stability_boundaries
 from seesaw_ros.theory.optimum import optimal_tuning
 
-SHIPPED = ("absorber-q1", "no-absorber", "optimal-tuning", "restabilization")
+SHIPPED = ("absorber-q1", "galloping-branch", "hysteresis", "no-absorber", "optimal-tuning",
+           "restabilization")
 
 GOOD = """\
 description: a user's own experiment
@@ -45,7 +46,10 @@ def test_every_shipped_experiment_loads(name):
     assert spec.description
     assert spec.profile.kick != 0.0
     assert spec.storage == "mcap" and spec.compression == "zstd"
-    assert spec.analysis == AnalysisSettings()
+    # The settling experiments count a plateau as saturated only when it is as flat as a
+    # settled level; every other shipped experiment uses the defaults.
+    flat = {"saturation_rate_max": 1e-6} if spec.profile.settle is not None else {}
+    assert spec.analysis == AnalysisSettings().replace(**flat)
     assert spec.command()["profile"] == spec.profile.to_dict()
 
 
@@ -159,7 +163,8 @@ def test_a_bad_file_names_the_key(tmp_path, case):
 
 def test_unknown_name_and_missing_file():
     with pytest.raises(ExperimentError, match=r"unknown experiment 'nope' \(shipped: "
-                                              r"absorber-q1, no-absorber"):
+                                              r"absorber-q1, galloping-branch, hysteresis, "
+                                              r"no-absorber"):
         load_experiment("nope")
     with pytest.raises(ExperimentError, match=r"experiment file '/no/such\.yaml' does not exist"):
         load_experiment("/no/such.yaml")
@@ -177,3 +182,14 @@ def test_amplitude_thresholds_given_together_are_checked_together(tmp_path):
     with pytest.raises(ExperimentError, match=r"alone\.yaml: analysis\.amplitude_off: "
                                               r".*amplitude_off < amplitude_on"):
         load_experiment(alone)
+
+
+def test_initial_state_goes_into_the_command_and_bad_ones_name_the_key(tmp_path):
+    """wind.initial is validated with its path and sent with the start command."""
+    good = GOOD.replace("wind:\n", "wind:\n  initial: {psi: 0.05, w: 0.9}\n")
+    spec = load_experiment(_write(tmp_path, good))
+    assert spec.initial == (0.05, 0.0, 0.9, 0.0)
+    assert spec.command()["initial"] == {"psi": 0.05, "dpsi": 0.0, "w": 0.9, "dw": 0.0}
+    bad = GOOD.replace("wind:\n", "wind:\n  initial: {psi: 3}\n")
+    with pytest.raises(ExperimentError, match=r"^mine\.yaml: wind\.initial\.psi must be a finite"):
+        load_experiment(_write(tmp_path, bad))
