@@ -1,4 +1,5 @@
-"""``seesaw-rig theory``: linear boundaries, asymptotic critical wind, optimum tuning."""
+"""``seesaw-rig theory``: linear boundaries, asymptotic critical wind, optimum tuning, the
+(Q, U) map."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ import argparse
 import json
 
 from seesaw_ros.cli.options import add_model_arguments, model_parameters
+from seesaw_ros.cli.theory_map import add_map_arguments, extend_summary, run_map, wants_map
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -16,6 +18,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--optimum", action="store_true",
                    help="also search (Q, beta2) for the highest first instability")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_map_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -23,7 +26,10 @@ def run(args: argparse.Namespace) -> int:
     """Print the theory summary."""
     from seesaw_ros.theory.summary import format_summary, theory_summary
 
-    d = theory_summary(model_parameters(args), u_max=args.u_max, variant=args.variant,
-                       optimum=args.optimum)
-    print(json.dumps(d) if args.json else format_summary(d))
+    p = model_parameters(args)
+    if wants_map(args):
+        return run_map(args, p)
+    d = theory_summary(p, u_max=args.u_max, variant=args.variant, optimum=args.optimum)
+    extra = extend_summary(args, p, d)
+    print(json.dumps(d) if args.json else "\n".join(filter(None, [format_summary(d), extra])))
     return 0

@@ -38,10 +38,12 @@ from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.theory.linear import (
     check_variant,
     growth_rate,
+    growth_rates,
     hurwitz_coefficients,
     instability_bound,
     state_matrix,
 )
+from seesaw_ros.theory.continuation import BranchSet, limit_cycle_branches
 from seesaw_ros.theory.optimum import first_instability, grid_then_golden_max
 
 #: Default tolerance band of a real absorber: Q +- 0.5 %, beta2 +- 10 %.
@@ -549,3 +551,440 @@ def robust_tuning(p: ModelParameters, *, q_tol: float = Q_TOL, beta2_tol: float 
     worst = worst_case(tuned, q_tol=q_tol, beta2_tol=beta2_tol, n=n_band)
     return RobustTuning(q=q, beta2=beta2, u=u, worst=worst, q_tol=q_tol,
                         beta2_tol=beta2_tol, criterion="first_instability")
+
+
+# --- the nonlinear picture: folds of cycles, safe wind, the shaded map -------------------
+
+#: Continuation options for the map and the safe-wind searches: coarser than the defaults
+#: of :func:`~seesaw_ros.theory.continuation.limit_cycle_branches` (folds are still
+#: located by Brent's method on the arc, so their U does not depend on the step).
+MAP_OPTIONS: dict[str, Any] = {"max_step": 0.2, "n_steps": 128}
+
+#: Steepest dU/dQ allowed when a fold curve is followed from one Q to the next; fold
+#: curves near the window birth rise at about 1300 per unit Q (eta7 = 0, beta2 = 0.028).
+FOLD_SLOPE = 3000.0
+
+#: Region codes of :attr:`StabilityMap.region`.
+REGIONS = ("rest", "both", "galloping", "unknown")
+REST, BOTH, GALLOPING, UNKNOWN = range(4)
+
+
+def branch_set(p: ModelParameters, *, u_range: tuple[float, float] = (0.0, 12.0),
+               variant: str = "full", options: dict[str, Any] | None = None) -> BranchSet:
+    """Limit-cycle branches of ``p`` with :data:`MAP_OPTIONS` unless ``options`` are given."""
+    return limit_cycle_branches(p, variant=variant, u_range=u_range,
+                                **(MAP_OPTIONS if options is None else options))
+
+
+def galloping_wind(p: ModelParameters, branches: BranchSet, *, variant: str = "full") -> float:
+    """Safe wind as a design number: the lowest U at which the seesaw can gallop.
+
+    That is the lowest U with a stable cycle (``branches.safe_wind``) or, if lower, the
+    first instability of the trivial state (above it the seesaw gallops whether or not a
+    stable cycle was found). It is at most the first instability, and below it where a
+    fold carries a stable branch below the first Hopf point.
+    """
+    first = first_instability(p, variant=variant)
+    u_c = first.u if first is not None else math.inf
+    return min(u_c, math.inf if branches.safe_wind is None else branches.safe_wind)
+
+
+def safe_wind(p: ModelParameters, *, u_range: tuple[float, float] = (0.0, 12.0),
+              variant: str = "full", options: dict[str, Any] | None = None) -> float:
+    """:func:`galloping_wind` of ``p`` from its branches over ``u_range``.
+
+    Branches born at Hopf points above ``u_range`` are not followed, so a fold of one of
+    them that reaches below the range's top is missed.
+    """
+    return galloping_wind(p, branch_set(p, u_range=u_range, variant=variant, options=options),
+                          variant=variant)
+
+
+@dataclass(frozen=True)
+class FoldCurve:
+    """Folds of cycles (LPC) followed over Q: one point per Q of the map grid."""
+
+    q: tuple[float, ...]
+    u: tuple[float, ...]
+    amplitude: tuple[float, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain, JSON-ready mapping."""
+        return {"q": list(self.q), "u": list(self.u), "amplitude": list(self.amplitude)}
+
+
+def _fold_curves(qs: list[float], folds: list[list[tuple[float, float]]], du_max: float
+                 ) -> list[FoldCurve]:
+    """Join the folds (u, amplitude) of neighbouring Q into curves.
+
+    Each open curve predicts its next U by linear extrapolation from its last two points;
+    folds are matched to the nearest prediction within ``du_max`` plus
+    :data:`FOLD_SLOPE` times the step in Q (plus the last step's change in U), and an
+    unmatched fold starts a curve.
+    """
+    open_: list[list[tuple[float, float, float]]] = []
+    done: list[list[tuple[float, float, float]]] = []
+
+    def predict(c: list[tuple[float, float, float]], q: float) -> tuple[float, float]:
+        tol = du_max + FOLD_SLOPE * abs(q - c[-1][0])
+        if len(c) < 2:
+            return c[-1][1], tol
+        (q0, u0, _), (q1, u1, _) = c[-2], c[-1]
+        slope = (u1 - u0) / (q1 - q0)
+        return u1 + slope * (q - q1), tol + abs(u1 - u0)
+
+    for q, here in zip(qs, folds):
+        pairs = []
+        for i, c in enumerate(open_):
+            guess, tol = predict(c, q)
+            pairs += [(abs(guess - u), tol, i, j) for j, (u, _) in enumerate(here)]
+        used_c: set[int] = set()
+        used_f: set[int] = set()
+        for d, tol, i, j in sorted(pairs):
+            if d <= tol and i not in used_c and j not in used_f:
+                open_[i].append((q, *here[j]))
+                used_c.add(i)
+                used_f.add(j)
+        done += [c for i, c in enumerate(open_) if i not in used_c]
+        open_ = [c for i, c in enumerate(open_) if i in used_c]
+        open_ += [[(q, *f)] for j, f in enumerate(here) if j not in used_f]
+    done += open_
+    return [FoldCurve(q=tuple(c[0] for c in pts), u=tuple(c[1] for c in pts),
+                      amplitude=tuple(c[2] for c in pts))
+            for pts in sorted(done, key=lambda c: (c[0][0], c[0][1]))]
+
+
+def map_q_grid(hopf: HopfCurves, n_q: int) -> list[float]:
+    """``n_q`` values of Q: half evenly over the range, half evenly inside the span of the
+    turns of the Hopf curves (where three boundaries exist and folds live), merged. The
+    turns themselves (double Hopf roots, where no branch can start) are left out."""
+    lo, hi = hopf.q_range
+    tq = [t.q for t in hopf.turns]
+    if not tq or n_q < 6:
+        return [float(q) for q in np.linspace(lo, hi, n_q)]
+    a, b = max(lo, min(tq)), min(hi, max(tq))
+    if not b > a:
+        a, b = max(lo, a - 0.05 * (hi - lo)), min(hi, b + 0.05 * (hi - lo))
+    n_w = n_q // 2
+    qs = np.unique(np.r_[np.linspace(lo, hi, n_q - n_w), np.linspace(a, b, n_w + 2)[1:-1]])
+    far = np.min(np.abs(qs[:, None] - np.asarray(tq)[None, :]), axis=1) > 1e-6 * (hi - lo)
+    qs = qs[far]
+    return [float(q) for q in qs]
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    """The (Q, U) stability map at one beta2.
+
+    ``region[i][j]`` is the code (index into :data:`REGIONS`) at Q = ``q[i]``,
+    U = ``u[j]``: ``rest`` (trivial state stable, no stable cycle), ``both`` (trivial state
+    stable and a stable cycle: hysteresis), ``galloping`` (trivial state unstable),
+    ``unknown`` (trivial state stable but the branches could not be computed at that Q,
+    see ``failures``). ``safe_wind[i]`` is :func:`galloping_wind` at ``q[i]`` (``None``
+    where the branches failed), ``first_instability[i]`` the linear U_c.
+    """
+
+    hopf: HopfCurves
+    folds: tuple[FoldCurve, ...]
+    q: tuple[float, ...]
+    u: tuple[float, ...]
+    region: tuple[tuple[int, ...], ...]
+    safe_wind: tuple[float | None, ...]
+    first_instability: tuple[float, ...]
+    u_range: tuple[float, float]
+    variant: str
+    failures: tuple[tuple[float, str], ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain, JSON-ready mapping (region as codes with their legend)."""
+        return {"hopf": self.hopf.to_dict(), "folds": [f.to_dict() for f in self.folds],
+                "q": list(self.q), "u": list(self.u), "regions": list(REGIONS),
+                "region": [list(r) for r in self.region], "safe_wind": list(self.safe_wind),
+                "first_instability": list(self.first_instability),
+                "u_range": list(self.u_range), "variant": self.variant,
+                "failures": [{"q": q, "error": e} for q, e in self.failures]}
+
+
+def trivial_unstable(p: ModelParameters, qs: np.ndarray, us: np.ndarray, *,
+                     variant: str = "full") -> np.ndarray:
+    """Boolean array [i, j]: the trivial state is unstable at Q = qs[i], U = us[j]."""
+    return np.array([growth_rates(_tuned(p, float(q)), us, variant=variant).sigma >= 0.0
+                     for q in qs])
+
+
+def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1.05),
+                  n_q: int = 36, u_range: tuple[float, float] = (0.0, 12.0), n_u: int = 241,
+                  variant: str = "full", options: dict[str, Any] | None = None
+                  ) -> StabilityMap:
+    """Hopf curves, fold-of-cycles curves and rest/both/galloping shading in (Q, U).
+
+    The limit-cycle branches are continued at the ``n_q`` values of :func:`map_q_grid`
+    (with :data:`MAP_OPTIONS` unless ``options`` are given); their folds, joined over Q, are the
+    fold curves, and between the Hopf and fold curves lies the region where rest and
+    galloping coexist. A Q at which the continuation fails is listed in ``failures``.
+
+    Raises:
+        TheoryError: as :func:`hopf_curves`; on bad ``n_q``, ``n_u`` or ``u_range``.
+    """
+    hopf = hopf_curves(p, q_range=q_range, variant=variant)
+    lo, hi = hopf.q_range
+    for name, n in (("n_q", n_q), ("n_u", n_u)):
+        if int(n) != n or n < 2:
+            msg = f"{name} = {n!r} must be an integer >= 2"
+            raise TheoryError(msg)
+    u_lo, u_hi = (float(x) for x in u_range)
+    if not (math.isfinite(u_lo) and math.isfinite(u_hi) and 0.0 <= u_lo < u_hi):
+        msg = f"u_range = {u_range!r} must be two finite winds 0 <= LO < HI"
+        raise TheoryError(msg)
+    qs = map_q_grid(hopf, int(n_q))
+    us = np.linspace(u_lo, u_hi, int(n_u))
+    folds: list[list[tuple[float, float]]] = []
+    regions, safe, firsts, failures = [], [], [], []
+    for q in qs:
+        pq = _tuned(p, q)
+        trivial_stable = ~trivial_unstable(p, np.array([q]), us, variant=variant)[0]
+        first = first_instability(pq, variant=variant)
+        firsts.append(first.u if first is not None else math.inf)
+        try:
+            bs = branch_set(pq, u_range=(u_lo, u_hi), variant=variant, options=options)
+        except TheoryError as exc:
+            failures.append((q, str(exc)))
+            folds.append([])
+            safe.append(None)
+            regions.append(tuple((UNKNOWN if s else GALLOPING)
+                                 for s in trivial_stable))
+            continue
+        folds.append([(f.u, f.amplitude) for f in bs.folds()])
+        safe.append(galloping_wind(pq, bs, variant=variant))
+        cyc = [bool(bs.stable_amplitudes_at(float(u))) for u in us]
+        regions.append(tuple((BOTH if c else REST) if s else GALLOPING
+                             for s, c in zip(trivial_stable, cyc)))
+    return StabilityMap(hopf=hopf, folds=tuple(_fold_curves(qs, folds, 0.5)), q=tuple(qs),
+                        u=tuple(float(u) for u in us), region=tuple(regions),
+                        safe_wind=tuple(safe), first_instability=tuple(firsts),
+                        u_range=(u_lo, u_hi), variant=variant, failures=tuple(failures))
+
+
+# --- tuning for the safe wind --------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SafeOptimum:
+    """Tuning with the highest safe wind found, next to the linear optimum.
+
+    ``u_c`` is its first instability. ``proven`` is True when the linear optimum's safe
+    wind equals its first instability: no tuning can then do better, because the safe
+    wind never exceeds the first instability and none is higher. ``same_as_linear`` says
+    whether the best tuning found is the linear optimum's. ``evaluated`` counts the
+    branch continuations the search used.
+    """
+
+    q: float
+    beta2: float
+    safe_wind: float
+    u_c: float
+    linear_q: float
+    linear_beta2: float
+    linear_u: float
+    linear_safe_wind: float
+    same_as_linear: bool
+    proven: bool
+    evaluated: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain, JSON-ready mapping."""
+        return dataclasses.asdict(self)
+
+
+def safe_wind_optimum(p: ModelParameters, *, q_range: tuple[float, float] = (0.95, 1.08),
+                      beta2_range: tuple[float, float] = (0.005, 0.08), n_q: int = 27,
+                      n_beta2: int = 16, u_range: tuple[float, float] = (0.0, 12.0),
+                      variant: str = "full", max_evaluations: int = 60,
+                      options: dict[str, Any] | None = None) -> SafeOptimum:
+    """Tuning (Q, beta2) that maximizes the safe wind (:func:`safe_wind`).
+
+    Since the safe wind never exceeds the first instability U_c, the linear optimum is
+    tried first: if its safe wind equals its U_c it is the answer. Otherwise the box grid
+    is visited in descending U_c (a bound on the safe wind) and the search stops when the
+    next U_c cannot beat the best safe wind found, or after ``max_evaluations``
+    continuations; the best point is then refined by golden section in Q.
+
+    Raises:
+        TheoryError: on an invalid box.
+    """
+    from seesaw_ros.theory.optimum import optimal_tuning
+
+    o = optimal_tuning(p, q_range=q_range, beta2_range=beta2_range)
+    lin = _tuned(p, o.q, o.beta2)
+    count = 0
+
+    def sw(q: float, b: float) -> float:
+        nonlocal count
+        count += 1
+        try:
+            return safe_wind(_tuned(p, q, b), u_range=u_range, variant=variant,
+                             options=options)
+        except TheoryError:
+            return -math.inf
+
+    lin_safe = sw(o.q, o.beta2)
+    if lin_safe >= o.u - 1e-9:
+        return SafeOptimum(q=o.q, beta2=o.beta2, safe_wind=lin_safe, u_c=o.u, linear_q=o.q,
+                           linear_beta2=o.beta2, linear_u=o.u, linear_safe_wind=lin_safe,
+                           same_as_linear=True, proven=True, evaluated=count)
+    grid = [(float(q), float(b)) for q in np.linspace(*q_range, int(n_q))
+            for b in np.linspace(*beta2_range, int(n_beta2))]
+    bounds = first_roots(p, grid)
+    best = (lin_safe, o.q, o.beta2)
+    for i in np.argsort(-bounds):
+        if bounds[i] <= best[0] or count >= max_evaluations:
+            break
+        q, b = grid[i]
+        best = max(best, (sw(q, b), q, b))
+    _, q0, b0 = best
+    step = (q_range[1] - q_range[0]) / (n_q - 1)
+    val, q = grid_then_golden_max(lambda q: sw(q, b0), max(q_range[0], q0 - step),
+                                  min(q_range[1], q0 + step), 5, 1e-6)
+    if val < best[0]:
+        val, q = best[0], q0
+    first = first_instability(_tuned(p, q, b0), variant=variant)
+    return SafeOptimum(q=q, beta2=b0, safe_wind=val, u_c=first.u if first else math.inf,
+                       linear_q=o.q, linear_beta2=o.beta2, linear_u=o.u,
+                       linear_safe_wind=lin_safe, same_as_linear=(q, b0) == (o.q, o.beta2),
+                       proven=False, evaluated=count)
+
+
+def robust_safe_wind(p: ModelParameters, *, q_tol: float = Q_TOL,
+                     beta2_tol: float = BETA2_TOL, n: int = 3,
+                     u_range: tuple[float, float] = (0.0, 12.0), variant: str = "full",
+                     options: dict[str, Any] | None = None) -> WorstCase:
+    """Worst-case safe wind of the tuning of ``p`` over its band (``n`` x ``n`` grid)."""
+    return worst_case(p, lambda t: safe_wind(t, u_range=u_range, variant=variant,
+                                             options=options),
+                      q_tol=q_tol, beta2_tol=beta2_tol, n=n)
+
+
+def robust_safe_tuning(p: ModelParameters, *, q_tol: float = Q_TOL,
+                       beta2_tol: float = BETA2_TOL, n_band: int = 3,
+                       q_range: tuple[float, float] = (0.95, 1.08),
+                       beta2_range: tuple[float, float] = (0.005, 0.08), n_q: int = 27,
+                       n_beta2: int = 16, u_range: tuple[float, float] = (0.0, 12.0),
+                       variant: str = "full", max_candidates: int = 8,
+                       options: dict[str, Any] | None = None) -> RobustTuning:
+    """Tuning that maximizes the worst-case safe wind over its band (``n_band`` grid).
+
+    The worst-case safe wind never exceeds the worst-case first instability, so the
+    robust first-instability tuning (:func:`robust_tuning`) is tried first and is the
+    answer if both worst cases agree. Otherwise the box grid is visited in descending
+    worst-case first instability until that bound cannot beat the best worst-case safe
+    wind, or after ``max_candidates`` tunings (``n_band``**2 continuations each).
+    """
+    def wsafe(q: float, b: float) -> WorstCase:
+        return robust_safe_wind(_tuned(p, q, b), q_tol=q_tol, beta2_tol=beta2_tol, n=n_band,
+                                u_range=u_range, variant=variant, options=options)
+
+    r = robust_tuning(p, q_tol=q_tol, beta2_tol=beta2_tol, q_range=q_range,
+                      beta2_range=beta2_range, n_band=max(n_band, 5))
+    best_w, best_q, best_b = wsafe(r.q, r.beta2), r.q, r.beta2
+    lin_worst = worst_case(_tuned(p, r.q, r.beta2), q_tol=q_tol, beta2_tol=beta2_tol,
+                           n=n_band).value
+    if best_w.value < lin_worst - 1e-9:
+        grid = [(float(q), float(b)) for q in np.linspace(*q_range, int(n_q))
+                for b in np.linspace(*beta2_range, int(n_beta2))]
+        bounds = np.array([worst_case(_tuned(p, q, b), q_tol=q_tol, beta2_tol=beta2_tol,
+                                      n=n_band).value for q, b in grid])
+        for k, i in enumerate(np.argsort(-bounds)):
+            if bounds[i] <= best_w.value or k >= max_candidates:
+                break
+            w = wsafe(*grid[i])
+            if w.value > best_w.value:
+                best_w, (best_q, best_b) = w, grid[i]
+    tuned = _tuned(p, best_q, best_b)
+    return RobustTuning(q=best_q, beta2=best_b,
+                        u=safe_wind(tuned, u_range=u_range, variant=variant, options=options),
+                        worst=best_w, q_tol=q_tol, beta2_tol=beta2_tol, criterion="safe_wind")
+
+
+# --- sensitivity to the couplings the paper does not give ----------------------------------
+
+#: Couplings the paper gives no value for (eta7 = eta1/eta3 is only implied).
+UNKNOWN_ETAS = ("eta2", "eta4", "eta5", "eta6", "eta7")
+
+
+def default_eta_values(p: ModelParameters, name: str) -> list[float]:
+    """A plausible range of one unknown coupling: eta7 from 0 to eta1/eta3 in 5 values.
+
+    Raises:
+        TheoryError: for another name; the paper bounds none of them, so give values.
+    """
+    if name == "eta7":
+        return [float(x) for x in np.linspace(0.0, p.eta1 / p.eta3, 5)]
+    msg = (f"--eta-scan {name}: the paper gives no value or range for {name}; give the "
+           f"values, e.g. {name}=0,0.01,0.02")
+    raise TheoryError(msg)
+
+
+def probe_winds(p: ModelParameters, u_range: tuple[float, float], *,
+                variant: str = "full") -> list[float]:
+    """Quarter, half and three-quarter points of each unstable interval inside ``u_range``."""
+    from seesaw_ros.theory.linear import stability_intervals
+
+    lo, hi = u_range
+    out: list[float] = []
+    for a, b in stability_intervals(p, u_max=hi, variant=variant).unstable:
+        a, b = max(a, lo), min(b, hi)
+        if b > a:
+            out += [a + f * (b - a) for f in (0.25, 0.5, 0.75)]
+    return out
+
+
+def eta_sensitivity(p: ModelParameters, scans: dict[str, list[float]], *,
+                    u_range: tuple[float, float] = (0.0, 12.0), variant: str = "full",
+                    options: dict[str, Any] | None = None) -> dict[str, Any]:
+    """How far the galloping branches move when one unknown coupling takes each value.
+
+    For each name in ``scans`` (one of :data:`UNKNOWN_ETAS`) and each value, the others
+    as in ``p``: the branches, their folds, the safe wind (:func:`galloping_wind`) and the
+    largest stable amplitude at the :func:`probe_winds` of ``p``. ``spread`` sums it up:
+    per probe wind the lowest and highest of those amplitudes and their relative spread
+    (high - low)/high; the lowest and highest fold wind and safe wind. No value is
+    singled out as the right one.
+
+    Raises:
+        TheoryError: on an unknown name or an empty list of values.
+    """
+    probes = probe_winds(p, u_range, variant=variant)
+    out: dict[str, Any] = {"u_range": list(u_range), "variant": variant, "probe_u": probes,
+                           "scans": {}}
+    for name, values in scans.items():
+        if name not in UNKNOWN_ETAS:
+            msg = (f"--eta-scan {name!r}: only the couplings the paper leaves open can be "
+                   f"scanned ({', '.join(UNKNOWN_ETAS)})")
+            raise TheoryError(msg)
+        if not values:
+            msg = f"--eta-scan {name}: no values given"
+            raise TheoryError(msg)
+        rows = []
+        for v in values:
+            pv = p.replace(**{name: float(v)})
+            bs = branch_set(pv, u_range=u_range, variant=variant, options=options)
+            amps = [max(bs.stable_amplitudes_at(u), default=None) for u in probes]
+            rows.append({"value": float(v), "safe_wind": galloping_wind(pv, bs, variant=variant),
+                         "folds": [{"u": f.u, "amplitude": f.amplitude} for f in bs.folds()],
+                         "amplitude_at_probe": amps, "branches": bs.to_dict()["branches"]})
+        spread = []
+        for k, u in enumerate(probes):
+            a = [r["amplitude_at_probe"][k] for r in rows if r["amplitude_at_probe"][k]]
+            spread.append({"u": u, "low": min(a, default=None), "high": max(a, default=None),
+                           "relative": (max(a) - min(a)) / max(a) if a else None,
+                           "n_with_cycle": len(a)})
+        fold_u = [f["u"] for r in rows for f in r["folds"]]
+        safe = [r["safe_wind"] for r in rows]
+        out["scans"][name] = {
+            "values": rows,
+            "spread": {"amplitude": spread,
+                       "fold_u": [min(fold_u), max(fold_u)] if fold_u else None,
+                       "n_values_with_fold": sum(bool(r["folds"]) for r in rows),
+                       "safe_wind": [min(safe), max(safe)]},
+        }
+    return out
