@@ -56,6 +56,14 @@ Q_XTOL = 1e-12
 BIRTH, MERGE = "birth", "merge"
 
 
+class _Plain:
+    """``to_dict`` of a flat dataclass record."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain, JSON-ready mapping."""
+        return dataclasses.asdict(self)  # type: ignore[call-overload]
+
+
 @dataclass(frozen=True)
 class HopfCurve:
     """One connected curve of Hopf points of the trivial state in the (Q, U) plane.
@@ -74,7 +82,7 @@ class HopfCurve:
 
 
 @dataclass(frozen=True)
-class Turn:
+class Turn(_Plain):
     """Where two Hopf boundaries are born together (``birth``) or merge (``merge``) as Q rises.
 
     ``window`` is ``"unstable"`` when the trivial state is unstable between the two
@@ -86,10 +94,6 @@ class Turn:
     omega: float
     kind: str
     window: str
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain, JSON-ready mapping."""
-        return dataclasses.asdict(self)
 
 
 @dataclass(frozen=True)
@@ -440,16 +444,12 @@ def _check_tols(q_tol: float, beta2_tol: float) -> None:
 
 
 @dataclass(frozen=True)
-class WorstCase:
+class WorstCase(_Plain):
     """Lowest value of a criterion over a tolerance band, and the tuning that gives it."""
 
     value: float
     q: float
     beta2: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain, JSON-ready mapping."""
-        return dataclasses.asdict(self)
 
 
 def band_tunings(q: float, beta2: float, *, q_tol: float = Q_TOL,
@@ -769,7 +769,7 @@ def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1
 
 
 @dataclass(frozen=True)
-class SafeOptimum:
+class SafeOptimum(_Plain):
     """Tuning with the highest safe wind found, next to the linear optimum.
 
     ``u_c`` is its first instability. ``proven`` is True when the linear optimum's safe
@@ -790,10 +790,6 @@ class SafeOptimum:
     same_as_linear: bool
     proven: bool
     evaluated: int
-
-    def to_dict(self) -> dict[str, Any]:
-        """Plain, JSON-ready mapping."""
-        return dataclasses.asdict(self)
 
 
 def safe_wind_optimum(p: ModelParameters, *, q_range: tuple[float, float] = (0.95, 1.08),
