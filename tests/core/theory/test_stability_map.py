@@ -70,8 +70,8 @@ def _slow_flow_fold(p):
 
 def test_safe_wind_below_the_onset_where_a_fold_carries_the_branch_down():
     """Quintic C_N: subcritical first Hopf. Without absorber the safe wind is the slow-flow
-    fold (abs 2e-5; measured 2e-6) below U = 1; with the absorber at Q = 1.022 it is the branch's fold,
-    below U1 = 4.048."""
+    fold (abs 2e-5; measured 2e-6) below U = 1; with the absorber at Q = 1.022 it is the
+    branch's fold, below U1 = 4.048."""
     p = preset("paper").replace(cn=QUINTIC)
     s0 = safe_wind(p, variant="no_absorber", u_range=(0.0, 3.0))
     assert s0 < 1.0 - 0.02
