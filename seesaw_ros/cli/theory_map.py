@@ -15,48 +15,48 @@ from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters
 
 
-def _range(text: str) -> tuple[float, float]:
-    lo, sep, hi = text.partition(":")
+def parse_pair(text: str, option: str, example: str) -> tuple[float, float]:
+    """(A, B) from ``'A:B'``, or a one-line :class:`TheoryError` naming ``option``."""
+    a, sep, b = text.partition(":")
     try:
         if not sep:
             raise ValueError
-        return float(lo), float(hi)
+        return float(a), float(b)
     except ValueError:
-        msg = f"{text!r} must look like LO:HI, e.g. 0.98:1.05"
-        raise argparse.ArgumentTypeError(msg) from None
+        msg = f"{option} {text!r} must be two numbers A:B, e.g. {example}"
+        raise TheoryError(msg) from None
 
 
-def _scan(text: str) -> tuple[str, list[float] | None]:
+def parse_scan(text: str) -> tuple[str, list[float] | None]:
+    """(name, values) of one ``--eta-scan NAME[=V1,V2,...]``; values None if not given."""
     name, sep, values = text.partition("=")
     if not sep:
         return name.strip(), None
     try:
         return name.strip(), [float(v) for v in values.split(",") if v.strip()]
     except ValueError:
-        msg = f"{text!r} must look like NAME=V1,V2,..., e.g. eta7=0,0.0727"
-        raise argparse.ArgumentTypeError(msg) from None
+        msg = f"--eta-scan {text!r} must look like NAME=V1,V2,..., e.g. eta7=0,0.0727"
+        raise TheoryError(msg) from None
 
 
 def add_map_arguments(p: argparse.ArgumentParser) -> None:
-    """Add ``--map``, ``--q-range``, ``--n-q``, ``--robust``, ``--eta-scan`` (and ``--plot``
-    unless the parser has it already)."""
+    """Add ``--map``, ``--q-range``, ``--n-q``, ``--robust`` and ``--eta-scan``; ``--plot``
+    and ``--u-range`` are shared with ``--branches``."""
     g = p.add_argument_group("two-parameter map, robust tuning, sensitivity")
     g.add_argument("--map", action="store_true",
                    help="(Q, U) stability map: Hopf curves, fold-of-cycles curves, shading "
                         "rest / both (hysteresis) / galloping")
-    g.add_argument("--q-range", type=_range, default=(0.98, 1.05), metavar="LO:HI",
+    g.add_argument("--q-range", default="0.98:1.05", metavar="LO:HI",
                    help="Q range of --map (default 0.98:1.05)")
     g.add_argument("--n-q", type=int, default=36,
                    help="values of Q at which --map continues the branches (default 36)")
-    g.add_argument("--robust", nargs="?", type=_range, const=(0.005, 0.10), default=None,
+    g.add_argument("--robust", nargs="?", const="0.005:0.10", default=None,
                    metavar="DQ:DBETA2",
                    help="with --optimum: also the robust tunings for a tolerance band of "
                         "relative half-widths (default 0.005:0.10, Q +- 0.5 %%, beta2 +- 10 %%)")
-    g.add_argument("--eta-scan", action="append", type=_scan, default=[], metavar="NAME=V,..",
+    g.add_argument("--eta-scan", action="append", default=[], metavar="NAME=V,..",
                    help="branches, folds and safe wind for each value of an unknown coupling "
                         "(eta2, eta4, eta5, eta6, eta7); 'eta7' alone scans 0..eta1/eta3")
-    if "--plot" not in p._option_string_actions:  # noqa: SLF001 - shared with --branches
-        g.add_argument("--plot", metavar="FILE.png", help="write the figure to FILE.png")
 
 
 def wants_map(args: argparse.Namespace) -> bool:
@@ -64,17 +64,26 @@ def wants_map(args: argparse.Namespace) -> bool:
     return bool(args.map)
 
 
-def run_map(args: argparse.Namespace, p: ModelParameters) -> int:
-    """Print the stability map (text or JSON); plot it with ``--plot``."""
+def _write_plot(draw: Any, data: Any, path: str) -> None:
+    try:
+        draw(data, path)
+    except OSError as exc:
+        msg = f"--plot {path!r} cannot be written: {exc.strerror or exc}"
+        raise TheoryError(msg) from None
+
+
+def run_map(args: argparse.Namespace, p: ModelParameters, u_range: tuple[float, float]
+            ) -> int:
+    """Print the stability map over ``u_range`` (text or JSON); plot it with ``--plot``."""
     from seesaw_ros.theory.bifurcation_map import stability_map
 
-    u_range = getattr(args, "u_range", None) or (0.0, args.u_max)
-    m = stability_map(p, q_range=args.q_range, n_q=args.n_q, u_range=u_range,
+    q_range = parse_pair(args.q_range, "--q-range", "0.98:1.05")
+    m = stability_map(p, q_range=q_range, n_q=args.n_q, u_range=u_range,
                       variant=args.variant)
-    if getattr(args, "plot", None):
+    if args.plot:
         from seesaw_ros.report.stability_map_plot import plot_stability_map
 
-        plot_stability_map(m, args.plot)
+        _write_plot(plot_stability_map, m, args.plot)
     print(json.dumps(m.to_dict()) if args.json else format_map(m))
     return 0
 
@@ -122,17 +131,19 @@ def eta_scans(args: argparse.Namespace, p: ModelParameters) -> dict[str, list[fl
     """The ``--eta-scan`` requests, defaults filled in."""
     from seesaw_ros.theory.bifurcation_map import default_eta_values
 
+    scans = [parse_scan(t) for t in args.eta_scan]
     return {name: values if values is not None else default_eta_values(p, name)
-            for name, values in args.eta_scan}
+            for name, values in scans}
 
 
-def extend_summary(args: argparse.Namespace, p: ModelParameters, d: dict[str, Any]) -> str:
+def extend_summary(args: argparse.Namespace, p: ModelParameters, d: dict[str, Any],
+                   u_range: tuple[float, float]) -> str:
     """Add the safe-wind optimum, the robust tunings, the cliff and the sensitivity to the
-    theory summary ``d`` as the options ask; return their text lines."""
+    theory summary ``d`` as the options ask (branches over ``u_range``); return their
+    text lines."""
     from seesaw_ros.theory import bifurcation_map as bm
 
     lines: list[str] = []
-    u_range = (0.0, float(args.u_max))
     if args.optimum:
         s = bm.safe_wind_optimum(p, u_range=u_range, variant=args.variant)
         lin = p.replace(q=s.linear_q, beta2=s.linear_beta2)
@@ -142,7 +153,7 @@ def extend_summary(args: argparse.Namespace, p: ModelParameters, d: dict[str, An
         d["optimum"]["cliff"] = cliff.to_dict()
         lines += _optimum_lines(s, cliff)
         if args.robust is not None:
-            dq, db = args.robust
+            dq, db = parse_pair(args.robust, "--robust", "0.005:0.10")
             r = bm.robust_tuning(p, q_tol=dq, beta2_tol=db)
             rs = bm.robust_safe_tuning(p, q_tol=dq, beta2_tol=db, u_range=u_range,
                                        variant=args.variant)
@@ -158,10 +169,10 @@ def extend_summary(args: argparse.Namespace, p: ModelParameters, d: dict[str, An
         sens = bm.eta_sensitivity(p, eta_scans(args, p), u_range=u_range, variant=args.variant)
         d["sensitivity"] = sens
         lines += format_sensitivity(sens)
-        if getattr(args, "plot", None) and not getattr(args, "branches", False):
+        if args.plot and not args.branches:
             from seesaw_ros.report.stability_map_plot import plot_eta_scan
 
-            plot_eta_scan(sens, args.plot)
+            _write_plot(plot_eta_scan, sens, args.plot)
     return "\n".join(lines)
 
 
