@@ -145,7 +145,12 @@ def extend_summary(args: argparse.Namespace, p: ModelParameters, d: dict[str, An
 
     lines: list[str] = []
     if args.optimum:
-        s = bm.safe_wind_optimum(p, u_range=u_range, variant=args.variant)
+        from seesaw_ros.theory.optimum import Optimum
+
+        o = d["optimum"]
+        linear = Optimum(u=o["u"], q=o["q"], beta2=o["beta2"], omega=o["omega"],
+                         omega_sq=o["omega"] ** 2)
+        s = bm.safe_wind_optimum(p, u_range=u_range, variant=args.variant, linear=linear)
         lin = p.replace(q=s.linear_q, beta2=s.linear_beta2)
         cliff = bm.cliff_distance(lin)
         d["optimum_safe_wind"] = s.to_dict()
@@ -156,7 +161,7 @@ def extend_summary(args: argparse.Namespace, p: ModelParameters, d: dict[str, An
             dq, db = parse_pair(args.robust, "--robust", "0.005:0.10")
             r = bm.robust_tuning(p, q_tol=dq, beta2_tol=db)
             rs = bm.robust_safe_tuning(p, q_tol=dq, beta2_tol=db, u_range=u_range,
-                                       variant=args.variant)
+                                       variant=args.variant, start=r)
             lin_worst = bm.worst_case(lin, q_tol=dq, beta2_tol=db)
             rc = bm.cliff_distance(p.replace(q=r.q, beta2=r.beta2), q_tol=dq, beta2_tol=db)
             d["robust"] = {"first_instability": r.to_dict(), "safe_wind": rs.to_dict(),

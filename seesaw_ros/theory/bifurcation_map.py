@@ -44,7 +44,12 @@ from seesaw_ros.theory.linear import (
     state_matrix,
 )
 from seesaw_ros.theory.continuation import BranchSet, limit_cycle_branches
-from seesaw_ros.theory.optimum import first_instability, grid_then_golden_max
+from seesaw_ros.theory.optimum import (
+    Optimum,
+    first_instability,
+    grid_then_golden_max,
+    optimal_tuning,
+)
 
 #: Default tolerance band of a real absorber: Q +- 0.5 %, beta2 +- 10 %.
 Q_TOL = 0.005
@@ -796,21 +801,21 @@ def safe_wind_optimum(p: ModelParameters, *, q_range: tuple[float, float] = (0.9
                       beta2_range: tuple[float, float] = (0.005, 0.08), n_q: int = 27,
                       n_beta2: int = 16, u_range: tuple[float, float] = (0.0, 12.0),
                       variant: str = "full", max_evaluations: int = 60,
-                      options: dict[str, Any] | None = None) -> SafeOptimum:
+                      options: dict[str, Any] | None = None,
+                      linear: Optimum | None = None) -> SafeOptimum:
     """Tuning (Q, beta2) that maximizes the safe wind (:func:`safe_wind`).
 
     Since the safe wind never exceeds the first instability U_c, the linear optimum is
     tried first: if its safe wind equals its U_c it is the answer. Otherwise the box grid
     is visited in descending U_c (a bound on the safe wind) and the search stops when the
     next U_c cannot beat the best safe wind found, or after ``max_evaluations``
-    continuations; the best point is then refined by golden section in Q.
+    continuations; the best point is then refined by golden section in Q. ``linear`` is the
+    linear optimum over the same box if already computed.
 
     Raises:
         TheoryError: on an invalid box.
     """
-    from seesaw_ros.theory.optimum import optimal_tuning
-
-    o = optimal_tuning(p, q_range=q_range, beta2_range=beta2_range)
+    o = linear or optimal_tuning(p, q_range=q_range, beta2_range=beta2_range)
     lin = _tuned(p, o.q, o.beta2)
     count = 0
 
@@ -866,7 +871,8 @@ def robust_safe_tuning(p: ModelParameters, *, q_tol: float = Q_TOL,
                        beta2_range: tuple[float, float] = (0.005, 0.08), n_q: int = 27,
                        n_beta2: int = 16, u_range: tuple[float, float] = (0.0, 12.0),
                        variant: str = "full", max_candidates: int = 8,
-                       options: dict[str, Any] | None = None) -> RobustTuning:
+                       options: dict[str, Any] | None = None,
+                       start: RobustTuning | None = None) -> RobustTuning:
     """Tuning that maximizes the worst-case safe wind over its band (``n_band`` grid).
 
     The worst-case safe wind never exceeds the worst-case first instability, so the
@@ -874,13 +880,15 @@ def robust_safe_tuning(p: ModelParameters, *, q_tol: float = Q_TOL,
     answer if both worst cases agree. Otherwise the box grid is visited in descending
     worst-case first instability until that bound cannot beat the best worst-case safe
     wind, or after ``max_candidates`` tunings (``n_band``**2 continuations each).
+    ``start`` is the robust first-instability tuning for the same band and box if already
+    computed.
     """
     def wsafe(q: float, b: float) -> WorstCase:
         return robust_safe_wind(_tuned(p, q, b), q_tol=q_tol, beta2_tol=beta2_tol, n=n_band,
                                 u_range=u_range, variant=variant, options=options)
 
-    r = robust_tuning(p, q_tol=q_tol, beta2_tol=beta2_tol, q_range=q_range,
-                      beta2_range=beta2_range, n_band=max(n_band, 5))
+    r = start or robust_tuning(p, q_tol=q_tol, beta2_tol=beta2_tol, q_range=q_range,
+                               beta2_range=beta2_range)
     best_w, best_q, best_b = wsafe(r.q, r.beta2), r.q, r.beta2
     lin_worst = worst_case(_tuned(p, r.q, r.beta2), q_tol=q_tol, beta2_tol=beta2_tol,
                            n=n_band).value
