@@ -28,6 +28,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/pipeline.py
 	$(BIN)/python bench/bags.py
 	$(BIN)/python bench/branches.py
+	$(BIN)/python bench/stability_map.py
 
 bags: $(STAMP)
 	$(BIN)/seesaw-rig bag make-examples --out bags
