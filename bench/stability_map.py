@@ -9,10 +9,10 @@ Run: ``.venv/bin/python bench/stability_map.py`` (or ``make bench``).
 
 from __future__ import annotations
 
-import json
 import time
 
 import numpy as np
+from figures_out import print_figures
 
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.theory.bifurcation_map import (
@@ -69,10 +69,7 @@ def main() -> None:
                 "robust worst safe wind": rs.worst.value})
     c, wall, _ = _timed(cliff_distance, P.replace(q=lin.q, beta2=lin.beta2))
     out.update({"cliff distance wall_s": wall, "linear optimum cliff (bands)": c.bands})
-    width = max(map(len, out))
-    for k, v in out.items():
-        print(f"{k:<{width}}  {v:.6g}" if isinstance(v, float) else f"{k:<{width}}  {v}")
-    print(json.dumps(out))
+    print_figures(out)
 
 
 if __name__ == "__main__":

@@ -11,12 +11,24 @@
 - :mod:`~seesaw_ros.theory.continuation`: branches of cycles from the Hopf points, their
   special points and the safe wind;
 - :mod:`~seesaw_ros.theory.direct`: brute-force settled amplitudes from the simulator;
+- :mod:`~seesaw_ros.theory.bifurcation_map`: the (Q, U) map (Hopf and fold-of-cycles
+  curves), the cliff, the safe-wind optimum, robust tuning, eta sensitivity;
 - :mod:`~seesaw_ros.theory.summary`: all of it as one JSON-ready record.
 
 Pure numpy/scipy; no ROS.
 """
 
 from seesaw_ros.theory.asymptotic import critical_u
+from seesaw_ros.theory.bifurcation_map import (
+    HopfCurves,
+    StabilityMap,
+    cliff_distance,
+    hopf_curves,
+    robust_tuning,
+    safe_wind,
+    safe_wind_optimum,
+    stability_map,
+)
 from seesaw_ros.theory.continuation import (
     Branch,
     BranchSet,
@@ -43,20 +55,28 @@ __all__ = [
     "Branch",
     "BranchSet",
     "CyclePoint",
+    "HopfCurves",
     "Intervals",
     "LinearMode",
     "Optimum",
     "SpecialPoint",
+    "StabilityMap",
+    "cliff_distance",
     "critical_u",
     "first_instability",
     "format_summary",
     "growth_rate",
     "growth_rates",
     "harmonic_balance_boundaries",
+    "hopf_curves",
     "limit_cycle_branches",
     "optimal_tuning",
+    "robust_tuning",
+    "safe_wind",
+    "safe_wind_optimum",
     "stability_boundaries",
     "stability_intervals",
+    "stability_map",
     "state_matrix",
     "theory_summary",
 ]
