@@ -729,7 +729,8 @@ def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1
     galloping coexist. A Q at which the continuation fails is listed in ``failures``.
 
     Raises:
-        TheoryError: as :func:`hopf_curves`; on bad ``n_q``, ``n_u`` or ``u_range``.
+        TheoryError: as :func:`hopf_curves`; on bad ``n_q``, ``n_u`` or ``u_range``; when
+            no Hopf point lies in ``u_range`` or the branches fail at every Q.
     """
     hopf = hopf_curves(p, q_range=q_range, variant=variant)
     lo, hi = hopf.q_range
@@ -740,6 +741,10 @@ def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1
     u_lo, u_hi = (float(x) for x in u_range)
     if not (math.isfinite(u_lo) and math.isfinite(u_hi) and 0.0 <= u_lo < u_hi):
         msg = f"u_range = {u_range!r} must be two finite winds 0 <= LO < HI"
+        raise TheoryError(msg)
+    if not any(u_lo <= u <= u_hi for c in hopf.curves for u in c.u):
+        msg = (f"no Hopf point of the trivial state in U range [{u_lo:g}, {u_hi:g}] for Q in "
+               f"[{lo:g}, {hi:g}]: no cycle is born there; widen the range (e.g. 0:12)")
         raise TheoryError(msg)
     qs = map_q_grid(hopf, int(n_q))
     us = np.linspace(u_lo, u_hi, int(n_u))
@@ -764,6 +769,9 @@ def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1
         cyc = [bool(bs.stable_amplitudes_at(float(u))) for u in us]
         regions.append(tuple((BOTH if c else REST) if s else GALLOPING
                              for s, c in zip(trivial_stable, cyc)))
+    if len(failures) == len(qs):
+        msg = f"the branches failed at every Q of the map; at Q = {qs[0]:g}: {failures[0][1]}"
+        raise TheoryError(msg)
     return StabilityMap(hopf=hopf, folds=tuple(_fold_curves(qs, folds, 0.5)), q=tuple(qs),
                         u=tuple(float(u) for u in us), region=tuple(regions),
                         safe_wind=tuple(safe), first_instability=tuple(firsts),

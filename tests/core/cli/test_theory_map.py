@@ -68,6 +68,7 @@ def test_optimum_text(capsys):
     (("--map", "--q-range", "1.05:0.98"), "0 < LO < HI"),
     (("--map", "--q-range", "abc"), "--q-range 'abc' must be two numbers"),
     (("--map", "--variant", "no_absorber"), "needs the absorber"),
+    (("--map", "--u-range", "0:0.9"), "no Hopf point of the trivial state in U range [0, 0.9]"),
     (("--eta-scan", "eta1=0,1"), "only the couplings the paper leaves open"),
     (("--eta-scan", "eta5"), "give the values"),
     (("--robust",), "--robust goes with --optimum"),
