@@ -24,6 +24,7 @@ Pure numpy/scipy; no ROS.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 from collections.abc import Callable
@@ -150,7 +151,17 @@ def check_q_range(q_range: tuple[float, float]) -> tuple[float, float]:
 
 
 def _tuned(p: ModelParameters, q: float, beta2: float | None = None) -> ModelParameters:
-    return dataclasses.replace(p, q=float(q), beta2=p.beta2 if beta2 is None else float(beta2))
+    """``p`` with Q and beta2 replaced. A copy with the two fields set (the searches here
+    build tens of thousands of tunings; the full validation of ``dataclasses.replace``
+    costs more than the roots); only these two can be invalid, so they are checked."""
+    b = p.beta2 if beta2 is None else float(beta2)
+    if not (math.isfinite(q) and q > 0.0 and math.isfinite(b) and b >= 0.0):
+        msg = f"tuning Q = {q!r}, beta2 = {b!r} is out of range (Q > 0, beta2 >= 0)"
+        raise TheoryError(msg)
+    out = copy.copy(p)
+    object.__setattr__(out, "q", float(q))
+    object.__setattr__(out, "beta2", b)
+    return out
 
 
 def _coeffs(p: ModelParameters) -> np.ndarray:
@@ -373,8 +384,7 @@ def _ray_cliff(make: Callable[[float], ModelParameters], s_max: float
     r = hopf_roots(p0)
     track = float(r[0]) if r.size else ub
     s_prev = 0.0
-    for s in s_grid:
-        r = hopf_roots(make(float(s)))
+    for s, r in zip(s_grid, _roots_batch([make(float(s)) for s in s_grid])):
         if r.size == 0:
             track = ub
         else:
@@ -469,21 +479,29 @@ def band_tunings(q: float, beta2: float, *, q_tol: float = Q_TOL,
     return [(float(a), float(b)) for a in qs for b in bs]
 
 
-def first_roots(p: ModelParameters, tunings: list[tuple[float, float]]) -> np.ndarray:
-    """First instability (smallest Hurwitz root in (1, U_bound), else U_bound) of each
-    (Q, beta2) in ``tunings``; the roots of all companion matrices in one batch."""
-    coeffs = np.array([_coeffs(_tuned(p, q, b)) for q, b in tunings])
+def _roots_batch(params: list[ModelParameters]) -> list[np.ndarray]:
+    """Real roots of Delta3 on 1 < U < U_bound (ascending, unpolished) for each parameter
+    set: the eigenvalues of all companion matrices in one batch."""
+    coeffs = np.array([_coeffs(q) for q in params])
     lead = coeffs[:, 0]
     if np.any(lead == 0.0):
-        return np.array([first_root(_tuned(p, q, b)) for q, b in tunings])
+        return [hopf_roots(q) for q in params]
     n = coeffs.shape[1] - 1
-    comp = np.zeros((len(tunings), n, n))
+    comp = np.zeros((len(params), n, n))
     comp[:, 0, :] = -coeffs[:, 1:] / lead[:, None]
     comp[:, np.arange(1, n), np.arange(n - 1)] = 1.0
     r = np.linalg.eigvals(comp)
-    ub = np.array([1.0 + b / (p.eps * p.beta1) for _, b in tunings])
+    ub = np.array([instability_bound(q) for q in params])
     ok = (r.imag == 0.0) & (r.real > 1.0) & (r.real < ub[:, None])
-    return np.where(ok, r.real, np.inf).min(axis=1).clip(max=ub)
+    return [np.sort(ri.real[oi]) for ri, oi in zip(r, ok)]
+
+
+def first_roots(p: ModelParameters, tunings: list[tuple[float, float]]) -> np.ndarray:
+    """First instability (smallest Hurwitz root in (1, U_bound), else U_bound) of each
+    (Q, beta2) in ``tunings``, computed in one batch."""
+    params = [_tuned(p, q, b) for q, b in tunings]
+    return np.array([r[0] if r.size else instability_bound(q)
+                     for r, q in zip(_roots_batch(params), params)])
 
 
 def worst_case(p: ModelParameters, criterion: Callable[[ModelParameters], float] | None = None,

@@ -1,36 +1,27 @@
-"""``seesaw-rig theory --map``, ``--eta-scan`` and ``--optimum --robust`` (no ROS)."""
+"""``seesaw-rig theory --map``, ``--eta-scan`` and ``--optimum --robust`` (no ROS; in process,
+the entry point itself is run by test_theory_branches)."""
 
 import json
-import subprocess
-import sys
 
 import pytest
 
 from seesaw_ros.cli import main
 
 
-def rig(*args):
-    return subprocess.run([sys.executable, "-m", "seesaw_ros.cli", *args], capture_output=True,
-                          text=True, timeout=300)
-
-
-def test_map_json_and_plot(tmp_path):
-    """A narrow map: Hopf curves through the paper's boundaries, a fold, hysteresis cells."""
+def test_map_json_plot_and_text(tmp_path, capsys):
+    """A narrow map: Hopf curves through the paper's boundaries, a fold, hysteresis cells;
+    the same map as text."""
     png = tmp_path / "map.png"
-    r = rig("theory", "--set", "eta7=0", "--map", "--q-range", "1.0216:1.0224", "--n-q", "3",
-            "--u-range", "3:9", "--json", "--plot", str(png))
-    assert r.returncode == 0, r.stderr
-    d = json.loads(r.stdout)
+    args = ["theory", "--set", "eta7=0", "--map", "--q-range", "1.0216:1.0224", "--n-q", "3",
+            "--u-range", "3:9"]
+    assert main([*args, "--json", "--plot", str(png)]) == 0
+    d = json.loads(capsys.readouterr().out)
     assert d["regions"] == ["rest", "both", "galloping", "unknown"]
     assert 1.022 in d["q"]
     assert any(abs(u - 6.72) < 0.01 for f in d["folds"] for u in f["u"])
     assert d["region"][d["q"].index(1.022)].count(d["regions"].index("both")) > 0
     assert png.stat().st_size > 10_000
-
-
-def test_map_text(capsys):
-    assert main(["theory", "--set", "eta7=0", "--map", "--q-range", "1.0216:1.0224",
-                 "--n-q", "3", "--u-range", "3:9"]) == 0
+    assert main(args) == 0
     text = capsys.readouterr().out
     assert "Hopf curves: 3" in text and "fold-of-cycles curves: 1" in text
     row = next(line for line in text.splitlines() if line.startswith("  1.02200"))
