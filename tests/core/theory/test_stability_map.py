@@ -25,6 +25,7 @@ from seesaw_ros.theory.bifurcation_map import (
     worst_case,
 )
 from seesaw_ros.theory.continuation import limit_cycle_branches
+from seesaw_ros.theory.direct import settled_amplitude
 from seesaw_ros.theory.optimum import first_instability
 
 Q1022 = preset("paper-q1022")
@@ -146,3 +147,27 @@ def test_worst_case_safe_wind_never_exceeds_the_worst_first_instability():
     assert ws.value <= wl.value + 1e-9
     assert ws.value == pytest.approx(safe_wind(p.replace(q=ws.q, beta2=ws.beta2)), abs=1e-12)
     assert wl.value == pytest.approx(first_root(p.replace(q=wl.q, beta2=wl.beta2)), abs=1e-9)
+
+
+def test_map_cells_agree_with_direct_simulation_at_another_tuning():
+    """Preset, Q = 1.03: in a 'both' cell runs started 5 % off the continued cycle (both
+    sides) come back to its amplitude (0.5 %; measured 3e-6) over 20 000 tau while the
+    trivial state is stable; in a 'rest' cell just above the fold the cycle's state decays
+    to rest."""
+    p = preset("paper").replace(q=1.03)
+    m = stability_map(p, q_range=(1.03, 1.0301), n_q=2, u_range=(8.0, 9.5), n_u=61)
+    bs = branch_set(p)
+    fold = bs.folds()[0].u
+    u2 = bs.hopf_u[1]
+    mid = 0.5 * (u2 + fold)
+    c = min((c for b in bs.branches for c in b.points if c.stable), key=lambda c: abs(c.u - mid))
+    region = dict(zip(m.u, m.region[0]))
+    cell = min(region, key=lambda u: abs(u - c.u))
+    assert region[cell] == BOTH
+    above = min(u for u in region if u > fold + 0.05)
+    assert region[above] == REST
+    for f in (0.95, 1.05):
+        on = settled_amplitude(p, c.u, state0=[f * x for x in c.state0], duration=20_000.0)
+        assert on.amplitude == pytest.approx(c.amplitude, rel=5e-3)
+    off = settled_amplitude(p, above, state0=list(c.state0), duration=20_000.0)
+    assert off.amplitude < 1e-3 * c.amplitude
