@@ -586,6 +586,8 @@ MAP_OPTIONS: dict[str, Any] = {"max_step": 0.2, "n_steps": 128}
 #: Steepest dU/dQ allowed when a fold curve is followed from one Q to the next; fold
 #: curves near the window birth rise at about 1300 per unit Q (eta7 = 0, beta2 = 0.028).
 FOLD_SLOPE = 3000.0
+#: Largest jump in U of a fold between neighbouring Q, on top of the slope allowance.
+FOLD_DU = 0.5
 
 #: Region codes of :attr:`StabilityMap.region`.
 REGIONS = ("rest", "both", "galloping", "unknown")
@@ -677,6 +679,33 @@ def _fold_curves(qs: list[float], folds: list[list[tuple[float, float]]], du_max
             for pts in sorted(done, key=lambda c: (c[0][0], c[0][1]))]
 
 
+def _refine_curve_ends(c: FoldCurve, qs: list[float],
+                       folds_at: Callable[[float], list[tuple[float, float]]], steps: int
+                       ) -> FoldCurve:
+    """``c`` with up to ``steps`` bisection points added in Q beyond each of its ends that
+    has a grid neighbour without a matching fold."""
+    pts = list(zip(c.q, c.u, c.amplitude))
+    for end in (pts[0], pts[-1]):
+        q_in, u_in = end[0], end[1]
+        k = qs.index(q_in) + (-1 if end is pts[0] else 1)
+        if steps <= 0 or not 0 <= k < len(qs):
+            continue
+        q_out = qs[k]
+        for _ in range(steps):
+            qm = 0.5 * (q_in + q_out)
+            tol = FOLD_DU + FOLD_SLOPE * abs(qm - q_in)
+            near = [f for f in folds_at(qm) if abs(f[0] - u_in) <= tol]
+            if near:
+                u_in, amp = min(near, key=lambda f: abs(f[0] - u_in))
+                pts.append((qm, u_in, amp))
+                q_in = qm
+            else:
+                q_out = qm
+    pts.sort()
+    return FoldCurve(q=tuple(x[0] for x in pts), u=tuple(x[1] for x in pts),
+                     amplitude=tuple(x[2] for x in pts))
+
+
 def map_q_grid(hopf: HopfCurves, n_q: int) -> list[float]:
     """``n_q`` values of Q: half evenly over the range, half evenly inside the span of the
     turns of the Hopf curves (where three boundaries exist and folds live), merged. The
@@ -737,14 +766,16 @@ def trivial_unstable(p: ModelParameters, qs: np.ndarray, us: np.ndarray, *,
 
 def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1.05),
                   n_q: int = 36, u_range: tuple[float, float] = (0.0, 12.0), n_u: int = 241,
-                  variant: str = "full", options: dict[str, Any] | None = None
-                  ) -> StabilityMap:
+                  variant: str = "full", options: dict[str, Any] | None = None,
+                  refine_ends: int = 2) -> StabilityMap:
     """Hopf curves, fold-of-cycles curves and rest/both/galloping shading in (Q, U).
 
     The limit-cycle branches are continued at the ``n_q`` values of :func:`map_q_grid`
     (with :data:`MAP_OPTIONS` unless ``options`` are given); their folds, joined over Q, are the
     fold curves, and between the Hopf and fold curves lies the region where rest and
     galloping coexist. A Q at which the continuation fails is listed in ``failures``.
+    Where a fold curve begins or ends between two Q of the grid, ``refine_ends`` bisection
+    steps in Q (one continuation each) locate that end to 2**-refine_ends of the step.
 
     Raises:
         TheoryError: as :func:`hopf_curves`; on bad ``n_q``, ``n_u`` or ``u_range``; when
@@ -790,7 +821,18 @@ def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1
     if len(failures) == len(qs):
         msg = f"the branches failed at every Q of the map; at Q = {qs[0]:g}: {failures[0][1]}"
         raise TheoryError(msg)
-    return StabilityMap(hopf=hopf, folds=tuple(_fold_curves(qs, folds, 0.5)), q=tuple(qs),
+    curves = _fold_curves(qs, folds, FOLD_DU)
+
+    def folds_at(q: float) -> list[tuple[float, float]]:
+        try:
+            bs = branch_set(_tuned(p, q), u_range=(u_lo, u_hi), variant=variant,
+                            options=options)
+        except TheoryError:
+            return []
+        return [(f.u, f.amplitude) for f in bs.folds()]
+
+    curves = [_refine_curve_ends(c, qs, folds_at, int(refine_ends)) for c in curves]
+    return StabilityMap(hopf=hopf, folds=tuple(curves), q=tuple(qs),
                         u=tuple(float(u) for u in us), region=tuple(regions),
                         safe_wind=tuple(safe), first_instability=tuple(firsts),
                         u_range=(u_lo, u_hi), variant=variant, failures=tuple(failures))

@@ -14,6 +14,7 @@ from seesaw_ros.model.parameters import preset
 from seesaw_ros.theory.bifurcation_map import (
     BOTH,
     GALLOPING,
+    FoldCurve,
     MAP_OPTIONS,
     REST,
     branch_set,
@@ -24,6 +25,7 @@ from seesaw_ros.theory.bifurcation_map import (
     stability_map,
     worst_case,
 )
+from seesaw_ros.theory.bifurcation_map import _refine_curve_ends
 from seesaw_ros.theory.continuation import limit_cycle_branches
 from seesaw_ros.theory.direct import settled_amplitude
 from seesaw_ros.theory.optimum import first_instability
@@ -171,3 +173,19 @@ def test_map_cells_agree_with_direct_simulation_at_another_tuning():
         assert on.amplitude == pytest.approx(c.amplitude, rel=5e-3)
     off = settled_amplitude(p, above, state0=list(c.state0), duration=20_000.0)
     assert off.amplitude < 1e-3 * c.amplitude
+
+
+def test_fold_curve_ends_are_bisected_between_grid_points():
+    """A fold that exists for Q >= 1.4 (at U = Q) seen on the grid 1, 2, 3: three steps
+    (1.5 yes, 1.25 no, 1.375 no) put the curve's start at 1.5; no grid point beyond 3."""
+    calls = []
+
+    def folds_at(q):
+        calls.append(q)
+        return [(q, 0.1)] if q >= 1.4 else []
+
+    c = FoldCurve(q=(2.0, 3.0), u=(2.0, 3.0), amplitude=(0.1, 0.1))
+    r = _refine_curve_ends(c, [1.0, 2.0, 3.0], folds_at, 3)
+    assert calls == [1.5, 1.25, 1.375]
+    assert r.q == (1.5, 2.0, 3.0) and r.u == (1.5, 2.0, 3.0)
+    assert _refine_curve_ends(c, [1.0, 2.0, 3.0], folds_at, 0) == c
