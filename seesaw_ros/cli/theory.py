@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 from seesaw_ros.cli.options import add_model_arguments, model_parameters
 from seesaw_ros.cli.theory_map import add_map_arguments, extend_summary, run_map, wants_map
@@ -50,6 +51,9 @@ def run(args: argparse.Namespace) -> int:
 
     if (args.plot or args.u_range) and not (args.branches or wants_map(args) or args.eta_scan):
         msg = "--plot and --u-range need --branches, --map or --eta-scan"
+        raise TheoryError(msg)
+    if args.plot and not Path(args.plot).resolve().parent.is_dir():
+        msg = f"--plot {args.plot!r} cannot be written: its folder does not exist"
         raise TheoryError(msg)
     params = model_parameters(args)
     u_range = parse_u_range(args.u_range, args.u_max)

@@ -34,6 +34,8 @@ SPECIAL_TYPES = ("fold", "period_doubling", "torus", "hopf")
 #: Default largest step in the arclength of (psi0, w0, w0', T, U).
 MAX_STEP = 0.05
 _COS_MAX_TURN = math.cos(math.radians(10.0))
+#: Slack (in U) beyond the last step within which a branch must land at a Hopf point.
+_LANDING_DU = 1e-3
 
 
 @dataclass(frozen=True)
@@ -112,8 +114,7 @@ class Branch:
     """A branch of cycles continued from the Hopf point at ``from_hopf_u``.
 
     ``end`` says why it ends: ``"hopf"`` (back at the trivial state), ``"range"`` (left the
-    U range), ``"max_points"``, ``"diverged"`` (psi beyond 5) or ``"no convergence at U =
-    ..."``.
+    U range), ``"max_points"`` or ``"no convergence at U = ..."`` (also when psi passes 5).
     """
 
     from_hopf_u: float
@@ -141,7 +142,8 @@ class BranchSet:
     """Every branch found in ``u_range``, and the safe wind.
 
     ``safe_wind`` is the lowest U at which any stable galloping cycle exists in the range
-    (None if no stable cycle exists there).
+    (None if no stable cycle exists there). It equals ``u_range[0]`` when a stable branch
+    leaves the range at its low end: the true safe wind is then lower (widen the range).
     """
 
     branches: tuple[Branch, ...]
@@ -381,12 +383,15 @@ class _Continuation:
             new, iters = r
             if new.x[0] <= 0.0:
                 landing = self._landing(cur)
-                if landing is not None:
-                    used.add(landing)
-                    u_l = self.hopf[landing]
-                    per, _, mult = _hopf_start(self.params, self.variant, u_l, tr.free)
-                    special.append(SpecialPoint(type="hopf", u=u_l, amplitude=0.0, period=per,
-                                                multipliers=mult, after=len(points) - 1))
+                u_l = self.hopf[landing]
+                # Zero amplitude lies on the arc of length ds, so within ds of U here.
+                if abs(u_l - o.u) > ds + _LANDING_DU:
+                    end = f"psi0 changed sign at U = {o.u:.6g} away from any Hopf point"
+                    break
+                used.add(landing)
+                per, _, mult = _hopf_start(self.params, self.variant, u_l, tr.free)
+                special.append(SpecialPoint(type="hopf", u=u_l, amplitude=0.0, period=per,
+                                            multipliers=mult, after=len(points) - 1))
                 end = "hopf"
                 break
             if not lo <= new.orbit.u <= hi:
@@ -414,10 +419,8 @@ class _Continuation:
         except TheoryError:
             return near
 
-    def _landing(self, cur: _Point) -> int | None:
+    def _landing(self, cur: _Point) -> int:
         """Index of the Hopf point nearest to where the branch meets the trivial state."""
-        if not self.hopf:
-            return None
         return int(np.argmin([abs(u - cur.orbit.u) for u in self.hopf]))
 
 
@@ -507,7 +510,8 @@ def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
 def format_branches(bs: BranchSet) -> str:
     """Compact text: one line per branch, then its special points."""
     lo, hi = bs.u_range
-    lines = [f"  limit cycles ({bs.variant}, U in [{lo:g}, {hi:g}]):"]
+    lines = [f"  limit cycles ({bs.variant}, U in [{lo:g}, {hi:g}]), from the Hopf points "
+             + ", ".join(f"{u:.4f}" for u in bs.hopf_u) + ":"]
     for b in bs.branches:
         amps = [p.amplitude for p in b.points]
         n_st = sum(p.stable for p in b.points)
@@ -517,6 +521,8 @@ def format_branches(bs: BranchSet) -> str:
         lines += [f"      {s.type} at U = {s.u:.4f}, amplitude {s.amplitude:.4f}, "
                   f"period {s.period:.4f}" for s in b.special]
     sw = "none in range" if bs.safe_wind is None else f"{bs.safe_wind:.4f}"
+    if bs.safe_wind is not None and bs.safe_wind <= lo:
+        sw += " (a stable branch leaves the range here: widen --u-range)"
     lines.append(f"  safe wind (lowest U with a stable galloping cycle): {sw}")
     return "\n".join(lines)
 
