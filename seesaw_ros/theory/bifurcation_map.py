@@ -377,8 +377,8 @@ def _ray_cliff(make: Callable[[float], ModelParameters], s_max: float
     ``make(s)``, and its U; ``None`` if none. s is sampled geometrically from 1e-10 up
     to 1e-2 of ``s_max``, then evenly; a window that opens and closes between two
     samples is missed."""
-    s_grid = np.r_[np.geomspace(1e-10 * s_max, 1e-2 * s_max, 60),
-                   np.linspace(1e-2 * s_max, s_max, 400)[1:]]
+    s_grid = np.r_[np.geomspace(1e-10 * s_max, 1e-2 * s_max, 40),
+                   np.linspace(1e-2 * s_max, s_max, 240)[1:]]
     p0 = make(0.0)
     ub = instability_bound(p0)
     r = hopf_roots(p0)
@@ -402,7 +402,7 @@ def _ray_cliff(make: Callable[[float], ModelParameters], s_max: float
 
 
 def cliff_distance(p: ModelParameters, *, q_tol: float = Q_TOL, beta2_tol: float = BETA2_TOL,
-                   s_max: float = 4.0, n_dir: int = 36) -> CliffDistance:
+                   s_max: float = 4.0, n_dir: int = 24) -> CliffDistance:
     """How far (Q, beta2) of ``p`` is from the cliff: the nearest tuning, in units of the
     tolerance band Q +- q_tol*Q, beta2 +- beta2_tol*beta2, where an unstable window opens
     below the current first instability (a double root of Delta3 below it).
