@@ -17,7 +17,13 @@ any direction in units of a tolerance band.
 
 Robust tuning. :func:`worst_case` is the lowest value of a criterion (first instability,
 or safe wind) over the tolerance band Q +- dQ, beta2 +- dbeta2; :func:`robust_tuning`
-maximizes it.
+and :func:`robust_safe_tuning` maximize it.
+
+The nonlinear picture, on top of the continued branches
+(:mod:`~seesaw_ros.theory.continuation`): :func:`stability_map` (fold-of-cycles curves over a Q grid and the
+rest / both / galloping shading), :func:`safe_wind` (the lowest wind at which the seesaw
+can gallop) and :func:`safe_wind_optimum`, and :func:`eta_sensitivity` (the branches for
+each value of a coupling the paper does not give).
 
 Pure numpy/scipy; no ROS.
 """
