@@ -72,8 +72,10 @@ class _Plain:
     """``to_dict`` of a flat dataclass record."""
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain, JSON-ready mapping."""
-        return dataclasses.asdict(self)  # type: ignore[call-overload]
+        """Plain, strict-JSON-ready mapping (a non-finite number is written as ``None``)."""
+        d = dataclasses.asdict(self)  # type: ignore[call-overload]
+        return {k: None if isinstance(v, float) and not math.isfinite(v) else v
+                for k, v in d.items()}
 
 
 @dataclass(frozen=True)

@@ -104,3 +104,15 @@ def test_bad_map_input(kwargs, match):
 def test_lookup_outside_the_map_range(curves):
     with pytest.raises(TheoryError, match="outside the map's range"):
         curves.boundaries_at(1.2)
+
+
+def test_records_are_strict_json():
+    """Infinity (no cliff within reach, a failed safe wind) is written as null."""
+    import json
+
+    from seesaw_ros.theory.bifurcation_map import WorstCase
+
+    d = cliff_distance(PAPER).to_dict()
+    assert d["bands"] is None and d["q_plus"] is None
+    json.dumps(d, allow_nan=False)
+    assert WorstCase(value=float("-inf"), q=1.0, beta2=0.03).to_dict()["value"] is None
