@@ -1,4 +1,5 @@
-"""``seesaw-rig theory``: linear boundaries, asymptotic critical wind, optimum tuning, cycles."""
+"""``seesaw-rig theory``: linear boundaries, asymptotic critical wind, optimum tuning, cycles,
+the (Q, U) map."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import json
 from pathlib import Path
 
 from seesaw_ros.cli.options import add_model_arguments, model_parameters, number
+from seesaw_ros.cli.theory_map import add_map_arguments, extend_summary, run_map, wants_map
 from seesaw_ros.errors import TheoryError
 
 
@@ -17,14 +19,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--u-max", type=number(low=0.0, low_open=True, high=1000.0), default=12.0,
                    help="largest wind to scan, at most 1000 (default 12)")
     p.add_argument("--optimum", action="store_true",
-                   help="also search (Q, beta2) for the highest first instability")
+                   help="also search (Q, beta2) for the highest first instability and for the "
+                        "highest safe wind, side by side, with the distance to the cliff")
     p.add_argument("--branches", action="store_true",
                    help="also continue the limit cycles from every Hopf point (stability, "
                         "folds, safe wind)")
     p.add_argument("--u-range", metavar="LO:HI",
-                   help="wind range of --branches (default 0:U_MAX)")
-    p.add_argument("--plot", metavar="FILE.png", help="with --branches: bifurcation diagram")
+                   help="wind range of --branches, --map and --eta-scan (default 0:U_MAX)")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="with --branches: bifurcation diagram; with --map: the (Q, U) map; with "
+                        "--eta-scan: the branches for each value")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_map_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -44,19 +50,21 @@ def run(args: argparse.Namespace) -> int:
     """Print the theory summary."""
     from seesaw_ros.theory.summary import format_summary, theory_summary
 
-    if (args.plot or args.u_range) and not args.branches:
-        msg = "--plot and --u-range need --branches"
+    if (args.plot or args.u_range) and not (args.branches or wants_map(args) or args.eta_scan):
+        msg = "--plot and --u-range need --branches, --map or --eta-scan"
         raise TheoryError(msg)
     if args.plot and not Path(args.plot).resolve().parent.is_dir():
         msg = f"--plot {args.plot!r} cannot be written: its folder does not exist"
         raise TheoryError(msg)
     params = model_parameters(args)
+    u_range = parse_u_range(args.u_range, args.u_max)
+    if wants_map(args):
+        return run_map(args, params, u_range)
     d = theory_summary(params, u_max=args.u_max, variant=args.variant, optimum=args.optimum)
     if args.branches:
         from seesaw_ros.theory.continuation import format_branches, limit_cycle_branches
 
-        bs = limit_cycle_branches(params, variant=args.variant,
-                                  u_range=parse_u_range(args.u_range, args.u_max))
+        bs = limit_cycle_branches(params, variant=args.variant, u_range=u_range)
         d.update(bs.to_dict())
         if args.plot:
             from seesaw_ros.report.bifurcation_plots import save_bifurcation_diagram
@@ -66,8 +74,11 @@ def run(args: argparse.Namespace) -> int:
             except OSError as exc:
                 msg = f"--plot {args.plot!r} cannot be written: {exc.strerror or exc}"
                 raise TheoryError(msg) from None
+    extra = extend_summary(args, params, d, u_range)
     text = format_summary(d)
     if args.branches and not args.json:
         text += "\n" + format_branches(bs)
+    if extra:
+        text += "\n" + extra
     print(json.dumps(d) if args.json else text)
     return 0
