@@ -12,12 +12,15 @@ Each flush turns the pending messages into one complete Chunk record plus its
 MessageIndex records and hands them to the OS in one write. A process killed
 at any instant therefore leaves a file whose prefix is a run of complete records
 followed by at most one partial record; `McapScanner` walks that prefix and
-stops at the first record that is incomplete, fails its CRC, or is not MCAP.
+skips a record that is incomplete, fails its CRC, or is not MCAP, and goes on at the
+next sound one.
 """
 
 from __future__ import annotations
 
+import mmap
 import os
+import re
 import struct
 import zlib
 from collections.abc import Iterator, Mapping
@@ -452,15 +455,47 @@ def _decompress(compression: str, data: bytes, size: int, where: str) -> bytes:
     raise BagError(msg)
 
 
+class McapSkip(NamedTuple):
+    """A byte range `McapScanner` skipped: ``[start, end)``, why, and what it held.
+
+    ``messages`` is the message count of a corrupt chunk as its MessageIndex records
+    (which follow it) list them, None when they are unreadable or the range is no chunk.
+    """
+
+    start: int
+    end: int
+    reason: str
+    messages: int | None
+
+    def describe(self) -> str:
+        """One line: ``bytes 123..456 (333 bytes): reason; N messages lost``."""
+        lost = "" if self.messages is None else f"; {self.messages} messages lost"
+        return f"bytes {self.start}..{self.end} ({self.end - self.start} bytes): {self.reason}{lost}"
+
+
+#: Record kinds a scan resynchronizes on after a corrupt record (see `McapScanner`).
+_RESYNC = re.compile(b"[%s]" % re.escape(bytes((OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_CHUNK,
+                                                 OP_METADATA))))
+Buffer = bytes | mmap.mmap
+_SCHEMA_ENCODINGS = {"ros2msg", "ros2idl", "omgidl", ""}
+_COMPRESSIONS = {"", "zstd", "lz4"}
+
+
 class McapScanner:
-    """Sequential MCAP reader that yields records until the first broken one.
+    """Sequential MCAP reader that yields every sound record, skipping corrupt ones.
 
     Messages are yielded only from chunks that are complete, decompress to
     their declared size and match their CRC, so every yielded message is
-    exactly as written. After iteration, `valid_bytes` is the length of the
-    sound prefix, `complete` tells whether the data section ended properly
-    (DataEnd or Footer reached), `problem` says why scanning stopped early,
-    and `chunk_compressions` lists the chunk compressions seen.
+    exactly as written. A record that is corrupt, truncated or not MCAP is
+    skipped: the scan resynchronizes on the next offset where a Chunk whose
+    CRC checks (or a Schema, Channel or seesaw/rosbag2 Metadata record that
+    parses exactly, or the Footer) begins, and records the skipped range in
+    `skipped`. MessageIndex and summary records are not needed and not read,
+    so damage there loses nothing. After iteration, `valid_bytes` is the length
+    of the sound prefix before the first skip, `complete` tells whether the
+    data section ended properly (DataEnd or Footer reached), `problem` says
+    what was skipped or why scanning ended early, and `chunk_compressions`
+    lists the chunk compressions seen.
     """
 
     def __init__(self, path: Path) -> None:
@@ -469,11 +504,16 @@ class McapScanner:
         self.valid_bytes = 0
         self.complete = False
         self.problem: str | None = None
+        self.skipped: list[McapSkip] = []
         self.chunk_compressions: set[str] = set()
         self.file_size = 0
 
-    def _stop(self, problem: str) -> None:
-        self.problem = f"{self.path}: {problem} at byte {self.valid_bytes} of {self.file_size}"
+    def _stop(self, problem: str, at: int | None = None) -> None:
+        at = self.valid_bytes if at is None else at
+        self._note(f"{self.path}: {problem} at byte {at} of {self.file_size}")
+
+    def _note(self, text: str) -> None:
+        self.problem = text if self.problem is None else f"{self.problem}; {text}"
 
     def __iter__(self) -> Iterator[McapItem]:
         """Yield Schema, Channel, Metadata and Message records in file order."""
@@ -484,65 +524,161 @@ class McapScanner:
             raise BagError(msg) from None
         with fh:
             self.file_size = os.fstat(fh.fileno()).st_size
-            yield from self._scan(fh)
+            if self.file_size == 0:
+                yield from self._scan(b"")
+                return
+            with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as buf:
+                yield from self._scan(buf)
 
-    def _scan(self, fh: BinaryIO) -> Iterator[McapItem]:
-        magic = fh.read(len(MAGIC))
+    def _scan(self, buf: Buffer) -> Iterator[McapItem]:
+        size = len(buf)
+        magic = buf[: len(MAGIC)]
         if magic != MAGIC:
             if MAGIC.startswith(magic):
                 self._stop("truncated inside the MCAP magic")
             else:
                 self._stop("not an MCAP file (bad magic)")
             return
-        self.valid_bytes = len(MAGIC)
-        first = True
+        self.valid_bytes = pos = len(MAGIC)
+        first = sound = True
         while True:
-            head = fh.read(_REC.size)
-            if len(head) < _REC.size:
-                if head or first:
-                    self._stop("truncated record header")
+            if pos + _REC.size > size:
+                if pos < size or first:
+                    self._fail(buf, pos, "truncated record header", sound)
                 else:
-                    self._stop("file ends without DataEnd or Footer")
+                    self._stop("file ends without DataEnd or Footer", pos)
                 return
-            opcode, length = _REC.unpack(head)
-            if first and opcode != OP_HEADER:
-                self._stop(f"first record has opcode 0x{opcode:02x}, not Header")
-                return
-            if opcode == 0 or (0x10 <= opcode < 0x80):
-                self._stop(f"invalid opcode 0x{opcode:02x}")
-                return
-            if self.valid_bytes + _REC.size + length > self.file_size:
-                self._stop(f"truncated record (opcode 0x{opcode:02x}, {length} bytes)")
-                return
-            if opcode in {OP_FOOTER, OP_DATA_END}:
-                self.valid_bytes += _REC.size + length
+            opcode, length = _REC.unpack_from(buf, pos)
+            try:
+                items = self._record(buf, pos, opcode, length, first=first)
+            except _Corrupt as exc:
+                resume = self._fail(buf, pos, str(exc), sound)
+                sound = False
+                if resume is None:
+                    return
+                pos, first = resume, False
+                continue
+            first = False
+            pos += _REC.size + length
+            if sound:
+                self.valid_bytes = pos
+            if items is None:
                 self.complete = True
                 return
-            body = fh.read(length)
-            try:
-                if opcode == OP_CHUNK:
-                    items = self._chunk(body)
-                elif opcode in _SKIPPED or opcode >= 0x80 or opcode == OP_HEADER:
-                    items = []
-                else:
-                    item = _parse(opcode, body)
-                    items = [item] if item is not None else []
-            except _Corrupt:
-                self._stop(f"corrupt record (opcode 0x{opcode:02x})")
-                return
-            except BagError as exc:
-                self._stop(f"corrupt chunk ({exc})")
-                return
-            first = False
-            self.valid_bytes += _REC.size + length
             yield from items
 
-    def _chunk(self, body: bytes) -> list[McapItem]:
+    def _record(self, buf: Buffer, pos: int, opcode: int, length: int, *, first: bool
+                ) -> list[McapItem] | None:
+        """The items of the record at `pos`, None at DataEnd/Footer; _Corrupt if it is bad."""
+        if first and opcode != OP_HEADER:
+            raise _Corrupt(f"first record has opcode 0x{opcode:02x}, not Header")
+        if opcode == 0 or (0x10 <= opcode < 0x80):
+            raise _Corrupt(f"invalid opcode 0x{opcode:02x}")
+        if pos + _REC.size + length > len(buf):
+            raise _Corrupt(f"truncated record (opcode 0x{opcode:02x}, {length} bytes)")
+        if opcode in {OP_FOOTER, OP_DATA_END}:
+            return None
+        body = buf[pos + _REC.size : pos + _REC.size + length]
+        try:
+            if opcode == OP_CHUNK:
+                return self._chunk(body, pos)
+            if opcode in _SKIPPED or opcode >= 0x80 or opcode == OP_HEADER:
+                return []
+            item = _parse(opcode, body)
+        except _Corrupt:
+            raise _Corrupt(f"corrupt record (opcode 0x{opcode:02x})") from None
+        except BagError as exc:
+            raise _Corrupt(f"corrupt chunk ({exc})") from None
+        return [item] if item is not None else []
+
+    def _fail(self, buf: Buffer, pos: int, reason: str, sound: bool) -> int | None:
+        """Note the bad record at `pos`; the offset to go on from, None if nothing follows."""
+        if sound:
+            self.valid_bytes = pos
+        resume = self._resync(buf, pos + 1)
+        end = len(buf) if resume is None else resume
+        skip = McapSkip(pos, end, reason, self._indexed_messages(buf, pos))
+        self.skipped.append(skip)
+        self._note(f"{self.path}: skipped {skip.describe()}")
+        return resume
+
+    def _resync(self, buf: Buffer, start: int) -> int | None:
+        """The first offset >= `start` where a sound record of a `_RESYNC` kind begins."""
+        size = len(buf)
+        pos = start
+        while pos + _REC.size <= size:
+            hit = _RESYNC.search(buf, pos)
+            if hit is None or hit.start() + _REC.size > size:
+                return None
+            pos = hit.start()
+            opcode, length = _REC.unpack_from(buf, pos)
+            if self._plausible(buf, pos, opcode, length):
+                return pos
+            pos += 1
+        return None
+
+    def _plausible(self, buf: Buffer, pos: int, opcode: int, length: int) -> bool:
+        size = len(buf)
+        end = pos + _REC.size + length
+        if end > size:
+            return False
+        if opcode == OP_FOOTER:
+            return length == 20 and end + len(MAGIC) == size and buf[end:] == MAGIC
+        body = buf[pos + _REC.size : end]
+        try:
+            if opcode == OP_CHUNK:
+                if length < _CHUNK_HEAD.size + 12:
+                    return False
+                cur = _Body(body)
+                t0, t1, _, crc = _CHUNK_HEAD.unpack(cur.take(_CHUNK_HEAD.size))
+                compression = cur.string()
+                records = cur.u64()
+                if (t0 > t1 or crc == 0 or compression not in _COMPRESSIONS
+                        or cur.pos + records != length):
+                    return False
+                seen = set(self.chunk_compressions)
+                self._chunk(body, pos)
+                self.chunk_compressions = seen
+                return True
+            item = _parse(opcode, body)
+        except (_Corrupt, BagError):
+            return False
+        if isinstance(item, McapSchema):
+            return item.id > 0 and bool(item.name) and item.encoding in _SCHEMA_ENCODINGS \
+                and _exact(body, item)
+        if isinstance(item, McapChannel):
+            return item.topic.startswith("/") and item.message_encoding == "cdr" \
+                and _exact(body, item)
+        if isinstance(item, McapMetadata):
+            return item.name in {RECORDING_METADATA, ROSBAG2_METADATA} and _exact(body, item)
+        return False
+
+    def _indexed_messages(self, buf: Buffer, pos: int) -> int | None:
+        """Messages the MessageIndex records after a bad chunk at `pos` list, if readable."""
+        if pos + _REC.size > len(buf):
+            return None
+        opcode, length = _REC.unpack_from(buf, pos)
+        if opcode != OP_CHUNK:
+            return None
+        at = pos + _REC.size + length
+        count = None
+        while at + _REC.size <= len(buf):
+            op, n = _REC.unpack_from(buf, at)
+            if op != OP_MESSAGE_INDEX or n < 6 or at + _REC.size + n > len(buf):
+                break
+            entries = _U32.unpack_from(buf, at + _REC.size + 2)[0]
+            if entries + 6 != n or entries % _INDEX_ENTRY.size:
+                break
+            count = (count or 0) + entries // _INDEX_ENTRY.size
+            at += _REC.size + n
+        return count
+
+    def _chunk(self, body: bytes, offset: int) -> list[McapItem]:
         cur = _Body(body)
         _, _, size, crc = _CHUNK_HEAD.unpack(cur.take(_CHUNK_HEAD.size))
         compression = cur.string()
         data = cur.take(cur.u64())
-        raw = _decompress(compression, data, size, f"chunk at byte {self.valid_bytes}")
+        raw = _decompress(compression, data, size, f"chunk at byte {offset}")
         if len(raw) != size:
             msg = f"chunk decompresses to {len(raw)} bytes, not {size}"
             raise BagError(msg)
@@ -564,3 +700,16 @@ class McapScanner:
                 items.append(item)
             pos += length
         return items
+
+
+def _exact(body: bytes, item: McapSchema | McapChannel | McapMetadata) -> bool:
+    """Whether `item` re-encodes to exactly `body` (so no byte of the record is stray)."""
+    if isinstance(item, McapSchema):
+        again = (_U16.pack(item.id) + _string(item.name) + _string(item.encoding)
+                 + _U32.pack(len(item.data)) + item.data)
+    elif isinstance(item, McapChannel):
+        again = (_U16.pack(item.id) + _U16.pack(item.schema_id) + _string(item.topic)
+                 + _string(item.message_encoding) + _map(item.metadata))
+    else:
+        again = _string(item.name) + _map(item.metadata)
+    return again == body

@@ -1,8 +1,11 @@
 """Rebuild a valid bag from one whose recorder was killed (or whose files were cut short).
 
 MCAP files are walked record by record (`McapScanner`); every message inside a
-complete chunk that passes its CRC is kept, in file order, and scanning of a
-file stops at its first incomplete or corrupt record. sqlite3 files are copied
+complete chunk that passes its CRC is kept, in file order. A corrupt or
+incomplete record is skipped and the scan goes on at the next sound chunk, so
+one bad byte loses one chunk, not the rest of the file; every skipped byte
+range is reported (`FileRecovery.skipped`, with the lost message count when the
+chunk's message indexes still say it). sqlite3 files are copied
 (with their ``-wal`` file) and every committed row is kept. Together with the
 writer's flush policy (see `seesaw_ros.bag.writer`) this restores every message
 written before the recorder's last flush. Topics, QoS, message definitions,
@@ -28,6 +31,7 @@ from seesaw_ros.bag.mcap_stream import (
     McapMetadata,
     McapScanner,
     McapSchema,
+    McapSkip,
 )
 from seesaw_ros.bag.metadata import METADATA_FILE, VERSIONS, read_metadata_yaml
 from seesaw_ros.bag.reader import storage_files
@@ -46,6 +50,7 @@ class FileRecovery(NamedTuple):
     messages: int
     complete: bool
     problem: str | None
+    skipped: tuple[McapSkip, ...] = ()
 
 
 class RecoveryReport(NamedTuple):
@@ -194,7 +199,13 @@ class _Recovery:
             extra = f"{orphans} messages on channels without a Channel/Schema record were skipped"
             problem = f"{problem}; {extra}" if problem else f"{path}: {extra}"
         return FileRecovery(
-            path.name, scanner.file_size, scanner.valid_bytes, count, scanner.complete, problem
+            path.name,
+            scanner.file_size,
+            scanner.valid_bytes,
+            count,
+            scanner.complete,
+            problem,
+            tuple(scanner.skipped),
         )
 
     def sqlite3(self, path: Path) -> FileRecovery:

@@ -14,6 +14,7 @@ from typing import Any, NamedTuple
 
 from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
+from seesaw_ros.bag.recovery import RecoveryReport
 from seesaw_ros.errors import BagError, ExperimentError
 from seesaw_ros.launcher import Rig, node_command, rig_environment
 
@@ -270,7 +271,27 @@ def cmd_recover(args: argparse.Namespace) -> int:
     print(f"{report.out_path}: recovered {report.message_count} messages "
           f"({', '.join(f'{k}: {v}' for k, v in sorted(report.counts.items()))})",
           file=sys.stdout)
+    for line in recovery_notes(report):
+        print(line, file=sys.stderr)
     return 0
+
+
+def recovery_notes(report: RecoveryReport) -> list[str]:
+    """One line per storage file that lost anything: each skipped byte range, or the cause."""
+    lines = []
+    for f in report.files:
+        for skip in f.skipped:
+            lines.append(f"recover: {f.name}: skipped {skip.describe()}")
+        if not f.skipped and f.problem:
+            lines.append(f"recover: {f.name}: {f.problem}")
+    lost = [s.messages for f in report.files for s in f.skipped]
+    if lost:
+        known = sum(n for n in lost if n is not None)
+        unknown = sum(n is None for n in lost)
+        extra = f" and {unknown} ranges of unknown content" if unknown else ""
+        lines.append(f"recover: skipped {len(lost)} damaged byte ranges "
+                     f"({known} messages lost per their indexes{extra}); all else was kept")
+    return lines
 
 
 def _ros_string(text: str) -> str:

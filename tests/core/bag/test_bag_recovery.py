@@ -145,8 +145,10 @@ def test_recovery_keeps_version_custom_data_qos_and_compression(
     assert 0 < report.message_count < len(joints)
 
 
-def test_corrupt_chunk_stops_the_scan_there(tmp_path: Path, messages: list[Written]) -> None:
-    """Bytes flipped inside chunk k: chunks before k are recovered, the CRC mismatch reported."""
+def test_corrupt_chunk_is_skipped_and_the_rest_kept(tmp_path: Path, messages: list[Written]
+                                                    ) -> None:
+    """Bytes flipped inside chunk k: every other chunk is recovered, the CRC mismatch and the
+    chunk's message count reported."""
     source = _finished(tmp_path / "src", messages)
     file = source / "src_0.mcap"
     ends = _chunk_ends(file)
@@ -155,10 +157,14 @@ def test_corrupt_chunk_stops_the_scan_there(tmp_path: Path, messages: list[Writt
     data[ends[k][0] - 100] ^= 0xFF
     file.write_bytes(bytes(data))
     report = recover_bag(source, tmp_path / "out")
-    expected = sum(n for _, n in ends[:k])
-    assert report.message_count == expected
+    before = sum(n for _, n in ends[:k])
+    after = before + ends[k][1]
+    assert report.message_count == len(messages) - ends[k][1]
     assert "chunk CRC mismatch" in (report.files[0].problem or "")
-    assert _read(tmp_path / "out") == [tuple(m) for m in messages[:expected]]
+    (skip,) = report.files[0].skipped
+    assert skip.messages == ends[k][1]
+    assert ends[k - 1][0] <= skip.start < ends[k][0] <= skip.end
+    assert _read(tmp_path / "out") == [tuple(m) for m in messages[:before] + messages[after:]]
 
 
 def test_zero_filled_tail_is_not_taken_for_records(tmp_path: Path, messages: list[Written]) -> None:
