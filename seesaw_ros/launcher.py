@@ -84,7 +84,9 @@ def node_command(name: str, *, namespace: str = "/", params_file: str | None = N
         msg = f"unknown node {name!r} (known: {', '.join(NODES)})"
         raise LaunchError(msg) from None
     ns = normalize_namespace(namespace)
-    cmd = [sys.executable, "-m", module, "--ros-args", "-r", f"__ns:={ns}"]
+    # -P: the working directory is not put on sys.path, so a package there named like
+    # one the node imports (std_msgs/, numpy/) is never run in its place.
+    cmd = [sys.executable, "-P", "-m", module, "--ros-args", "-r", f"__ns:={ns}"]
     if ns != "/":
         cmd += ["-r", f"/clock:={ns}/clock"]
     for r in remaps:

@@ -167,7 +167,8 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
     The signals only set a flag, so no callback is cut short, and the node's ``close()``
     (if any) still runs with a live context: it can publish its last results before the
     node is destroyed. A :class:`~seesaw_ros.errors.SeesawError` or a ROS parameter error
-    while building the node (a bad parameter) prints the reason and returns 2.
+    while building the node (a bad parameter) prints the reason and returns 2; a node that
+    stopped itself on a failure returns its ``exit_code``.
     """
     rclpy.init(args=list(sys.argv if args is None else args),
                signal_handler_options=SignalHandlerOptions.NO)
@@ -211,4 +212,5 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
             rclpy.shutdown()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-    return 0
+    # A node that stopped itself on a failure it reported sets exit_code.
+    return int(getattr(node, "exit_code", 0))

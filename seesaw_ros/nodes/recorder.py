@@ -11,12 +11,18 @@ node that had not heard the clock yet.
 
 from __future__ import annotations
 
-import importlib
 import json
+import re
 import sys
 import threading
 from typing import Any
 
+import builtin_interfaces.msg
+import diagnostic_msgs.msg
+import geometry_msgs.msg
+import rosgraph_msgs.msg
+import sensor_msgs.msg
+import std_msgs.msg
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -35,19 +41,35 @@ from seesaw_ros.nodes.common import (
 from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec, recorded_topics
 
 _NEVER = {"sec": 2147483647, "nsec": 4294967295}
+_NAME = re.compile(r"^[A-Z][A-Za-z0-9]*$")
+#: The interface packages whose messages the recorder and replay may handle, by name.
+INTERFACE_PACKAGES = {m.__name__.split(".")[0]: m for m in (
+    builtin_interfaces.msg, diagnostic_msgs.msg, geometry_msgs.msg, rosgraph_msgs.msg,
+    sensor_msgs.msg, std_msgs.msg)}
 
 
 def message_class(msgtype: str) -> type:
-    """The rclpy message class of a ROS type name: ``std_msgs/msg/String`` -> String."""
-    parts = msgtype.split("/")
-    if len(parts) != 3 or parts[1] != "msg":
+    """The rclpy message class of a ROS type name: ``std_msgs/msg/String`` -> String.
+
+    Only the interface packages of :data:`INTERFACE_PACKAGES`, imported above, are looked
+    up: a type name comes from a bag or a parameter, and importing a module by that name
+    would run whatever package of that name is on ``sys.path`` (``python -m`` puts the
+    working directory first).
+    """
+    parts = msgtype.split("/") if isinstance(msgtype, str) else []
+    if len(parts) != 3 or parts[1] != "msg" or not _NAME.match(parts[2]):
         msg = f"message type {msgtype!r} is not of the form 'package/msg/Name'"
         raise ParameterError(msg)
-    try:
-        return getattr(importlib.import_module(f"{parts[0]}.msg"), parts[2])
-    except (ImportError, AttributeError):
-        msg = f"message type {msgtype!r} is not installed for rclpy"
-        raise ParameterError(msg) from None
+    module = INTERFACE_PACKAGES.get(parts[0])
+    if module is None:
+        msg = (f"message type {msgtype!r} is not from one of the rig's interface packages "
+               f"({', '.join(sorted(INTERFACE_PACKAGES))}); it cannot be published")
+        raise ParameterError(msg)
+    cls = getattr(module, parts[2], None)
+    if not isinstance(cls, type) or not hasattr(cls, "get_fields_and_field_types"):
+        msg = f"message type {msgtype!r} is not a message of the installed {parts[0]}"
+        raise ParameterError(msg)
+    return cls
 
 
 def bag_qos(spec: QosSpec) -> list[dict[str, Any]]:

@@ -30,7 +30,7 @@ from rosgraph_msgs.msg import Clock
 from std_srvs.srv import SetBool
 
 from seesaw_ros.bag import Bag, BagMessage, open_bag
-from seesaw_ros.errors import ParameterError
+from seesaw_ros.errors import BagError, ParameterError
 from seesaw_ros.nodes.common import qos, run_node
 from seesaw_ros.nodes.recorder import message_class
 from seesaw_ros.topics import TOPICS, QosSpec
@@ -133,9 +133,12 @@ class ReplayNode(Node):
         self.create_service(SetBool, "replay/pause", self._on_pause)
         self.paused = False
         self.published = 0
+        self.exit_code = 0
+        self._running = False
         self._total_printed = False
         self.loops = 0
         self._restart()
+        self._running = True
         steady = RosClock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.005, self._tick, clock=steady)
         self.progress = progress
@@ -146,7 +149,8 @@ class ReplayNode(Node):
         assert self.bag is not None
         self._iter: Iterator[BagMessage] = self.bag.messages(
             topics=list(self.pubs), start_ns=self.start_ns)
-        self._next: BagMessage | None = next(self._iter, None)
+        self._next: BagMessage | None = None
+        self._advance()
         self._t0_ns = self._next.timestamp_ns if self._next is not None else 0
         self._wall0: float | None = None
         self._clock_ns = -1
@@ -186,8 +190,31 @@ class ReplayNode(Node):
             elif time.monotonic() > deadline:
                 return
             self._publish(message)
-            self._next = next(self._iter, None)
+            if not self._advance():
+                return
         self._finish()
+
+    def _advance(self) -> bool:
+        """Read the next message into ``_next``; on damaged data stop after one line.
+
+        Raising from a timer callback would make rclpy print a FATAL stack dump; instead
+        what was published is delivered, one ``error:`` line says where playback stopped,
+        and the node exits with :attr:`exit_code` 1.
+        """
+        try:
+            self._next = next(self._iter, None)
+        except BagError as exc:
+            self._next = None
+            if not self._running:  # still in __init__: run_node prints it, exit 2
+                raise
+            self._wait_acked(seconds=5.0)
+            self._total_printed = True
+            self.exit_code = 1
+            print(f"error: {str(exc).rstrip('.')}; replay stopped after {self.published} "
+                  "messages (seesaw-rig bag recover salvages the intact rest)", file=sys.stderr)
+            rclpy.shutdown()
+            return False
+        return True
 
     def _publish(self, message: BagMessage) -> None:
         if message.timestamp_ns > self._clock_ns:
