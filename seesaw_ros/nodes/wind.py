@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
+from pathlib import Path
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -33,6 +35,10 @@ class WindNode(Node):
     command therefore starts exactly at the published horizon, which the simulator has not
     passed yet, and is spliced onto the old schedule there: nothing already integrated
     changes and no kick is lost.
+
+    A csv ``path`` in a command must name a file inside the ``csv_dir`` parameter (default:
+    the node's working directory; symlinks and ``..`` are resolved before the check), and
+    a rejection names the line and the problem, never the file's text.
     """
 
     def __init__(self) -> None:
@@ -41,6 +47,11 @@ class WindNode(Node):
         startup = self.declare_parameter("experiment", "").value
         self.lookahead_wall = float(self.declare_parameter("lookahead_wall", 0.5).value)
         self.lookahead_min = float(self.declare_parameter("lookahead_min", 2.0).value)
+        # The only directory csv paths of commands may name files in (default: the cwd).
+        self.csv_dir = Path(str(self.declare_parameter("csv_dir", "").value) or os.getcwd())
+        if not self.csv_dir.is_dir():
+            msg = f"parameter 'csv_dir' = {str(self.csv_dir)!r} is not a directory"
+            raise ParameterError(msg)
         for name, value in (("lookahead_wall", self.lookahead_wall),
                             ("lookahead_min", self.lookahead_min)):
             if not (math.isfinite(value) and value > 0):
@@ -74,7 +85,7 @@ class WindNode(Node):
         self.sent = {"wind/schedule": 0, "wind/status": 0, "wind/progress": 0, "/diagnostics": 0}
         self.create_timer(1.0, self._diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if startup:
-            self._start(parse_command(startup), source="parameter")  # raises: exit 2
+            self._start(parse_command(startup, csv_dir=self.csv_dir), source="parameter")  # raises: exit 2
 
     def now_tau(self) -> float:
         """Sim time in tau."""
@@ -97,7 +108,7 @@ class WindNode(Node):
 
     def _on_command(self, msg: String) -> None:
         try:
-            self._start(parse_command(msg.data), source="topic")
+            self._start(parse_command(msg.data, csv_dir=self.csv_dir), source="topic")
         except WindSpecError as exc:
             self._publish(self.pub_status, "wind/status", {
                 "accepted": False, "reason": str(exc), "t": self.now_tau(),

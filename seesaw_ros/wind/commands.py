@@ -139,7 +139,8 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return out
 
 
-def parse_command(text: Any, *, base_dir: str | Path | None = None) -> WindCommand:
+def parse_command(text: Any, *, base_dir: str | Path | None = None,
+                  csv_dir: str | Path | None = None) -> WindCommand:
     """Validated command from JSON text.
 
     Python's json accepts NaN and Infinity tokens and turns 1e400 into inf; here they
@@ -148,6 +149,8 @@ def parse_command(text: Any, *, base_dir: str | Path | None = None) -> WindComma
     Args:
         text: the JSON (for example std_msgs/String.data).
         base_dir: directory a relative csv ``path`` is resolved against (default: cwd).
+        csv_dir: the only directory a csv ``path`` may name a file in (see
+            :func:`~seesaw_ros.wind.profiles.profile_from_dict`).
 
     Raises:
         WindSpecError: naming the offending key and value.
@@ -167,10 +170,11 @@ def parse_command(text: Any, *, base_dir: str | Path | None = None) -> WindComma
     except (ValueError, RecursionError) as exc:
         msg = f"{_WHERE} is not valid JSON: {exc}"
         raise WindSpecError(msg) from None
-    return command_from_dict(data, base_dir=base_dir)
+    return command_from_dict(data, base_dir=base_dir, csv_dir=csv_dir)
 
 
-def command_from_dict(d: Any, *, base_dir: str | Path | None = None) -> WindCommand:
+def command_from_dict(d: Any, *, base_dir: str | Path | None = None,
+                      csv_dir: str | Path | None = None) -> WindCommand:
     """Validated command from its dict form (parsed JSON, a parameter, an experiment file).
 
     Raises:
@@ -205,7 +209,8 @@ def command_from_dict(d: Any, *, base_dir: str | Path | None = None) -> WindComm
         msg = f"{_WHERE}: profile is required for 'start'"
         raise WindSpecError(msg)
     try:
-        profile = profile_from_dict(d["profile"], where="profile", base_dir=base_dir)
+        profile = profile_from_dict(d["profile"], where="profile", base_dir=base_dir,
+                                    csv_dir=csv_dir)
     except WindSpecError as exc:
         msg = f"{_WHERE}: {exc}"
         raise WindSpecError(msg) from None

@@ -610,14 +610,13 @@ class CsvProfile:
                 continue
             fields = [f.strip() for f in stripped.split(",")]
             if len(fields) != 2:
-                msg = (f"{where} line {lineno}: expected 2 columns t,U, got {len(fields)}: "
-                       f"{_show(line)}")
+                msg = f"{where} line {lineno}: expected 2 columns t,U, got {len(fields)}"
                 raise WindSpecError(msg)
             try:
                 values = (float(fields[0]), float(fields[1]))
             except ValueError:
                 if not first:
-                    msg = f"{where} line {lineno}: not a number pair: {_show(line)}"
+                    msg = f"{where} line {lineno}: not a pair of numbers t,U"
                     raise WindSpecError(msg) from None
                 order = cls._header(where, lineno, fields)
                 first = False
@@ -646,8 +645,7 @@ class CsvProfile:
             return (0, 1)
         if names[0] in _CSV_U and names[1] in _CSV_T:
             return (1, 0)
-        msg = (f"{where} line {lineno}: header must name columns t and U, "
-               f"got {_show(','.join(fields))}")
+        msg = f"{where} line {lineno}: header must name columns t and U"
         raise WindSpecError(msg)
 
     @classmethod
@@ -725,14 +723,17 @@ def _path(where: str, key: str) -> str:
     return f"{where}.{key}" if where else key
 
 
-def profile_from_dict(d: Any, *, where: str = "profile", base_dir: str | Path | None = None
-                      ) -> Profile:
+def profile_from_dict(d: Any, *, where: str = "profile", base_dir: str | Path | None = None,
+                      csv_dir: str | Path | None = None) -> Profile:
     """Validated profile from its dict form (JSON command, experiment file, ``to_dict``).
 
     Args:
         d: mapping with a ``type`` key and that type's fields (see the schema document).
         where: path of ``d`` in the enclosing document, used in error messages.
         base_dir: directory a relative csv ``path`` is resolved against (default: cwd).
+        csv_dir: if given, the only directory a csv ``path`` may name a file in (after
+            resolving symlinks and ``..``); relative paths resolve against it. The wind
+            node sets it: a command must not read arbitrary files of the node's host.
 
     Raises:
         WindSpecError: naming the offending key and value.
@@ -760,14 +761,15 @@ def profile_from_dict(d: Any, *, where: str = "profile", base_dir: str | Path | 
             raise WindSpecError(msg)
     args = {k: v for k, v in d.items() if k != "type"}
     try:
-        return _build(kind, args, where, base_dir)
+        return _build(kind, args, where, base_dir, csv_dir)
     except _FieldError as exc:
         label = _path(where, exc.key) if exc.key else where
         msg = f"{label} {exc.problem}" if exc.key else f"{label}: {exc.problem}"
         raise WindSpecError(msg) from None
 
 
-def _build(kind: str, a: dict[str, Any], where: str, base_dir: str | Path | None) -> Profile:
+def _build(kind: str, a: dict[str, Any], where: str, base_dir: str | Path | None,
+           csv_dir: str | Path | None = None) -> Profile:
     if kind == "constant":
         return Constant(a["u"], **_opts(a, "kick", "ramp_in"))
     if kind == "step":
@@ -804,12 +806,33 @@ def _build(kind: str, a: dict[str, Any], where: str, base_dir: str | Path | None
         if not isinstance(path, str) or not path:
             msg = f"{_path(where, 'path')} must be a non-empty string, got {_show(path)}"
             raise WindSpecError(msg)
-        p = Path(path)
-        if base_dir is not None and not p.is_absolute():
-            p = Path(base_dir) / p
+        if csv_dir is not None:
+            p = confined_path(path, csv_dir, key=_path(where, "path"))
+        else:
+            p = Path(path)
+            if base_dir is not None and not p.is_absolute():
+                p = Path(base_dir) / p
         return CsvProfile.from_path(p, **opts)
     rows = _sequence(kind, "rows", a["rows"])
     return CsvProfile(tuple(rows), source=a.get("source", ""), **opts)
+
+
+def confined_path(path: str, directory: str | Path, *, key: str = "path") -> Path:
+    """``path`` (relative to ``directory`` unless absolute) resolved, if it lies in it.
+
+    Symlinks and ``..`` are resolved first, so neither leads out of ``directory``.
+
+    Raises:
+        WindSpecError: the resolved path is outside ``directory``.
+    """
+    root = Path(directory).resolve()
+    p = Path(path)
+    resolved = (p if p.is_absolute() else root / p).resolve()
+    if not resolved.is_relative_to(root):
+        msg = (f"{key} {path!r} is outside the csv directory {str(root)!r}; put the file "
+               "there (wind node parameter csv_dir)")
+        raise WindSpecError(msg)
+    return resolved
 
 
 def _opts(a: Mapping[str, Any], *keys: str) -> dict[str, Any]:

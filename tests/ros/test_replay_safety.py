@@ -113,7 +113,8 @@ def test_a_bad_chunk_stops_the_replay_with_one_line(tmp_path: Path) -> None:
         node.destroy_node()
         rclpy.shutdown()
     assert proc.returncode == 1, err
-    assert err.strip().splitlines() == [
-        f"error: {bag}: cannot read bag: ReaderError: Chunk checksum mismatch; replay stopped "
-        f"after {len(before)} messages (seesaw-rig bag recover salvages the intact rest)"]
+    want = (f"error: {bag}: cannot read bag: ReaderError: Chunk checksum mismatch; replay "
+            f"stopped after {len(before)} messages (seesaw-rig bag recover salvages the intact "
+            "rest)")
+    assert err.strip().splitlines() == [want]
     assert len(got) == states

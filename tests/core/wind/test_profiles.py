@@ -269,9 +269,9 @@ def test_csv_from_path_records_source(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(("text", "match"), [
-    ("t,U\n0,1\n10,x\n", r"line 3: not a number pair"),
-    ("0,1,2\n", r"line 1: expected 2 columns t,U, got 3"),
-    ("time,wind\n0,1\n5,1\n", r"line 1: header must name columns t and U, got 'time,wind'"),
+    ("t,U\n0,1\n10,x\n", r"line 3: not a pair of numbers t,U$"),
+    ("0,1,2\n", r"line 1: expected 2 columns t,U, got 3$"),
+    ("time,wind\n0,1\n5,1\n", r"line 1: header must name columns t and U$"),
     ("t,U\n", r"no data rows"),
     ("0,1\n", r"at least two rows, got 1"),
     ("5,1\n10,1\n", r"line 1: t must be 0 \(times are relative to the start\), got 5\.0"),
