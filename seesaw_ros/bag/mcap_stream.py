@@ -176,6 +176,11 @@ class McapFileWriter:
             _record(OP_METADATA_INDEX, _U64.pack(offset) + _U64.pack(len(record)) + _string(name))
         )
 
+    def update_recording_info(self, recording_info: str) -> None:
+        """Write a newer recording Metadata record (recovery takes the last one) to the OS."""
+        self.add_metadata(RECORDING_METADATA, {"serialized_metadata": recording_info})
+        self._fh.flush()
+
     def add_channel(
         self,
         channel_id: int,

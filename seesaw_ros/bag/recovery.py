@@ -10,8 +10,9 @@ chunk's message indexes still say it). sqlite3 files are copied
 writer's flush policy (see `seesaw_ros.bag.writer`) this restores every message
 written before the recorder's last flush. Topics, QoS, message definitions,
 metadata version, ``custom_data`` and ``ros_distro`` come from the bag's
-``metadata.yaml`` when it exists, else from the recording record each storage
-file carries from its first bytes on. The result is a new single-file bag.
+``metadata.yaml`` when it exists, else from the last recording record of the
+storage files (each carries one from its first bytes on, and a newer one whenever
+the recorder sets durable custom data, such as the model parameters). The result is a new single-file bag.
 """
 
 from __future__ import annotations
@@ -115,6 +116,7 @@ class _Recovery:
         self.overwrite = overwrite
         self.fsync = fsync
         self.settings: _Settings | None = None
+        self.final = False  # settings from metadata.yaml or a closing rosbag2 record
         self.writer: BagWriter | None = None
         self.storage = ""
         self.start: int | None = None
@@ -134,6 +136,20 @@ class _Recovery:
                 ros_distro=settings.ros_distro,
             )
         return self.writer
+
+    def update_settings(self, text: str | None, *, final: bool) -> None:
+        """Take the settings of a recording record (the last one wins: the recorder writes
+        a new one when durable custom data changes) unless final ones are known."""
+        if self.final:
+            return
+        settings = _settings_from_text(text)
+        if settings is None:
+            return
+        self.settings = settings
+        self.final = final
+        if self.writer is not None:
+            for key, value in settings.custom.items():
+                self.writer.set_custom_metadata(key, value)
 
     def write(self, writer: BagWriter, handle: TopicHandle, timestamp: int, data: bytes) -> None:
         writer.write(handle, timestamp, data)
@@ -188,12 +204,13 @@ class _Recovery:
                     add(self.writer, item)
             elif isinstance(item, McapSchema):
                 schemas[item.id] = item
-            elif (
-                isinstance(item, McapMetadata)
-                and item.name in {RECORDING_METADATA, ROSBAG2_METADATA}
-                and self.settings is None
-            ):
-                self.settings = _settings_from_text(item.metadata.get("serialized_metadata"))
+            elif isinstance(item, McapMetadata) and item.name in {
+                RECORDING_METADATA,
+                ROSBAG2_METADATA,
+            }:
+                self.update_settings(
+                    item.metadata.get("serialized_metadata"), final=item.name == ROSBAG2_METADATA
+                )
         problem = scanner.problem
         if orphans:
             extra = f"{orphans} messages on channels without a Channel/Schema record were skipped"
@@ -212,8 +229,7 @@ class _Recovery:
         count = 0
         problem: str | None = None
         with Sqlite3Snapshot(path) as snap:
-            if self.settings is None:
-                self.settings = _settings_from_text(snap.recording_info())
+            self.update_settings(snap.recording_info(), final=False)
             settings = self.settings or _DEFAULT
             topics = snap.topics()
             handles: dict[int, TopicHandle] = {}
@@ -294,6 +310,7 @@ def recover_bag(
     if source.is_dir() and (source / METADATA_FILE).exists():
         try:
             job.settings = _settings(read_metadata_yaml(source))
+            job.final = True
         except BagError:
             job.settings = None
     results: list[FileRecovery] = []

@@ -185,6 +185,13 @@ class Sqlite3FileWriter:
         if fsync:
             self._fsync()
 
+    def update_recording_info(self, recording_info: str) -> None:
+        """Replace the stored recording metadata now (committed at once, as rows are)."""
+        try:
+            self._conn.execute("UPDATE metadata SET metadata = ? WHERE id = 1", (recording_info,))
+        except sqlite3.Error as exc:
+            raise _db_error(self.path, exc) from None
+
     def close(self, serialized_metadata: str, *, fsync: bool) -> None:
         """Commit, store the final metadata, leave WAL mode and close."""
         self.flush(fsync=False)

@@ -128,6 +128,8 @@ class _StorageFile(Protocol):
 
     def flush(self, *, fsync: bool) -> None: ...
 
+    def update_recording_info(self, recording_info: str) -> None: ...
+
     def close(self, serialized_metadata: str, *, fsync: bool) -> None: ...
 
     def abort(self) -> None: ...
@@ -304,9 +306,9 @@ class BagWriter:
             ros_distro=self._ros_distro,
         )
 
-    def _open_file(self) -> _StorageFile:
-        name = f"{self.path.name}_{len(self._files)}{EXTENSIONS[self.storage]}"
-        recording = dump_info(
+    def _recording_info(self) -> str:
+        """The recording record: settings and custom data, no files or topics yet."""
+        return dump_info(
             build_metadata(
                 version=self.version,
                 storage=self.storage,
@@ -319,6 +321,10 @@ class BagWriter:
                 ros_distro=self._ros_distro,
             )
         )
+
+    def _open_file(self) -> _StorageFile:
+        name = f"{self.path.name}_{len(self._files)}{EXTENSIONS[self.storage]}"
+        recording = self._recording_info()
         storage_file: _StorageFile
         try:
             if self.storage == "mcap":
@@ -525,20 +531,30 @@ class BagWriter:
             self._check_open()
             self._flush(force_fsync=True)
 
-    def set_custom_metadata(self, key: str, value: str) -> None:
+    def set_custom_metadata(self, key: str, value: str, *, durable: bool = False) -> None:
         """Set one ``custom_data`` entry of metadata.yaml (written at close).
 
-        Entries set after opening are not in the recording record that
-        `recover_bag` reads, so they are lost if the process is killed.
+        With `durable`, a changed value is also written at once into a new recording
+        record of the current storage file, which `recover_bag` reads: the entry then
+        survives a killed recorder. Keep durable entries small and seldom changed.
+        Otherwise an entry set after opening is lost if the process is killed.
 
         Raises:
-            BagError: Key or value is not a string, or the writer is closed.
+            BagError: Key or value is not a string, the write failed, or the writer
+                is closed.
 
         """
         checked = check_custom_data({key: value})
         with self._lock:
             self._check_open()
+            changed = self._custom.get(key) != checked[key]
             self._custom.update(checked)
+            if durable and changed:
+                try:
+                    self._file.update_recording_info(self._recording_info())
+                except OSError as exc:
+                    msg = f"{self._file.path}: cannot write metadata: {exc}"
+                    raise BagError(msg) from None
 
     def close(self) -> WrittenBag:
         """Flush, finish the current storage file and write metadata.yaml; idempotent.

@@ -15,6 +15,7 @@ from typing import Any, NamedTuple
 from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
 from seesaw_ros.bag.recovery import RecoveryReport
+from seesaw_ros.compare.load import recorded_setup
 from seesaw_ros.errors import BagError, ExperimentError
 from seesaw_ros.launcher import Rig, node_command, rig_environment
 
@@ -197,12 +198,9 @@ def experiment_summary(path: str) -> str:
     """
     with open_bag(path, allow_empty=True) as bag:
         custom = bag.custom_metadata
+        setup = recorded_setup(bag)
     lines = []
-    status = _recorded_json(path, "simulator/status")
-    params = json.loads(custom["seesaw/params"]) if "seesaw/params" in custom else (
-        status[-1].get("params") if status else None)
-    variant = json.loads(custom["seesaw/variant"]) if "seesaw/variant" in custom else (
-        status[-1].get("variant") if status else None)
+    params, variant = setup["params"], setup["variant"]
     lines.append(f"Model:        variant {variant or '-'}")
     if params:
         lines.append("Parameters:   " + ", ".join(f"{k}={_fmt(v)}" for k, v in params.items()))

@@ -64,7 +64,7 @@ class RunData(NamedTuple):
     Attributes:
         path: the bag path.
         name: a short label (the bag directory name).
-        params: model parameters (``seesaw/params``).
+        params: model parameters (``seesaw/params``, else the last simulator/status).
         variant: model variant (``seesaw/variant``).
         version: seesaw_ros version of the simulator that ran ('' if not recorded).
         schedule: the wind schedule (``seesaw/wind_schedule``), None if not recorded.
@@ -96,20 +96,54 @@ class RunData(NamedTuple):
     cross_checks: tuple[CrossCheck, ...]
 
 
-def _json_metadata(bag: Bag, key: str, *, required: bool) -> Any:
+def _json_metadata(bag: Bag, key: str) -> Any:
     text = bag.custom_metadata.get(key)
     if text is None:
-        if required:
-            msg = (f"{bag.path}: custom metadata {key!r} is missing (present: "
-                   f"{sorted(bag.custom_metadata) or 'none'}); was it recorded by the rig's "
-                   "recorder while the simulator published simulator/status?")
-            raise BagError(msg)
         return None
     try:
         return json.loads(text)
     except ValueError as exc:
         msg = f"{bag.path}: custom metadata {key!r} = {text[:80]!r} is not JSON: {exc}"
         raise BagError(msg) from None
+
+
+def _last_json(bag: Bag, leaf: str) -> dict[str, Any] | None:
+    """The last JSON object recorded on the String topic ``<namespace>/<leaf>``, if any."""
+    topic = _topic(bag, leaf, STRING_MSGTYPE, None)
+    last = None
+    if topic is not None:
+        for m in bag.messages(topics=[topic]):
+            try:
+                payload = json.loads(str(bag.deserialize(m).data))
+            except ValueError:
+                continue
+            if isinstance(payload, dict):
+                last = payload
+    return last
+
+
+def recorded_setup(bag: Bag) -> dict[str, Any]:
+    """Parameters, variant, version and wind schedule of a rig bag, as recorded.
+
+    Each comes from the bag's custom metadata (``seesaw/params`` ...) or, when that is
+    missing (a bag recovered after its recorder was killed before it closed the bag),
+    from the last recorded ``simulator/status`` and ``wind/schedule`` messages. Missing
+    entries are None.
+
+    Raises:
+        BagError: a custom metadata entry is not JSON.
+    """
+    out = {k: _json_metadata(bag, key) for k, key in (
+        ("params", PARAMS_KEY), ("variant", VARIANT_KEY), ("version", VERSION_KEY),
+        ("schedule", SCHEDULE_KEY))}
+    if out["params"] is None or out["variant"] is None or out["version"] is None:
+        status = _last_json(bag, "simulator/status") or {}
+        for key in ("params", "variant", "version"):
+            if out[key] is None:
+                out[key] = status.get(key)
+    if out["schedule"] is None:
+        out["schedule"] = _last_json(bag, "wind/schedule")
+    return out
 
 
 def _topic(bag: Bag, leaf: str, msgtype: str, explicit: str | None) -> str | None:
@@ -183,27 +217,34 @@ def load_run(path: Path | str, *, settings: AnalysisSettings | None = None,
         name: label of the run; the bag's directory name when omitted.
 
     Raises:
-        BagError: the bag is unreadable, lacks ``seesaw/params`` or a state topic, or a
-            message does not decode as the rig's layout.
+        BagError: the bag is unreadable, has neither ``seesaw/params`` nor a recorded
+            ``simulator/status`` with params, lacks a state topic, or a message does not
+            decode as the rig's layout.
         ParameterError: the recorded parameters are invalid.
     """
     path = Path(path)
     with open_bag(path) as bag:
-        raw = _json_metadata(bag, PARAMS_KEY, required=True)
+        setup = recorded_setup(bag)
+        raw = setup["params"]
+        if raw is None:
+            msg = (f"{bag.path}: no model parameters: custom metadata {PARAMS_KEY!r} is "
+                   "missing and no simulator/status message with params was recorded; "
+                   "record the rig's topics while its simulator runs")
+            raise BagError(msg)
         if not isinstance(raw, dict):
-            msg = f"{bag.path}: custom metadata {PARAMS_KEY!r} is not a JSON object"
+            msg = f"{bag.path}: recorded parameters ({PARAMS_KEY}) are not a JSON object"
             raise BagError(msg)
         params = from_mapping(raw)
-        variant = _json_metadata(bag, VARIANT_KEY, required=False) or "full"
+        variant = setup["variant"] or "full"
         if not isinstance(variant, str):
-            msg = f"{bag.path}: custom metadata {VARIANT_KEY!r} = {variant!r} is not a string"
+            msg = f"{bag.path}: recorded variant ({VARIANT_KEY}) = {variant!r} is not a string"
             raise BagError(msg)
-        version = str(_json_metadata(bag, VERSION_KEY, required=False) or "")
-        sched_raw = _json_metadata(bag, SCHEDULE_KEY, required=False)
+        version = str(setup["version"] or "")
+        sched_raw = setup["schedule"]
         try:
             schedule = WindSchedule.from_dict(sched_raw) if sched_raw is not None else None
         except SeesawError as exc:
-            msg = f"{bag.path}: custom metadata {SCHEDULE_KEY!r} is not a wind schedule: {exc}"
+            msg = f"{bag.path}: recorded wind schedule ({SCHEDULE_KEY}) is not one: {exc}"
             raise BagError(msg) from None
         topic = _topic(bag, "state", STATE_MSGTYPE, state_topic)
         if topic is None:

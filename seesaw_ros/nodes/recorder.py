@@ -202,10 +202,15 @@ class RecorderNode(Node):
         except ValueError:
             return
         assert self.writer is not None
+        if not isinstance(payload, dict):
+            return
         if name == "simulator/status":
+            # Durable: written into the bag at once (a few hundred bytes, and only when they
+            # change), so a bag recovered after SIGKILL or SIGHUP still has them.
             for key in ("params", "variant", "version"):
                 if key in payload:
-                    self.writer.set_custom_metadata(f"seesaw/{key}", json.dumps(payload[key]))
+                    self.writer.set_custom_metadata(f"seesaw/{key}", json.dumps(payload[key]),
+                                                    durable=True)
         else:
             self.writer.set_custom_metadata("seesaw/wind_schedule", json.dumps(payload))
 

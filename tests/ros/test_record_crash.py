@@ -6,11 +6,13 @@ running when the recorder gets the signal.
 
 from __future__ import annotations
 
+import json
 import signal
 from contextlib import contextmanager
 
 import pytest
 
+from seesaw_ros.bag import open_bag
 from seesaw_ros.launcher import Rig
 
 from .rig import namespace
@@ -124,6 +126,7 @@ def test_sigkill_leaves_a_bag_that_recover_restores_up_to_the_last_flush(tmp_pat
     with recording_rig(tmp_path, bag) as (rig, client, statuses):
         code, last = _stop_recorder(rig, client, statuses, signal.SIGKILL)
         ns = rig.namespace
+        params = client.sim_status["params"]
     assert code == -signal.SIGKILL
     assert not (bag / "metadata.yaml").exists()
     with pytest.raises(Exception):  # noqa: B017, PT011 - rosbags refuses an unfinished bag
@@ -146,3 +149,9 @@ def test_sigkill_leaves_a_bag_that_recover_restores_up_to_the_last_flush(tmp_pat
             assert len(msg.data) == msg.layout.dim[0].size * msg.layout.dim[1].size
             stamps.append(t)
     assert stamps == sorted(stamps)
+    # The parameters were written durably at the start, so the recovered bag has them, and
+    # compare works on it.
+    with open_bag(out) as recovered:
+        assert json.loads(recovered.custom_metadata["seesaw/params"]) == params
+    assert cli_main(["compare", str(out), "--out", str(tmp_path / "cmp")]) == 0
+    assert (tmp_path / "cmp").is_dir()

@@ -358,3 +358,31 @@ def test_sigkill_mid_recording(
     lost = expected[len(recovered) : last_written + 1]
     assert sum(len(m.data) for m in lost) < flush_bytes
     assert bag_info(tmp_path / "recovered").custom_metadata == {"experiment": "sigkill"}
+
+
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+def test_durable_custom_metadata_survives_a_kill(
+    tmp_path: Path, messages: list[Written], storage: str
+) -> None:
+    """set_custom_metadata(durable=True) is in the storage file at once: a copy taken while
+    the writer is open (as a SIGKILL leaves it) recovers with the latest durable values,
+    while a plain entry set after opening is lost, as documented."""
+    writer = BagWriter(tmp_path / "src", storage=storage, custom_metadata={"a": "0"},
+                       fsync_every_s=None)
+    try:
+        write_stream(writer, messages[:50])
+        writer.set_custom_metadata("seesaw/params", '{"q": 1.0}', durable=True)
+        write_stream(writer, messages[50:100])
+        writer.set_custom_metadata("seesaw/params", '{"q": 1.022}', durable=True)
+        writer.set_custom_metadata("plain", "x")
+        writer.flush()
+        shutil.copytree(tmp_path / "src", tmp_path / "killed")
+    finally:
+        writer.close()
+    report = recover_bag(tmp_path / "killed", tmp_path / "out")
+    assert report.message_count == 100
+    with open_bag(tmp_path / "out") as bag:
+        custom = bag.custom_metadata
+    assert custom["seesaw/params"] == '{"q": 1.022}'
+    assert custom["a"] == "0"
+    assert "plain" not in custom
