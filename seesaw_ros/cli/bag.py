@@ -274,6 +274,10 @@ def cmd_recover(args: argparse.Namespace) -> int:
     return 0
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def recovery_notes(report: RecoveryReport) -> list[str]:
     """One line per storage file that lost anything: each skipped byte range, or the cause."""
     lines = []
@@ -286,8 +290,8 @@ def recovery_notes(report: RecoveryReport) -> list[str]:
     if lost:
         known = sum(n for n in lost if n is not None)
         unknown = sum(n is None for n in lost)
-        extra = f" and {unknown} ranges of unknown content" if unknown else ""
-        lines.append(f"recover: skipped {len(lost)} damaged byte ranges "
+        extra = f" and {_count(unknown, 'range')} of unknown content" if unknown else ""
+        lines.append(f"recover: skipped {_count(len(lost), 'damaged byte range')} "
                      f"({known} messages lost per their indexes{extra}); all else was kept")
     return lines
 

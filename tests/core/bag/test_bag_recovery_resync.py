@@ -110,8 +110,8 @@ def test_one_flipped_byte_loses_at_most_its_chunk(tmp_path: Path, layout: Layout
         assert notes[0].startswith(f"recover: {file.name}: skipped bytes {skips[0][0]}.."
                                    f"{skips[0][1]} ")
         lost_text = f"{skips[0][2]} messages lost per their indexes" if skips[0][2] else (
-            "0 messages lost per their indexes and 1 ranges of unknown content")
-        assert notes[-1] == f"recover: skipped 1 damaged byte ranges ({lost_text}); all else " \
+            "0 messages lost per their indexes and 1 range of unknown content")
+        assert notes[-1] == f"recover: skipped 1 damaged byte range ({lost_text}); all else " \
             "was kept"
     else:
         assert file.problem is None and file.complete
@@ -136,6 +136,9 @@ def test_several_damaged_chunks_and_a_zeroed_region(tmp_path: Path, layout: Layo
     skips = report.files[0].skipped
     assert [s.start for s in skips] == [layout.chunks[k][0] for k in sorted(lost)]
     assert [s.messages for s in skips] == [len(layout.messages[k]) for k in sorted(lost)]
+    assert recovery_notes(report)[-1] == (
+        f"recover: skipped 4 damaged byte ranges ({sum(s.messages for s in skips)} messages "
+        "lost per their indexes); all else was kept")
 
 
 def test_footer_check_of_the_mcap_package_agrees(layout: Layout) -> None:
