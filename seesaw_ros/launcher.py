@@ -33,18 +33,27 @@ NODES = {
 DEFAULT_NODES = ("simulator", "wind", "analysis")
 
 
-#: Fast DDS profile of every rig process: participants announce themselves every 0.5 s
-#: and reliable writers send heartbeats every 50 ms, Fast DDS's 3 s for both being what
-#: made a rig take 3.7 s to come up and a missed sample wait (the file says more).
+#: Fast DDS profile of every rig process discovering on localhost: participants announce
+#: themselves every 0.5 s and reliable writers send heartbeats every 50 ms, Fast DDS's 3 s
+#: for both being what made a rig take 3.7 s to come up and a missed sample wait; and a
+#: UDPv4 transport on 127.0.0.1 only, so the rig listens on loopback (the file says more).
 FASTDDS_PROFILE = Path(__file__).with_name("fastdds_profile.xml")
+#: The same timings with Fast DDS's own transports, for discovery beyond this host.
+FASTDDS_NETWORK_PROFILE = Path(__file__).with_name("fastdds_profile_network.xml")
+_PROFILES_VAR = "FASTDDS_DEFAULT_PROFILES_FILE"
 
 
 def use_fastdds_profile(env: MutableMapping[str, str]) -> None:
-    """Point ``FASTDDS_DEFAULT_PROFILES_FILE`` at :data:`FASTDDS_PROFILE` unless set.
+    """Point ``FASTDDS_DEFAULT_PROFILES_FILE`` at the rig's profile for ``env``'s discovery
+    range: :data:`FASTDDS_PROFILE` for ``LOCALHOST``, else :data:`FASTDDS_NETWORK_PROFILE`.
 
-    A user's own profile file wins; it then decides these timings too.
+    A user's own profile file wins; it then decides timings and transports too.
     """
-    env.setdefault("FASTDDS_DEFAULT_PROFILES_FILE", str(FASTDDS_PROFILE))
+    own = {str(FASTDDS_PROFILE), str(FASTDDS_NETWORK_PROFILE)}
+    if env.get(_PROFILES_VAR, str(FASTDDS_PROFILE)) not in own:
+        return
+    local = env.get("ROS_AUTOMATIC_DISCOVERY_RANGE") == "LOCALHOST"
+    env[_PROFILES_VAR] = str(FASTDDS_PROFILE if local else FASTDDS_NETWORK_PROFILE)
 
 
 class LaunchError(SeesawError):

@@ -3,7 +3,13 @@
 import pytest
 
 from seesaw_ros.errors import ParameterError
-from seesaw_ros.launcher import FASTDDS_PROFILE, Rig, node_command, rig_environment
+from seesaw_ros.launcher import (
+    FASTDDS_NETWORK_PROFILE,
+    FASTDDS_PROFILE,
+    Rig,
+    node_command,
+    rig_environment,
+)
 from seesaw_ros.topics import TOPICS, recorded_topics
 
 
@@ -52,24 +58,41 @@ def test_rig_processes_get_the_fastdds_profile_unless_the_user_has_one():
 
     env = rig_environment(base={})
     assert env["FASTDDS_DEFAULT_PROFILES_FILE"] == str(FASTDDS_PROFILE)
-    # The file ships with the package: the writers' heartbeat period and the participants'
-    # announcement timing, nothing about transports, peers or multicast (the localhost
-    # rule stays with ROS_AUTOMATIC_DISCOVERY_RANGE).
+    net = rig_environment(network=True, base=env)
+    assert net["FASTDDS_DEFAULT_PROFILES_FILE"] == str(FASTDDS_NETWORK_PROFILE)
+    assert rig_environment(base=net)["FASTDDS_DEFAULT_PROFILES_FILE"] == str(FASTDDS_PROFILE)
+    # The files ship with the package: the writers' heartbeat period and the participants'
+    # announcement timing in both; the localhost one adds a UDPv4 transport limited to
+    # 127.0.0.1 (rmw_fastrtps adds shared memory itself in LOCALHOST mode).
     ns = {"d": "http://www.eprosima.com"}
-    root = ET.parse(FASTDDS_PROFILE).getroot()
+    for profile in (FASTDDS_PROFILE, FASTDDS_NETWORK_PROFILE):
+        root = ET.parse(profile).getroot()
 
-    def duration(path: str) -> tuple[str, str]:
-        node = root.find(path, ns)
-        return node.findtext("d:sec", namespaces=ns), node.findtext("d:nanosec", namespaces=ns)
+        def duration(path: str, root=root) -> tuple[str, str]:
+            node = root.find(path, ns)
+            return node.findtext("d:sec", namespaces=ns), node.findtext("d:nanosec", namespaces=ns)
 
-    assert duration("d:profiles/d:data_writer/d:times/d:heartbeat_period") == ("0", "50000000")
-    disc = "d:profiles/d:participant/d:rtps/d:builtin/d:discovery_config"
-    assert duration(f"{disc}/d:leaseAnnouncement") == ("0", "500000000")
-    assert root.findtext(f"{disc}/d:initialAnnouncements/d:count", namespaces=ns) == "20"
-    rtps = root.find("d:profiles/d:participant/d:rtps", ns)
-    assert [c.tag.split("}")[1] for c in rtps] == ["builtin"]
-    assert [c.tag.split("}")[1] for c in rtps.find("d:builtin", ns)] == ["discovery_config"]
-    assert sorted(c.tag.split("}")[1] for c in root.find(disc, ns)) == [
-        "initialAnnouncements", "leaseAnnouncement"]
+        assert duration("d:profiles/d:data_writer/d:times/d:heartbeat_period") == (
+            "0", "50000000")
+        disc = "d:profiles/d:participant/d:rtps/d:builtin/d:discovery_config"
+        assert duration(f"{disc}/d:leaseAnnouncement") == ("0", "500000000")
+        assert root.findtext(f"{disc}/d:initialAnnouncements/d:count", namespaces=ns) == "20"
+        rtps = root.find("d:profiles/d:participant/d:rtps", ns)
+        assert [c.tag.split("}")[1] for c in rtps.find("d:builtin", ns)] == ["discovery_config"]
+        assert sorted(c.tag.split("}")[1] for c in root.find(disc, ns)) == [
+            "initialAnnouncements", "leaseAnnouncement"]
+        tags = [c.tag.split("}")[1] for c in rtps]
+        descriptors = root.findall("d:profiles/d:transport_descriptors/d:transport_descriptor", ns)
+        if profile == FASTDDS_NETWORK_PROFILE:
+            assert tags == ["builtin"] and not descriptors
+            continue
+        assert tags == ["userTransports", "useBuiltinTransports", "builtin"]
+        assert rtps.findtext("d:useBuiltinTransports", namespaces=ns) == "false"
+        (udp,) = descriptors
+        assert udp.findtext("d:type", namespaces=ns) == "UDPv4"
+        assert [a.text for a in udp.findall("d:interfaceWhiteList/d:address", ns)] == [
+            "127.0.0.1"]
+        assert [t.text for t in rtps.findall("d:userTransports/d:transport_id", ns)] == [
+            udp.findtext("d:transport_id", namespaces=ns)]
     own = rig_environment(base={"FASTDDS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"})
     assert own["FASTDDS_DEFAULT_PROFILES_FILE"] == "/etc/mine.xml"
