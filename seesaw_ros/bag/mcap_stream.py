@@ -460,22 +460,25 @@ def _decompress(compression: str, data: bytes, size: int, where: str) -> bytes:
     raise BagError(msg)
 
 
-class McapSkip(NamedTuple):
-    """A byte range `McapScanner` skipped: ``[start, end)``, why, and what it held.
+class SkippedRange(NamedTuple):
+    """A damaged range a recovery scan skipped: ``[start, end)`` in `unit`, why, what it held.
 
-    ``messages`` is the message count of a corrupt chunk as its MessageIndex records
-    (which follow it) list them, None when they are unreadable or the range is no chunk.
+    For MCAP (`McapScanner`) the unit is bytes, and ``messages`` is the message count of a
+    corrupt chunk as its MessageIndex records (which follow it) list them, None when they
+    are unreadable or the range is no chunk. For sqlite3 the unit is message row ids.
     """
 
     start: int
     end: int
     reason: str
     messages: int | None
+    unit: str = "bytes"
 
     def describe(self) -> str:
         """One line: ``bytes 123..456 (333 bytes): reason; N messages lost``."""
         lost = "" if self.messages is None else f"; {self.messages} messages lost"
-        return f"bytes {self.start}..{self.end} ({self.end - self.start} bytes): {self.reason}{lost}"
+        span = f"{self.unit} {self.start}..{self.end} ({self.end - self.start} {self.unit})"
+        return f"{span}: {self.reason}{lost}"
 
 
 #: Record kinds a scan resynchronizes on after a corrupt record (see `McapScanner`).
@@ -509,7 +512,7 @@ class McapScanner:
         self.valid_bytes = 0
         self.complete = False
         self.problem: str | None = None
-        self.skipped: list[McapSkip] = []
+        self.skipped: list[SkippedRange] = []
         self.chunk_compressions: set[str] = set()
         self.file_size = 0
 
@@ -602,7 +605,7 @@ class McapScanner:
             self.valid_bytes = pos
         resume = self._resync(buf, pos + 1)
         end = len(buf) if resume is None else resume
-        skip = McapSkip(pos, end, reason, self._indexed_messages(buf, pos))
+        skip = SkippedRange(pos, end, reason, self._indexed_messages(buf, pos))
         self.skipped.append(skip)
         self._note(f"{self.path}: skipped {skip.describe()}")
         return resume

@@ -6,13 +6,17 @@ incomplete record is skipped and the scan goes on at the next sound chunk, so
 one bad byte loses one chunk, not the rest of the file; every skipped byte
 range is reported (`FileRecovery.skipped`, with the lost message count when the
 chunk's message indexes still say it). sqlite3 files are copied
-(with their ``-wal`` file) and every committed row is kept. Together with the
+(with their ``-wal`` file) and every committed row that reads is kept; rows
+behind a page sqlite reports as malformed are skipped by row id range, and
+reported the same way (sqlite3 has no checksums: damage it does not notice,
+such as a flipped byte inside a message, cannot be seen). Together with the
 writer's flush policy (see `seesaw_ros.bag.writer`) this restores every message
 written before the recorder's last flush. Topics, QoS, message definitions,
 metadata version, ``custom_data`` and ``ros_distro`` come from the bag's
 ``metadata.yaml`` when it exists, else from the last recording record of the
 storage files (each carries one from its first bytes on, and a newer one whenever
-the recorder sets durable custom data, such as the model parameters). The result is a new single-file bag.
+the recorder sets durable custom data, such as the model parameters). The result
+is a new single-file bag.
 """
 
 from __future__ import annotations
@@ -32,7 +36,7 @@ from seesaw_ros.bag.mcap_stream import (
     McapMetadata,
     McapScanner,
     McapSchema,
-    McapSkip,
+    SkippedRange,
 )
 from seesaw_ros.bag.metadata import METADATA_FILE, VERSIONS, read_metadata_yaml
 from seesaw_ros.bag.reader import storage_files
@@ -51,7 +55,7 @@ class FileRecovery(NamedTuple):
     messages: int
     complete: bool
     problem: str | None
-    skipped: tuple[McapSkip, ...] = ()
+    skipped: tuple[SkippedRange, ...] = ()
 
 
 class RecoveryReport(NamedTuple):
@@ -265,7 +269,15 @@ class _Recovery:
                 self.write(writer, known, ts, data)
                 count += 1
             problem = snap.problem or problem
-        return FileRecovery(path.name, path.stat().st_size, None, count, problem is None, problem)
+        return FileRecovery(
+            path.name,
+            path.stat().st_size,
+            None,
+            count,
+            problem is None,
+            problem,
+            tuple(snap.skipped),
+        )
 
 
 def recover_bag(

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from seesaw_ros.bag.codec import zstd_compressor
+from seesaw_ros.bag.mcap_stream import SkippedRange
 from seesaw_ros.errors import BagError
 
 SCHEMA_VERSION = 4
@@ -258,6 +259,7 @@ class Sqlite3Snapshot:
         self._tmp: tempfile.TemporaryDirectory[str] | None = None
         self._conn: sqlite3.Connection | None = None
         self.problem: str | None = None
+        self.skipped: list[SkippedRange] = []
 
     def __enter__(self) -> Sqlite3Snapshot:
         """Copy and open the database.
@@ -347,21 +349,91 @@ class Sqlite3Snapshot:
         return out
 
     def messages(self) -> Iterator[tuple[int, int, bytes]]:
-        """(topic id, timestamp, stored data) in insertion order, until the first unreadable page.
+        """(topic id, timestamp, stored data) in row id order, skipping unreadable rows.
 
-        A read error ends the iteration and is kept in `problem`.
+        sqlite3 keeps no checksums, so only damage that makes sqlite fail (a corrupt
+        b-tree or overflow page) is seen: the rows it hides are skipped, reading goes on
+        at the next readable row id, and each skipped id range is kept in `skipped`
+        (and `problem`). A malformed row ends the iteration.
         """
         assert self._conn is not None
-        try:
-            cursor = self._conn.execute(
-                "SELECT topic_id, timestamp, data FROM messages ORDER BY id"
-            )
-            for tid, ts, data in cursor:
-                if not (isinstance(tid, int) and isinstance(ts, int) and isinstance(data, bytes)):
-                    note = f"{self.path}: malformed message row ({tid!r}, {ts!r}); read stopped"
-                    self.problem = f"{self.problem}; {note}" if self.problem else note
+        last = 0
+        while True:
+            try:
+                for row in self._conn.execute(
+                    "SELECT id, topic_id, timestamp, data FROM messages WHERE id > ? ORDER BY id",
+                    (last,),
+                ):
+                    if not self._sound(row):
+                        return
+                    last = row[0]
+                    yield row[1], row[2], row[3]
+                return
+            except sqlite3.Error as exc:
+                error = exc
+            # The cursor reads one row ahead, so the rows just before the damage may still
+            # read one at a time.
+            while True:
+                ok, row = self._row(last + 1)
+                if not ok:
+                    break
+                if row is None or not self._sound(row):
                     return
-                yield tid, ts, data
-        except sqlite3.Error as exc:
-            note = f"{self.path}: sqlite3 read stopped: {exc}"
-            self.problem = f"{self.problem}; {note}" if self.problem else note
+                last = row[0]
+                yield row[1], row[2], row[3]
+            resume = self._next_readable(last)
+            if resume is None:
+                self._note(f"{self.path}: sqlite3 read stopped after row {last}: {error}")
+                return
+            skip = SkippedRange(last + 1, resume, str(error), resume - last - 1, unit="rows")
+            self.skipped.append(skip)
+            self._note(f"{self.path}: skipped {skip.describe()}")
+            last = resume - 1
+
+    def _sound(self, row: tuple[object, ...]) -> bool:
+        _, tid, ts, data = row
+        if isinstance(tid, int) and isinstance(ts, int) and isinstance(data, bytes):
+            return True
+        self._note(f"{self.path}: malformed message row ({tid!r}, {ts!r}); read stopped")
+        return False
+
+    def _row(self, rid: int) -> tuple[bool, tuple[int, object, object, object] | None]:
+        """(whether it reads, the row) of the first row with id >= `rid` (None: none)."""
+        assert self._conn is not None
+        try:
+            row = self._conn.execute(
+                "SELECT id, topic_id, timestamp, data FROM messages WHERE id >= ? "
+                "ORDER BY id LIMIT 1", (rid,)).fetchone()
+        except sqlite3.Error:
+            return False, None
+        return True, (None if row is None else (int(row[0]), row[1], row[2], row[3]))
+
+    def _readable(self, rid: int) -> tuple[bool, int | None]:
+        """(whether it reads, id) of the first row with id >= `rid` (id None: no such row)."""
+        ok, row = self._row(rid)
+        return ok, (None if row is None else row[0])
+
+    def _next_readable(self, last: int) -> int | None:
+        """The smallest readable row id after the damage that follows row `last`."""
+        step, bad = 1, last
+        while True:
+            probe = last + step
+            if probe > 2**62:
+                return None
+            ok, found = self._readable(probe)
+            if ok:
+                break
+            bad, step = probe, step * 2
+        if found is None:
+            return None
+        good = probe
+        while good - bad > 1:  # ids in (bad, good]: the first one whose row reads
+            mid = (bad + good) // 2
+            if self._readable(mid)[0]:
+                good = mid
+            else:
+                bad = mid
+        return self._readable(good)[1]
+
+    def _note(self, note: str) -> None:
+        self.problem = f"{self.problem}; {note}" if self.problem else note

@@ -386,3 +386,33 @@ def test_durable_custom_metadata_survives_a_kill(
     assert custom["seesaw/params"] == '{"q": 1.022}'
     assert custom["a"] == "0"
     assert "plain" not in custom
+
+
+def test_sqlite3_corrupt_page_is_skipped_and_the_rest_kept(
+    tmp_path: Path, messages: list[Written]
+) -> None:
+    """A leaf page of the messages table overwritten with garbage: its rows are skipped,
+    reading resumes at the next readable row id, and the skipped id range is reported."""
+    import sqlite3
+
+    source = _finished(tmp_path / "src", messages, storage="sqlite3")
+    db = source / "src_0.db3"
+    conn = sqlite3.connect(db)
+    page_size = conn.execute("PRAGMA page_size").fetchone()[0]
+    leaves = [p for (p,) in conn.execute(
+        "SELECT pageno FROM dbstat WHERE name = 'messages' AND pagetype = 'leaf' "
+        "ORDER BY pageno")]
+    assert len(leaves) > 10
+    victim = leaves[len(leaves) // 2]
+    conn.close()
+    data = bytearray(db.read_bytes())
+    start = (victim - 1) * page_size
+    data[start:start + page_size] = bytes([0xA5]) * page_size
+    db.write_bytes(bytes(data))
+    report = recover_bag(source, tmp_path / "out")
+    (skip,) = report.files[0].skipped
+    assert skip.unit == "rows" and 1 < skip.start < skip.end <= len(messages)
+    assert skip.messages == skip.end - skip.start
+    assert report.message_count == len(messages) - skip.messages
+    kept = messages[:skip.start - 1] + messages[skip.end - 1:]
+    assert sorted(_read(tmp_path / "out")) == sorted(tuple(m) for m in kept)
