@@ -37,18 +37,27 @@ NODES = {
 DEFAULT_NODES = ("simulator", "wind", "analysis")
 
 
-#: Fast DDS profile of every rig process: participants announce themselves every 0.5 s
-#: and reliable writers send heartbeats every 50 ms, Fast DDS's 3 s for both being what
-#: made a rig take 3.7 s to come up and a missed sample wait (the file says more).
+#: Fast DDS profile of every rig process discovering on localhost: participants announce
+#: themselves every 0.5 s and reliable writers send heartbeats every 50 ms, Fast DDS's 3 s
+#: for both being what made a rig take 3.7 s to come up and a missed sample wait; and a
+#: UDPv4 transport on 127.0.0.1 only, so the rig listens on loopback (the file says more).
 FASTDDS_PROFILE = Path(__file__).with_name("fastdds_profile.xml")
+#: The same timings with Fast DDS's own transports, for discovery beyond this host.
+FASTDDS_NETWORK_PROFILE = Path(__file__).with_name("fastdds_profile_network.xml")
+_PROFILES_VAR = "FASTDDS_DEFAULT_PROFILES_FILE"
 
 
 def use_fastdds_profile(env: MutableMapping[str, str]) -> None:
-    """Point ``FASTDDS_DEFAULT_PROFILES_FILE`` at :data:`FASTDDS_PROFILE` unless set.
+    """Point ``FASTDDS_DEFAULT_PROFILES_FILE`` at the rig's profile for ``env``'s discovery
+    range: :data:`FASTDDS_PROFILE` for ``LOCALHOST``, else :data:`FASTDDS_NETWORK_PROFILE`.
 
-    A user's own profile file wins; it then decides these timings too.
+    A user's own profile file wins; it then decides timings and transports too.
     """
-    env.setdefault("FASTDDS_DEFAULT_PROFILES_FILE", str(FASTDDS_PROFILE))
+    own = {str(FASTDDS_PROFILE), str(FASTDDS_NETWORK_PROFILE)}
+    if env.get(_PROFILES_VAR, str(FASTDDS_PROFILE)) not in own:
+        return
+    local = env.get("ROS_AUTOMATIC_DISCOVERY_RANGE") == "LOCALHOST"
+    env[_PROFILES_VAR] = str(FASTDDS_PROFILE if local else FASTDDS_NETWORK_PROFILE)
 
 
 class LaunchError(SeesawError):
@@ -78,6 +87,19 @@ def normalize_namespace(ns: str) -> str:
     return ns
 
 
+#: Python 3.10 has no ``-P``: run the module with the working directory taken off sys.path.
+_RUN_MODULE_SAFELY = ("import runpy, sys; del sys.path[0]; del sys.argv[0]; "
+                      "runpy.run_module(sys.argv[0], run_name='__main__', alter_sys=True)")
+
+
+def _safe_module_command(module: str) -> list[str]:
+    """``python -m module`` without the working directory on sys.path, so that a package
+    there named like one the node imports (std_msgs/, numpy/) is never run in its place."""
+    if sys.version_info >= (3, 11):
+        return [sys.executable, "-P", "-m", module]
+    return [sys.executable, "-c", _RUN_MODULE_SAFELY, module]
+
+
 def node_command(name: str, *, namespace: str = "/", params_file: str | None = None,
                  parameters: Mapping[str, object] | None = None,
                  remaps: Sequence[str] = ()) -> list[str]:
@@ -88,7 +110,7 @@ def node_command(name: str, *, namespace: str = "/", params_file: str | None = N
         msg = f"unknown node {name!r} (known: {', '.join(NODES)})"
         raise LaunchError(msg) from None
     ns = normalize_namespace(namespace)
-    cmd = [sys.executable, "-m", module, "--ros-args", "-r", f"__ns:={ns}"]
+    cmd = [*_safe_module_command(module), "--ros-args", "-r", f"__ns:={ns}"]
     if ns != "/":
         cmd += ["-r", f"/clock:={ns}/clock"]
     for r in remaps:

@@ -1,14 +1,22 @@
 """Rebuild a valid bag from one whose recorder was killed (or whose files were cut short).
 
 MCAP files are walked record by record (`McapScanner`); every message inside a
-complete chunk that passes its CRC is kept, in file order, and scanning of a
-file stops at its first incomplete or corrupt record. sqlite3 files are copied
-(with their ``-wal`` file) and every committed row is kept. Together with the
+complete chunk that passes its CRC is kept, in file order. A corrupt or
+incomplete record is skipped and the scan goes on at the next sound chunk, so
+one bad byte loses one chunk, not the rest of the file; every skipped byte
+range is reported (`FileRecovery.skipped`, with the lost message count when the
+chunk's message indexes still say it). sqlite3 files are copied
+(with their ``-wal`` file) and every committed row that reads is kept; rows
+behind a page sqlite reports as malformed are skipped by row id range, and
+reported the same way (sqlite3 has no checksums: damage it does not notice,
+such as a flipped byte inside a message, cannot be seen). Together with the
 writer's flush policy (see `seesaw_ros.bag.writer`) this restores every message
 written before the recorder's last flush. Topics, QoS, message definitions,
 metadata version, ``custom_data`` and ``ros_distro`` come from the bag's
-``metadata.yaml`` when it exists, else from the recording record each storage
-file carries from its first bytes on. The result is a new single-file bag.
+``metadata.yaml`` when it exists, else from the last recording record of the
+storage files (each carries one from its first bytes on, and a newer one whenever
+the recorder sets durable custom data, such as the model parameters). The result
+is a new single-file bag.
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ from seesaw_ros.bag.mcap_stream import (
     McapMetadata,
     McapScanner,
     McapSchema,
+    SkippedRange,
 )
 from seesaw_ros.bag.metadata import METADATA_FILE, VERSIONS, read_metadata_yaml
 from seesaw_ros.bag.reader import storage_files
@@ -46,6 +55,7 @@ class FileRecovery(NamedTuple):
     messages: int
     complete: bool
     problem: str | None
+    skipped: tuple[SkippedRange, ...] = ()
 
 
 class RecoveryReport(NamedTuple):
@@ -110,6 +120,7 @@ class _Recovery:
         self.overwrite = overwrite
         self.fsync = fsync
         self.settings: _Settings | None = None
+        self.final = False  # settings from metadata.yaml or a closing rosbag2 record
         self.writer: BagWriter | None = None
         self.storage = ""
         self.start: int | None = None
@@ -129,6 +140,20 @@ class _Recovery:
                 ros_distro=settings.ros_distro,
             )
         return self.writer
+
+    def update_settings(self, text: str | None, *, final: bool) -> None:
+        """Take the settings of a recording record (the last one wins: the recorder writes
+        a new one when durable custom data changes) unless final ones are known."""
+        if self.final:
+            return
+        settings = _settings_from_text(text)
+        if settings is None:
+            return
+        self.settings = settings
+        self.final = final
+        if self.writer is not None:
+            for key, value in settings.custom.items():
+                self.writer.set_custom_metadata(key, value)
 
     def write(self, writer: BagWriter, handle: TopicHandle, timestamp: int, data: bytes) -> None:
         writer.write(handle, timestamp, data)
@@ -183,26 +208,32 @@ class _Recovery:
                     add(self.writer, item)
             elif isinstance(item, McapSchema):
                 schemas[item.id] = item
-            elif (
-                isinstance(item, McapMetadata)
-                and item.name in {RECORDING_METADATA, ROSBAG2_METADATA}
-                and self.settings is None
-            ):
-                self.settings = _settings_from_text(item.metadata.get("serialized_metadata"))
+            elif isinstance(item, McapMetadata) and item.name in {
+                RECORDING_METADATA,
+                ROSBAG2_METADATA,
+            }:
+                self.update_settings(
+                    item.metadata.get("serialized_metadata"), final=item.name == ROSBAG2_METADATA
+                )
         problem = scanner.problem
         if orphans:
             extra = f"{orphans} messages on channels without a Channel/Schema record were skipped"
             problem = f"{problem}; {extra}" if problem else f"{path}: {extra}"
         return FileRecovery(
-            path.name, scanner.file_size, scanner.valid_bytes, count, scanner.complete, problem
+            path.name,
+            scanner.file_size,
+            scanner.valid_bytes,
+            count,
+            scanner.complete,
+            problem,
+            tuple(scanner.skipped),
         )
 
     def sqlite3(self, path: Path) -> FileRecovery:
         count = 0
         problem: str | None = None
         with Sqlite3Snapshot(path) as snap:
-            if self.settings is None:
-                self.settings = _settings_from_text(snap.recording_info())
+            self.update_settings(snap.recording_info(), final=False)
             settings = self.settings or _DEFAULT
             topics = snap.topics()
             handles: dict[int, TopicHandle] = {}
@@ -238,7 +269,15 @@ class _Recovery:
                 self.write(writer, known, ts, data)
                 count += 1
             problem = snap.problem or problem
-        return FileRecovery(path.name, path.stat().st_size, None, count, problem is None, problem)
+        return FileRecovery(
+            path.name,
+            path.stat().st_size,
+            None,
+            count,
+            problem is None,
+            problem,
+            tuple(snap.skipped),
+        )
 
 
 def recover_bag(
@@ -283,6 +322,7 @@ def recover_bag(
     if source.is_dir() and (source / METADATA_FILE).exists():
         try:
             job.settings = _settings(read_metadata_yaml(source))
+            job.final = True
         except BagError:
             job.settings = None
     results: list[FileRecovery] = []

@@ -17,6 +17,8 @@ from seesaw_ros.cli.options import (
     check_bag_output, non_empty, non_negative_float, number, ros_namespace, timeout_seconds,
     writable_location,
 )
+from seesaw_ros.bag.recovery import RecoveryReport
+from seesaw_ros.compare.load import recorded_setup
 from seesaw_ros.errors import BagError, ExperimentError, ParameterError
 from seesaw_ros.launcher import Rig, StopSignals, exit_text, supervise
 from seesaw_ros.topics import recorded_topics
@@ -233,12 +235,9 @@ def experiment_summary(path: str) -> str:
     """
     with open_bag(path, allow_empty=True) as bag:
         custom = bag.custom_metadata
+        setup = recorded_setup(bag)
     lines = []
-    status = _recorded_json(path, "simulator/status")
-    params = json.loads(custom["seesaw/params"]) if "seesaw/params" in custom else (
-        status[-1].get("params") if status else None)
-    variant = json.loads(custom["seesaw/variant"]) if "seesaw/variant" in custom else (
-        status[-1].get("variant") if status else None)
+    params, variant = setup["params"], setup["variant"]
     lines.append(f"Model:        variant {variant or '-'}")
     if params:
         lines.append("Parameters:   " + ", ".join(f"{k}={_fmt(v)}" for k, v in params.items()))
@@ -312,7 +311,31 @@ def cmd_recover(args: argparse.Namespace) -> int:
     print(f"{report.out_path}: recovered {report.message_count} messages "
           f"({', '.join(f'{k}: {v}' for k, v in sorted(report.counts.items()))})",
           file=sys.stdout)
+    for line in recovery_notes(report):
+        print(line, file=sys.stderr)
     return 0
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
+def recovery_notes(report: RecoveryReport) -> list[str]:
+    """One line per storage file that lost anything: each skipped byte range, or the cause."""
+    lines = []
+    for f in report.files:
+        for skip in f.skipped:
+            lines.append(f"recover: {f.name}: skipped {skip.describe()}")
+        if not f.skipped and f.problem:
+            lines.append(f"recover: {f.name}: {f.problem}")
+    lost = [s.messages for f in report.files for s in f.skipped]
+    if lost:
+        known = sum(n for n in lost if n is not None)
+        unknown = sum(n is None for n in lost)
+        extra = f" and {_count(unknown, 'range')} of unknown content" if unknown else ""
+        lines.append(f"recover: skipped {_count(len(lost), 'damaged byte range')} "
+                     f"({known} messages lost per their indexes{extra}); all else was kept")
+    return lines
 
 
 def record_example(example: ExampleBag, out: Path, *, command: str, timeout: float) -> Path:

@@ -7,6 +7,7 @@ import math
 import os
 import time
 import uuid
+from pathlib import Path
 
 from rclpy.node import Node
 from diagnostic_msgs.msg import DiagnosticArray
@@ -41,6 +42,10 @@ class WindNode(Node):
 
     Every answer on ``wind/status`` and every ``wind/progress`` event carries the ``id``
     of its command (the sender's, or one made here), so a client waits for its own.
+
+    A csv ``path`` in a command must name a file inside the ``csv_dir`` parameter (default:
+    the node's working directory; symlinks and ``..`` are resolved before the check), and
+    a rejection names the line and the problem, never the file's text.
     """
 
     def __init__(self) -> None:
@@ -51,6 +56,11 @@ class WindNode(Node):
         startup = self.declare_parameter("experiment", "").value
         self.lookahead_wall = float(self.declare_parameter("lookahead_wall", 0.5).value)
         self.lookahead_min = float(self.declare_parameter("lookahead_min", 2.0).value)
+        # The only directory csv paths of commands may name files in (default: the cwd).
+        self.csv_dir = Path(str(self.declare_parameter("csv_dir", "").value) or os.getcwd())
+        if not self.csv_dir.is_dir():
+            msg = f"parameter 'csv_dir' = {str(self.csv_dir)!r} is not a directory"
+            raise ParameterError(msg)
         for name, value in (("lookahead_wall", self.lookahead_wall),
                             ("lookahead_min", self.lookahead_min)):
             if not (math.isfinite(value) and value > 0):
@@ -88,7 +98,7 @@ class WindNode(Node):
         self.sent = {"wind/schedule": 0, "wind/status": 0, "wind/progress": 0, "/diagnostics": 0}
         self.create_timer(1.0, self._diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if startup:
-            cmd = parse_command(startup)  # raises: exit 2
+            cmd = parse_command(startup, csv_dir=self.csv_dir)  # raises: exit 2
             self._start(cmd, source="parameter", cid=cmd.id or next(self._ids))
 
     def now_tau(self) -> float:
@@ -130,7 +140,7 @@ class WindNode(Node):
     def _on_command(self, msg: String) -> None:
         cid = command_id(msg.data) or next(self._ids)
         try:
-            cmd = parse_command(msg.data)
+            cmd = parse_command(msg.data, csv_dir=self.csv_dir)
             if cmd.action == "start" and self.sim_state and self.sim_state[0] == "diverged":
                 text = (f"wind command: the simulator diverged at tau = {self.sim_state[1]:g}; "
                         "call simulator/reset before starting an experiment")

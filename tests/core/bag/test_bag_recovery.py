@@ -145,8 +145,10 @@ def test_recovery_keeps_version_custom_data_qos_and_compression(
     assert 0 < report.message_count < len(joints)
 
 
-def test_corrupt_chunk_stops_the_scan_there(tmp_path: Path, messages: list[Written]) -> None:
-    """Bytes flipped inside chunk k: chunks before k are recovered, the CRC mismatch reported."""
+def test_corrupt_chunk_is_skipped_and_the_rest_kept(tmp_path: Path, messages: list[Written]
+                                                    ) -> None:
+    """Bytes flipped inside chunk k: every other chunk is recovered, the CRC mismatch and the
+    chunk's message count reported."""
     source = _finished(tmp_path / "src", messages)
     file = source / "src_0.mcap"
     ends = _chunk_ends(file)
@@ -155,10 +157,14 @@ def test_corrupt_chunk_stops_the_scan_there(tmp_path: Path, messages: list[Writt
     data[ends[k][0] - 100] ^= 0xFF
     file.write_bytes(bytes(data))
     report = recover_bag(source, tmp_path / "out")
-    expected = sum(n for _, n in ends[:k])
-    assert report.message_count == expected
+    before = sum(n for _, n in ends[:k])
+    after = before + ends[k][1]
+    assert report.message_count == len(messages) - ends[k][1]
     assert "chunk CRC mismatch" in (report.files[0].problem or "")
-    assert _read(tmp_path / "out") == [tuple(m) for m in messages[:expected]]
+    (skip,) = report.files[0].skipped
+    assert skip.messages == ends[k][1]
+    assert ends[k - 1][0] <= skip.start < ends[k][0] <= skip.end
+    assert _read(tmp_path / "out") == [tuple(m) for m in messages[:before] + messages[after:]]
 
 
 def test_zero_filled_tail_is_not_taken_for_records(tmp_path: Path, messages: list[Written]) -> None:
@@ -352,3 +358,61 @@ def test_sigkill_mid_recording(
     lost = expected[len(recovered) : last_written + 1]
     assert sum(len(m.data) for m in lost) < flush_bytes
     assert bag_info(tmp_path / "recovered").custom_metadata == {"experiment": "sigkill"}
+
+
+@pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
+def test_durable_custom_metadata_survives_a_kill(
+    tmp_path: Path, messages: list[Written], storage: str
+) -> None:
+    """set_custom_metadata(durable=True) is in the storage file at once: a copy taken while
+    the writer is open (as a SIGKILL leaves it) recovers with the latest durable values,
+    while a plain entry set after opening is lost, as documented."""
+    writer = BagWriter(tmp_path / "src", storage=storage, custom_metadata={"a": "0"},
+                       fsync_every_s=None)
+    try:
+        write_stream(writer, messages[:50])
+        writer.set_custom_metadata("seesaw/params", '{"q": 1.0}', durable=True)
+        write_stream(writer, messages[50:100])
+        writer.set_custom_metadata("seesaw/params", '{"q": 1.022}', durable=True)
+        writer.set_custom_metadata("plain", "x")
+        writer.flush()
+        shutil.copytree(tmp_path / "src", tmp_path / "killed")
+    finally:
+        writer.close()
+    report = recover_bag(tmp_path / "killed", tmp_path / "out")
+    assert report.message_count == 100
+    with open_bag(tmp_path / "out") as bag:
+        custom = bag.custom_metadata
+    assert custom["seesaw/params"] == '{"q": 1.022}'
+    assert custom["a"] == "0"
+    assert "plain" not in custom
+
+
+def test_sqlite3_corrupt_page_is_skipped_and_the_rest_kept(
+    tmp_path: Path, messages: list[Written]
+) -> None:
+    """A leaf page of the messages table overwritten with garbage: its rows are skipped,
+    reading resumes at the next readable row id, and the skipped id range is reported."""
+    import sqlite3
+
+    source = _finished(tmp_path / "src", messages, storage="sqlite3")
+    db = source / "src_0.db3"
+    conn = sqlite3.connect(db)
+    page_size = conn.execute("PRAGMA page_size").fetchone()[0]
+    leaves = [p for (p,) in conn.execute(
+        "SELECT pageno FROM dbstat WHERE name = 'messages' AND pagetype = 'leaf' "
+        "ORDER BY pageno")]
+    assert len(leaves) > 10
+    victim = leaves[len(leaves) // 2]
+    conn.close()
+    data = bytearray(db.read_bytes())
+    start = (victim - 1) * page_size
+    data[start:start + page_size] = bytes([0xA5]) * page_size
+    db.write_bytes(bytes(data))
+    report = recover_bag(source, tmp_path / "out")
+    (skip,) = report.files[0].skipped
+    assert skip.unit == "rows" and 1 < skip.start < skip.end <= len(messages)
+    assert skip.messages == skip.end - skip.start
+    assert report.message_count == len(messages) - skip.messages
+    kept = messages[:skip.start - 1] + messages[skip.end - 1:]
+    assert sorted(_read(tmp_path / "out")) == sorted(tuple(m) for m in kept)
