@@ -278,6 +278,25 @@ class SignalWake:
         os.close(self._read)
 
 
+#: How long a stopping node waits, in all, for its subscribers to acknowledge what its
+#: ``close()`` published, before it destroys its publishers.
+CLOSE_ACK_SECONDS = 3.0
+
+
+def _wait_acked(node: Node, seconds: float) -> None:
+    """Wait up to ``seconds`` in all until every reliable sample the node sent is
+    acknowledged: a publisher destroyed right after its last publish cannot repair a sample
+    its subscriber missed (seen on a loaded machine: the analysis's final plateau lost)."""
+    from rclpy.duration import Duration
+
+    deadline = time.monotonic() + seconds
+    for pub in list(node.publishers):
+        left = deadline - time.monotonic()
+        if left <= 0.0:
+            return
+        pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
+
+
 def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> int:
     """Init rclpy, build the node, spin until SIGINT, SIGTERM or SIGHUP, shut down cleanly.
 
@@ -325,6 +344,7 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
             close = getattr(node, "close", None)
             if close is not None:
                 close()
+                _wait_acked(node, CLOSE_ACK_SECONDS)
             if executor is not None:
                 executor.remove_node(node)
             node.destroy_node()

@@ -155,11 +155,28 @@ def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_pa
         assert c.spin_until(counted, 10.0), (sent, {
             k: {a: b for a, b in diags.get(v, {}).items() if a.startswith("rejected")}
             for k, v in names.items()})
+        # Keep-last-1 and best-effort topics may lose any one message on the way (on a loaded
+        # machine, every one of a burst): send one more bad message at a time until each node
+        # has counted one, so that the count, not the delivery, is what is tested.
+        lossy = (("seesaw_wind", "simulator/status"), ("seesaw_wind", "/clock"),
+                 ("seesaw_analysis", "/clock"), ("seesaw_recorder", "/clock"),
+                 ("seesaw_recorder", "simulator/status"))
+        again = {"/clock": Clock(clock=Time(sec=-1, nanosec=0)),
+                 "simulator/status": String(data=BAD_JSON["simulator/status"][0])}
+
+        def lossy_counted() -> bool:
+            return all(int(diags.get(names[n], {}).get(f"rejected/{t}", "0")) >= 1
+                       for n, t in lossy)
+
+        for _ in range(30):
+            if lossy_counted():
+                break
+            for topic, msg in again.items():
+                pubs[topic].publish(msg)
+                sent[topic] += 1
+            c.spin_until(lossy_counted, 1.5)  # /diagnostics come at 1 Hz
         d = {k: diags[v] for k, v in names.items()}
-        # Keep-last-1 and best-effort topics may lose some on the way, but not all.
-        for node, topic in (("seesaw_wind", "simulator/status"), ("seesaw_wind", "/clock"),
-                            ("seesaw_analysis", "/clock"), ("seesaw_recorder", "/clock"),
-                            ("seesaw_recorder", "simulator/status")):
+        for node, topic in lossy:
             assert 1 <= int(d[node][f"rejected/{topic}"]) <= sent[topic], (node, topic, d[node])
         for topic in ("wind/status", "wind/progress", "analysis/events", "analysis/plateaus",
                       "recorder/status", "analysis/estimate"):
