@@ -30,6 +30,19 @@ vanished at a finite amplitude while the trivial state is stable, a fold of cycl
 the amplitudes A of the last two galloping plateaus, extrapolated linearly in A^2 (the
 law of a cycle born at a Hopf point), reach zero within one bracket width beyond the
 bracket for a Hopf point, and not for a fold.
+
+A 'jump' is the mirror of a collapse, the jump up: the trivial state lost stability (an
+'onset') and the seesaw landed on a cycle of finite amplitude (a subcritical Hopf point)
+instead of growing into a small one. It is judged from the first two saturated galloping
+plateaus after the onset on the same leg: on a supercritical branch A^2 grows linearly
+from 0 at the boundary, so their A^2, extrapolated linearly back towards the onset,
+reaches zero within one bracket width beyond the onset's bracket; a jump lands on a
+finite amplitude, and the line does not. This holds under bifurcation delay too (the
+galloping that only saturates several levels past the onset). A jump is a separate
+boundary, emitted after the report of the second saturated plateau (:class:`JumpWatch`),
+with the onset's ``u``, bracket and rates and method 'amplitude_jump'; the onset stays an
+'onset'. A collapse is itself the jump down, so no 'jump' accompanies it. Nothing is
+decided when the leg, or the galloping, ends before two saturated plateaus.
 """
 
 from __future__ import annotations
@@ -40,7 +53,10 @@ from seesaw_ros.analysis.records import BoundaryEstimate, OnsetState, PlateauRep
 
 
 #: The kinds a boundary can have.
-KINDS = ("onset", "restabilization", "collapse")
+KINDS = ("onset", "restabilization", "collapse", "jump")
+#: The kinds that concern a cycle at a finite amplitude, not the trivial state's linear
+#: stability (no linear boundary corresponds to them).
+CYCLE_KINDS = ("collapse", "jump")
 _FLIP = {"onset": "restabilization", "restabilization": "onset"}
 
 
@@ -49,17 +65,64 @@ def kind_along_u(kind: str, direction: str) -> str:
     return _FLIP.get(kind, kind) if direction == "down" else kind
 
 
+def _a2_zero(far: PlateauReport, near: PlateauReport) -> float:
+    """U where the line through (U, A^2) of ``far`` and ``near`` reaches 0 past ``near``.
+
+    NaN when A^2 does not decrease from ``far`` to ``near`` (it never reaches 0 there).
+    """
+    a1, a2 = far.amplitude ** 2, near.amplitude ** 2
+    if not (math.isfinite(a1) and math.isfinite(a2)) or a2 >= a1:
+        return math.nan
+    return near.u + a2 * (near.u - far.u) / (a1 - a2)
+
+
+def _reaches_zero(far: PlateauReport, near: PlateauReport, u: float, tol: float) -> bool:
+    """Whether A^2 extrapolated from ``far`` through ``near`` reaches 0 within ``tol`` of u."""
+    return abs(_a2_zero(far, near) - u) <= tol
+
+
 def _shrank_to_zero(before: PlateauReport | None, previous: PlateauReport,
                     current: PlateauReport) -> bool:
     """Whether A^2 of the last two galloping plateaus reaches 0 by one bracket past it."""
     if (before is None or before.final_state is not OnsetState.GALLOPING
             or before.u == previous.u or (before.u < previous.u) != (previous.u < current.u)):
         return True  # nothing to extrapolate from: the linear boundary, as before
-    a1, a2 = before.amplitude ** 2, previous.amplitude ** 2
-    if not (math.isfinite(a1) and math.isfinite(a2)) or a2 >= a1:
-        return not (math.isfinite(a1) and math.isfinite(a2))
-    zero = previous.u + a2 * (previous.u - before.u) / (a1 - a2)
-    return abs(zero - previous.u) <= 2.0 * abs(current.u - previous.u)
+    if not (math.isfinite(before.amplitude) and math.isfinite(previous.amplitude)):
+        return True
+    return _reaches_zero(before, previous, previous.u, 2.0 * abs(current.u - previous.u))
+
+
+class JumpWatch:
+    """Follows the plateaus after an onset and tells a jump onto a finite cycle."""
+
+    def __init__(self) -> None:
+        self._onset: BoundaryEstimate | None = None
+        self._landed: list[PlateauReport] = []
+
+    def update(self, report: PlateauReport,
+               boundary: BoundaryEstimate | None) -> BoundaryEstimate | None:
+        """Take the next plateau report and the boundary it completed; a jump or None."""
+        onset = self._onset
+        if boundary is not None or onset is None or report.leg != onset.direction:
+            self._onset = boundary if boundary is not None and boundary.kind == "onset" else None
+            self._landed = []
+            return None
+        if report.final_state is not OnsetState.GALLOPING:
+            if self._landed:
+                self._onset = None  # the galloping ended before it could be judged
+            return None
+        if report.regime != "saturated" or not math.isfinite(report.amplitude):
+            return None
+        self._landed.append(report)
+        if len(self._landed) < 2:
+            return None
+        self._onset = None
+        near, far = self._landed
+        # Within one bracket width beyond the onset's bracket, on either side.
+        if _reaches_zero(far, near, 0.5 * (onset.u_lo + onset.u_hi),
+                         1.5 * (onset.u_hi - onset.u_lo)):
+            return None
+        return onset._replace(kind="jump", method="amplitude_jump", t=report.t1)
 
 
 def boundary_between(previous: PlateauReport, current: PlateauReport, *,

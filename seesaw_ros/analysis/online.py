@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from seesaw_ros.analysis.boundary import boundary_between
+from seesaw_ros.analysis.boundary import JumpWatch, boundary_between
 from seesaw_ros.analysis.envelope import Envelope
 from seesaw_ros.analysis.extrema import CycleAssembler, ExtremumDetector
 from seesaw_ros.analysis.onset import OnsetMachine
@@ -70,6 +70,7 @@ class OnlineAnalyzer:
         self._run_cycles = PlateauCycles()
         self._previous: PlateauReport | None = None
         self._before: PlateauReport | None = None
+        self._jumps = JumpWatch()
         self._previous_amplitude = math.nan
         self._finished = False
         self._latest = Latest(math.nan, math.nan, math.nan, math.nan, math.nan,
@@ -247,10 +248,14 @@ class OnlineAnalyzer:
             u=self._run_u, t0=self._run_t0, t1=t_end, leg=leg_between(previous_u, self._run_u),
             cycles=self._run_cycles, final_state=self._machine.state, settings=self.settings)
         out.append(report)
+        boundary = None
         if self._previous is not None:
             boundary = boundary_between(self._previous, report, before=self._before)
             if boundary is not None:
                 out.append(boundary)
+        jump = self._jumps.update(report, boundary)
+        if jump is not None:
+            out.append(jump)
         self._before, self._previous = self._previous, report
 
     def _diverge(self, out: list[Output], t: float, u: float, last_good: float) -> None:

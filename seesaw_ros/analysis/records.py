@@ -112,17 +112,19 @@ class BoundaryEstimate(NamedTuple):
         u: the estimated critical wind.
         direction: leg of the later plateau, 'up' or 'down'.
         kind: what the trivial state did as the wind moved along the leg: 'onset' (lost
-            stability), 'restabilization' (regained it), or 'collapse' (a galloping cycle
-            vanished at a finite amplitude while the trivial state is stable: a fold).
+            stability), 'restabilization' (regained it), 'collapse' (a galloping cycle
+            vanished at a finite amplitude while the trivial state is stable: a fold), or
+            'jump' (after an onset, the seesaw landed on a cycle of finite amplitude; a
+            second boundary with the onset's ``u``, bracket and rates).
         u_lo: the lower of the two plateau winds.
         u_hi: the higher one.
         sigma_lo: growth rate reported on the plateau at ``u_lo``.
         sigma_hi: growth rate reported on the plateau at ``u_hi``.
         method: 'plateau_sigma_interp' (linear rates change sign; ``u`` where the line
-            through them crosses 0) or 'amplitude_collapse' (galloping was lost;
-            ``u`` is the bracket midpoint).
+            through them crosses 0), 'amplitude_collapse' (galloping was lost;
+            ``u`` is the bracket midpoint) or 'amplitude_jump' (a jump; ``u`` is the onset's).
         u_stderr: standard error of ``u`` from the two rates' standard errors; NaN for
-            'amplitude_collapse', whose uncertainty is the bracket itself.
+            'amplitude_collapse', whose uncertainty is the bracket itself; the onset's for a jump.
         t: time of the last sample of the later plateau (when the estimate was made).
     """
 

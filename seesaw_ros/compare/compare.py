@@ -29,7 +29,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from seesaw_ros.analysis.boundary import kind_along_u
+from seesaw_ros.analysis.boundary import CYCLE_KINDS, kind_along_u
 from seesaw_ros.compare.limit_cycle import CycleComparison, compare_cycles, cycle_verdict_parts
 from seesaw_ros.compare.load import RunData
 from seesaw_ros.errors import TheoryError
@@ -306,7 +306,8 @@ def boundary_rows(run: RunData, theory: TheoryCurves, tol: Tolerances
     """Located boundaries against the nearest linear one of the same kind and U_crit."""
     out = []
     for b in run.boundaries:
-        u_kind = kind_along_u(b.kind, b.direction)
+        # A jump sits at its onset's boundary: the table shows the linear one it crossed.
+        u_kind = kind_along_u("onset" if b.kind == "jump" else b.kind, b.direction)
         same = [t.u for t in theory.boundaries if t.direction == _KIND_DIRECTION.get(u_kind)]
         lin = min(same, key=lambda x: abs(x - b.u)) if same else math.nan
         asym = theory.critical_u if u_kind == "onset" else math.nan
@@ -376,9 +377,10 @@ def linear_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boundary
                    rows_g: Sequence[GrowthRow], tol: Tolerances) -> Verdict:
     """Linear theory: every located boundary and every linear growth rate.
 
-    A collapse (fold of cycles) is no linear boundary; the limit-cycle verdict judges it.
+    A collapse (fold of cycles) or a jump (onto a finite cycle; its onset is judged) is no
+    linear boundary; the limit-cycle verdict judges a collapse.
     """
-    rows_b = [r for r in rows_b if r.kind != "collapse"]
+    rows_b = [r for r in rows_b if r.kind not in CYCLE_KINDS]
     fails = [_boundary_line(r, r.linear_u, "linear theory") for r in rows_b
              if not r.agrees_linear]
     fails += [f"growth rate at {_where(r.u, r.leg)}: measured {r.sigma:.4g} /tau, linear "
@@ -417,7 +419,7 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
     checked = 0
     uc = theory.critical_u
     lin_first = next((t.u for t in theory.boundaries if t.direction == DESTABILIZING), math.nan)
-    rows_b = [r for r in rows_b if r.kind != "collapse"]
+    rows_b = [r for r in rows_b if r.kind not in CYCLE_KINDS]
     onsets = sorted((r for r in rows_b if kind_along_u(r.kind, r.direction) == "onset"),
                     key=lambda r: (r.method != "plateau_sigma_interp", r.u))
     lo, hi = _wind_range(run)

@@ -56,6 +56,7 @@ def test_galloping_branch_amplitudes_are_on_the_continued_branch(results):
     saturated = _check_saturated(r, branches)
     assert len(saturated) >= 25
     assert {p["u"] for p in saturated} >= {4.5, 5.0, 5.5}
+    assert not [o for o in r["onsets"] if o["kind"] == "jump"], r["onsets"]
     assert r["verdict"]["limit_cycle"]["status"] == "agrees", r["verdict"]["limit_cycle"]
     # Levels settled before their longest dwell: the run is shorter than planned.
     assert r["plateaus"][-1]["t1"] <= r["tau_run"] < r["tau"]
@@ -74,6 +75,11 @@ def test_hysteresis_collapses_at_the_fold_and_sets_in_at_the_boundary(results):
     assert abs(collapses[0]["u"] - fold.u) <= 0.1, (collapses, fold.u)
     onsets = [o for o in r["onsets"] if o["kind"] == "onset" and o["direction"] == "down"]
     assert any(abs(o["u"] - 5.953) <= 0.1 for o in onsets), r["onsets"]
+    # The seesaw jumps from rest onto the large cycle there (subcritical Hopf point): the
+    # one jump is that onset's, on the falling leg; the collapse is not doubled as a jump.
+    (jump,) = [o for o in r["onsets"] if o["kind"] == "jump"]
+    assert jump["direction"] == "down" and abs(jump["u"] - 5.953) <= 0.1, r["onsets"]
+    assert any(o["u"] == jump["u"] for o in onsets), r["onsets"]
     quiet = [p for p in r["plateaus"] if p["u"] > fold.u + 0.1]
     assert quiet and all(p["amplitude"] < 0.01 for p in quiet)
     assert r["verdict"]["limit_cycle"]["status"] == "agrees", r["verdict"]["limit_cycle"]
