@@ -59,6 +59,8 @@ def test_restabilizing_absorber_up_and_down(tmp_path):
         # at U3 and U1 and loses it at U2.
         down_on = boundaries(c, "onset", "down")
         assert [e["u"] for e in down_on] == pytest.approx([theory[1]], abs=0.1)
+        # All three Hopf points of the preset are supercritical: no onset is a jump.
+        assert not [e for e in c.events if e["type"] == "boundary" and e["kind"] == "jump"]
         down_re = sorted(boundaries(c, "restabilization", "down"), key=lambda e: e["u"])
         assert down_re[0]["u"] == pytest.approx(theory[0], abs=0.1)
         # What the simulation shows at U3 on the way down: the limit cycle outlives the
