@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bags.py
 	$(BIN)/python bench/branches.py
 	$(BIN)/python bench/stability_map.py
+	$(BIN)/python bench/figures_map.py
 
 bags: $(STAMP)
 	$(BIN)/seesaw-rig bag make-examples --out bags

@@ -1,4 +1,4 @@
-"""``seesaw-rig figures``: the paper's Figures 2(a)-5 as CSV data and PNG plots."""
+"""``seesaw-rig figures``: the paper's Figures 2(a)-5, bifurcation diagrams and the (Q, U) map."""
 
 from __future__ import annotations
 
@@ -10,8 +10,9 @@ from seesaw_ros.model.parameters import PRESETS
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the sub-command."""
-    p = sub.add_parser("figures", help="regenerate the paper's Figures 2-5 (CSV, PNG, "
-                                       "figures.json) from the theory and the rig's core")
+    p = sub.add_parser("figures", help="regenerate the paper's Figures 2-5, the bifurcation "
+                                       "diagrams and the (Q, U) map (CSV, PNG, figures.json) "
+                                       "from the theory and the rig's core")
     g = p.add_argument_group("model")
     g.add_argument("--preset", default="paper", choices=sorted(PRESETS),
                    help="parameter preset (default: paper)")
@@ -20,7 +21,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "sets as in the paper")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
     p.add_argument("--quick", action="store_true",
-                   help="fewer simulated winds, shorter runs and a coarser Fig. 2(b) grid")
+                   help="fewer simulated winds, shorter runs, a coarser Fig. 2(b) grid and a "
+                        "coarser (Q, U) map")
     p.set_defaults(func=run)
 
 
@@ -44,4 +46,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"  Q = 1: first instability {q1['first_instability']:.3f}, asymptotic critical "
           f"U {q1['asymptotic_critical_u']:.3f}, simulated onset between "
           f"{onset['u_last_at_rest']} and {onset['u_first_galloping']}")
+    for key, c in s["stability_map"]["cases"].items():
+        births = ", ".join(f"Q = {b['q']:.5f}, U = {b['u']:.4f}" for b in c["window_birth"])
+        folds = ", ".join(f"Q {f['start']['q']:.5f}..{f['end']['q']:.5f} (U {f['start']['u']:.3f}"
+                          f"..{f['end']['u']:.3f})" for f in c["fold_curves"])
+        print(f"  (Q, U) map, {key} (eta7 = {c['eta7']:.4g}): unstable window born at "
+              f"{births or 'none'}; fold curves {folds or 'none'}")
     return 0

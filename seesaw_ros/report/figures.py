@@ -20,7 +20,9 @@ when beta2^2 is of the order of eps (docs/model.md, erratum 4). Figure 5 also ca
 continued limit cycles with the absorber, and three bifurcation diagrams
 (``bifurcation_q1.png``, ``bifurcation_q1022.png``, ``bifurcation_q1022_eta7_0.png``)
 show the cycles of Figure 5's case and of Q = 1.022 with the preset's eta7 and with
-eta7 = 0.
+eta7 = 0. The (Q, U) stability map (``stability_map.png``, ``map_curves.csv``,
+``map_safe_wind.csv``) shows the Hopf and fold-of-cycles curves over Q in [0.98, 1.05] at
+beta2 = 0.028 for the preset's eta7 and for eta7 = 0.
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ from seesaw_ros.model.parameters import ModelParameters, preset
 from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.report import plotting
 from seesaw_ros.report.bifurcation_plots import draw_branches, save_bifurcation_diagram
+from seesaw_ros.report.stability_map_plot import draw_stability_map
 from seesaw_ros.theory.asymptotic import (
     amplitude,
     amplitude_no_absorber,
@@ -61,6 +64,7 @@ from seesaw_ros.theory.linear import (
 from seesaw_ros.theory.optimum import (
     Optimum, first_instability, grid_then_golden_max, optimal_tuning,
 )
+from seesaw_ros.theory.bifurcation_map import StabilityMap, stability_map
 from seesaw_ros.theory.continuation import BranchSet, limit_cycle_branches
 from seesaw_ros.wind.schedule import WindSchedule
 
@@ -69,6 +73,9 @@ PAPER_OPTIMUM = {"u": 8.375, "q": 1.021, "beta2": 0.028, "omega": 1.029}
 PAPER_BOUNDARIES_Q1022 = (4.048, 5.953, 8.507)
 PAPER_OMEGA_SQ_Q1022 = (1.005, 1.018, 1.06)
 PAPER_ASYMPTOTIC_U_Q1 = 10.17
+#: Tuning range and wind range of the (Q, U) stability map.
+MAP_Q_RANGE = (0.98, 1.05)
+MAP_U_RANGE = (0.0, 12.0)
 
 U = "U (dimensionless wind)"
 Q = "Q (absorber tuning)"
@@ -198,6 +205,9 @@ class FigureSettings:
         window: final window (tau) for the steady amplitude; the window before it tells
             whether the cycle has settled.
         initial: initial state (psi, psi', w, w') of every simulation.
+        map_n_q: values of Q at which the (Q, U) map continues the branches.
+        map_n_u: winds of the map's shading grid.
+        map_refine_ends: bisection steps in Q that locate each end of a fold curve.
     """
 
     beta2s: tuple[float, ...] = (0.01, 0.02, 0.028, 0.04, 0.06)
@@ -211,6 +221,9 @@ class FigureSettings:
     duration: float = 30000.0
     window: float = 2000.0
     initial: tuple[float, float, float, float] = (0.1, 0.0, 0.0, 0.0)
+    map_n_q: int = 36
+    map_n_u: int = 241
+    map_refine_ends: int = 2
 
     def __post_init__(self) -> None:
         for name in ("q_step", "beta2_step", "duration", "window"):
@@ -225,12 +238,20 @@ class FigureSettings:
         if not self.sim_winds or min(self.sim_winds) <= 0.0:
             msg = f"figure setting 'sim_winds' = {self.sim_winds!r} must be winds > 0"
             raise ParameterError(msg)
+        for name, least in (("map_n_q", 2), ("map_n_u", 2), ("map_refine_ends", 0)):
+            v = getattr(self, name)
+            if not (isinstance(v, int) and v >= least):
+                msg = f"figure setting {name!r} = {v!r} must be an integer >= {least}"
+                raise ParameterError(msg)
 
 
-#: Fewer simulated winds and coarser Figure 2(b) grid, for tests and previews.
+#: Fewer simulated winds, coarser Figure 2(b) grid and (Q, U) map, for tests and previews.
+#: The map's 12 values of Q with 6 end bisections keep its fold curves within 3e-4 in Q
+#: of the default map's ends and within 0.15 in U of its points (measured: 2.4e-4 and
+#: 0.09, eta7 = 0) for 5.0 s of CPU against 8.8 s (both maps, bench/figures_map.py).
 QUICK = FigureSettings(beta2_range=(0.008, 0.08), beta2_step=0.004, n_q_coarse=27,
                        sim_winds=(2.0, 4.0, 5.0, 5.5, 6.0, 8.0, 10.0, 11.0, 12.0),
-                       duration=20000.0)
+                       duration=20000.0, map_n_q=12, map_n_u=121, map_refine_ends=6)
 
 
 def _grid(lo: float, hi: float, step: float) -> np.ndarray:
@@ -425,6 +446,81 @@ def amplitude_comparison(p: ModelParameters, *, u_grid: np.ndarray, winds: Seque
                                initial=initial)
     return AmplitudeComparison(theory, sim, onset_evidence(p, sim), duration, window,
                                tuple(initial))
+
+
+class MapCase(NamedTuple):
+    """One (Q, U) stability map of the figures: its label, eta7 and the map."""
+
+    key: str
+    eta7: float
+    map: StabilityMap
+
+
+class StabilityMaps(NamedTuple):
+    """The (Q, U) maps: the Hopf and fold curves, and the safe wind at each Q of the grid."""
+
+    cases: tuple[MapCase, ...]
+    curves: Table
+    safe_wind: Table
+
+
+FOLD_AMPLITUDE = "amplitude at the fold (psi amplitude)"
+SAFE_WIND = "safe wind (dimensionless wind)"
+
+
+def stability_maps(cases: Sequence[tuple[str, ModelParameters]], *, n_q: int, n_u: int,
+                   refine_ends: int) -> StabilityMaps:
+    """The (Q, U) map of each ``(key, params)`` over :data:`MAP_Q_RANGE` at its beta2.
+
+    ``curves`` holds every point of the Hopf curves (with Omega) and of the fold-of-cycles
+    curves (with the cycle's amplitude there), one row each; ``safe_wind`` the first
+    instability and the safe wind at each Q where the branches were continued.
+    """
+    maps = tuple(MapCase(key, float(p.eta7),
+                         stability_map(p, q_range=MAP_Q_RANGE, n_q=n_q, u_range=MAP_U_RANGE,
+                                       n_u=n_u, refine_ends=refine_ends))
+                 for key, p in cases)
+    rows: list[tuple[str, float, str, int, float, float, float, float]] = []
+    safe: list[tuple[str, float, float, float, float]] = []
+    for c in maps:
+        for i, h in enumerate(c.map.hopf.curves):
+            rows += [(c.key, c.eta7, "hopf", i, q, u, om, math.nan)
+                     for q, u, om in zip(h.q, h.u, h.omega)]
+        for i, f in enumerate(c.map.folds):
+            rows += [(c.key, c.eta7, "fold", i, q, u, math.nan, a)
+                     for q, u, a in zip(f.q, f.u, f.amplitude)]
+        safe += [(c.key, c.eta7, q, uc, math.nan if s is None else s)
+                 for q, uc, s in zip(c.map.q, c.map.first_instability, c.map.safe_wind)]
+    cols = list(zip(*rows)) if rows else [()] * 8
+    curves = _table([("case", cols[0]), ("eta7", cols[1]), ("curve", cols[2]),
+                     ("curve index", cols[3]), (Q, cols[4]), (U, cols[5]), (OMEGA, cols[6]),
+                     (FOLD_AMPLITUDE, cols[7])])
+    sc = list(zip(*safe))
+    table = _table([("case", sc[0]), ("eta7", sc[1]), (Q, sc[2]),
+                    ("U_first (dimensionless wind)", sc[3]), (SAFE_WIND, sc[4])])
+    return StabilityMaps(maps, curves, table)
+
+
+def map_summary(c: MapCase) -> dict[str, Any]:
+    """Key numbers of one map: where the unstable window is born, the fold-curve ends, the
+    safe wind at each Q of the grid and the best of them (a grid value, not an optimum)."""
+    m = c.map
+    safe = [(q, s) for q, s in zip(m.q, m.safe_wind) if s is not None]
+    best = max(safe, key=lambda x: x[1]) if safe else None
+    return {
+        "eta7": c.eta7,
+        "window_birth": [{"q": t.q, "u": t.u, "omega": t.omega} for t in m.hopf.turns
+                         if t.kind == "birth" and t.window == "unstable"],
+        "turns": [t.to_dict() for t in m.hopf.turns],
+        "fold_curves": [{"start": {"q": f.q[0], "u": f.u[0], "amplitude": f.amplitude[0]},
+                         "end": {"q": f.q[-1], "u": f.u[-1], "amplitude": f.amplitude[-1]},
+                         "points": len(f.q)} for f in m.folds],
+        "safe_wind": {"at_q": [[q, _json_number(s)] for q, s in safe],
+                      "best_on_grid": None if best is None
+                      else {"q": best[0], "u": _json_number(best[1])}},
+        "q_grid": list(m.q),
+        "failures": [{"q": q, "error": e} for q, e in m.failures],
+    }
 
 
 # --- plots -----------------------------------------------------------------------------
@@ -657,6 +753,18 @@ def plot_amplitude_comparison(data: AmplitudeComparison, *, q: float, beta2: flo
     return fig
 
 
+def plot_stability_maps(data: StabilityMaps):
+    """The (Q, U) maps side by side, one panel per case."""
+    n = len(data.cases)
+    fig, axes = plotting.figure(1, n, width=6.4 * n, height=5.8)
+    with plotting.style():
+        for ax, c in zip(axes, data.cases):
+            draw_stability_map(ax, c.map)
+            ax.set_title(f"(Q, U) stability map, $\\beta_2$ = {c.map.hopf.beta2:g}, "
+                         f"$\\eta_7$ = {c.eta7:.4g}")
+    return fig
+
+
 # --- everything at once ----------------------------------------------------------------
 
 class FiguresReport(NamedTuple):
@@ -761,6 +869,11 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
     for key, bs in cycles.items():
         files.append(save_bifurcation_diagram(bs, cycle_cases[key][0],
                                               root / f"bifurcation_{key}.png"))
+    maps = stability_maps((("preset", p3), ("eta7_0", cycle_cases["q1022_eta7_0"][0])),
+                          n_q=s.map_n_q, n_u=s.map_n_u, refine_ends=s.map_refine_ends)
+    files += [maps.curves.write_csv(root / "map_curves.csv"),
+              maps.safe_wind.write_csv(root / "map_safe_wind.csv"),
+              plotting.save(plot_stability_maps(maps), root / "stability_map.png")]
     fig5 = amplitude_comparison(p45, u_grid=u5, winds=s.sim_winds, duration=s.duration,
                                 window=s.window, initial=s.initial)
     files += [fig5.theory.write_csv(root / "fig5_asymptotic.csv"),
@@ -803,6 +916,10 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
                                "safe_wind": bs.safe_wind, "hopf_u": list(bs.hopf_u),
                                "folds": [f.u for f in bs.folds()]}
                          for key, bs in cycles.items()},
+        "stability_map": {"beta2": paper_b2, "q_range": list(MAP_Q_RANGE),
+                          "u_range": list(MAP_U_RANGE), "n_q": s.map_n_q, "n_u": s.map_n_u,
+                          "refine_ends": s.map_refine_ends,
+                          "cases": {c.key: map_summary(c) for c in maps.cases}},
     }
     wall = time.perf_counter() - start
     summary["wall_seconds"] = wall

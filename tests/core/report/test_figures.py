@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 import struct
@@ -20,9 +21,18 @@ from seesaw_ros.report.figures import (
     write_figures,
 )
 from seesaw_ros.theory.asymptotic import amplitude_no_absorber
+from seesaw_ros.theory.bifurcation_map import (
+    FOLD_DU,
+    FOLD_SLOPE,
+    branch_set,
+    hopf_curves,
+    map_q_grid,
+)
+from seesaw_ros.theory.linear import growth_rate
 
 PNGS = ("fig2a.png", "fig2b.png", "fig3a.png", "fig3b.png", "fig4.png", "fig5.png",
-        "bifurcation_q1.png", "bifurcation_q1022.png", "bifurcation_q1022_eta7_0.png")
+        "bifurcation_q1.png", "bifurcation_q1022.png", "bifurcation_q1022_eta7_0.png",
+        "stability_map.png")
 
 
 @pytest.fixture(scope="module")
@@ -172,9 +182,12 @@ def test_output_that_is_a_file_is_rejected(tmp_path):
 
 
 def test_settings_are_checked():
-    """A simulation window longer than half the run is rejected, naming the setting."""
+    """A simulation window longer than half the run, or a map of one Q, is rejected, naming
+    the setting."""
     with pytest.raises(ParameterError, match="'window'"):
         FigureSettings(duration=1000.0, window=600.0)
+    with pytest.raises(ParameterError, match="'map_n_q' = 1 must be an integer >= 2"):
+        FigureSettings(map_n_q=1)
 
 
 def test_table_column_names_the_missing_header():
@@ -193,3 +206,91 @@ def test_limit_cycles_show_hysteresis_only_with_eta7_zero(out):
     assert 6.6 < fold < 6.8
     assert cycles["q1022_eta7_0"]["eta7"] == 0.0
     assert cycles["q1"]["safe_wind"] == pytest.approx(cycles["q1"]["hopf_u"][0], abs=1e-9)
+
+
+MAP_P = dataclasses.replace(preset("paper"), q=1.022, beta2=0.028)
+MAP_CASES = {"preset": MAP_P, "eta7_0": dataclasses.replace(MAP_P, eta7=0.0)}
+Q_H, U_H = "Q (absorber tuning)", "U (dimensionless wind)"
+
+
+def fold_curve(out, case):
+    """(q, u) of the single fold-of-cycles curve of ``case`` in map_curves.csv."""
+    t = [r for r in rows(out / "map_curves.csv") if r["case"] == case and r["curve"] == "fold"]
+    assert {r["curve index"] for r in t} == {"0"}
+    return col(t, Q_H), col(t, U_H)
+
+
+def test_stability_map_keys(out):
+    """figures.json has the map's window birth, fold-curve ends and safe wind for both
+    eta7; the birth is where the linear theory opens the unstable window; the fold at
+    Q = 1.022 is the one of the bifurcation diagrams (eta7 = 0) or absent (preset)."""
+    summary = json.loads((out / "figures.json").read_text())
+    sm, cycles = summary["stability_map"], summary["limit_cycles"]
+    assert sm["q_range"] == [0.98, 1.05] and sm["beta2"] == 0.028
+    assert set(sm["cases"]) == set(MAP_CASES)
+    for case, p in MAP_CASES.items():
+        c = sm["cases"][case]
+        assert c["eta7"] == p.eta7
+        assert c["failures"] == []
+        (birth,) = c["window_birth"]
+        for dq, unstable in ((-1e-5, False), (1e-5, True)):
+            pq = dataclasses.replace(p, q=birth["q"] + dq)
+            assert (growth_rate(pq, birth["u"]).sigma > 0.0) is unstable
+        (fc,) = c["fold_curves"]
+        q, u = fold_curve(out, case)
+        ends = (fc["start"]["q"], fc["end"]["q"], fc["start"]["u"], fc["end"]["u"])
+        assert ends == pytest.approx((q[0], q[-1], u[0], u[-1]), rel=1e-11)
+        assert fc["points"] == q.size
+        safe = rows(out / "map_safe_wind.csv")
+        s = col(safe, "safe wind (dimensionless wind)", where=lambda r, k=case: r["case"] == k)
+        first = col(safe, "U_first (dimensionless wind)", where=lambda r, k=case: r["case"] == k)
+        assert np.all(s <= first + 1e-9)
+        assert [a for _, a in c["safe_wind"]["at_q"]] == pytest.approx(list(s), rel=1e-11)
+        assert c["safe_wind"]["best_on_grid"]["u"] == pytest.approx(s.max(), rel=1e-11)
+    q0, u0 = fold_curve(out, "eta7_0")
+    (fold,) = cycles["q1022_eta7_0"]["folds"]
+    assert float(np.interp(1.022, q0, u0)) == pytest.approx(fold, abs=0.05)
+    assert fold_curve(out, "preset")[0][0] > 1.022 and cycles["q1022"]["folds"] == []
+
+
+def test_stability_map_hopf_curves_are_boundaries(out):
+    """Every 10th Hopf-curve point of map_curves.csv has max Re lambda = 0 (abs 1e-9)."""
+    t = [r for r in rows(out / "map_curves.csv") if r["curve"] == "hopf"]
+    assert {r["case"] for r in t} == set(MAP_CASES)
+    for r in t[::10]:
+        pq = dataclasses.replace(MAP_CASES[r["case"]], q=float(r[Q_H]))
+        assert growth_rate(pq, float(r[U_H])).sigma == pytest.approx(0.0, abs=1e-9)
+
+
+#: The quick map's fold curves against the default map's (36 Q, 2 end bisections): U within
+#: FOLD_U_TOL at the default grid's Q, ends within FOLD_Q_TOL in Q (the default's own end
+#: resolution, a quarter of its step). Measured: 0.09 and 2.4e-4 (eta7 = 0).
+FOLD_U_TOL = 0.15
+FOLD_Q_TOL = 3e-4
+
+
+@pytest.mark.parametrize("case", sorted(MAP_CASES))
+def test_quick_map_fold_curves_match_the_default_grid(out, case):
+    """The quick map's fold curve, interpolated at (every other) Q of the default map's
+    grid inside it, is the fold computed there with the map's continuation (within
+    FOLD_U_TOL); FOLD_Q_TOL beyond each end that is inside the Q range, no fold continues
+    the curve, and FOLD_Q_TOL inside it one does."""
+    p = MAP_CASES[case]
+    q, u = fold_curve(out, case)
+    grid = np.array(map_q_grid(hopf_curves(p), 36))
+    inner = grid[(grid > q[0]) & (grid < q[-1])][::3]
+    assert inner.size >= 2
+
+    def folds(qq):
+        return np.array([f.u for f in branch_set(dataclasses.replace(p, q=float(qq)),
+                                                 u_range=(0.0, 12.0)).folds()])
+
+    for qq in inner:
+        f = folds(qq)
+        assert f.size, f"no fold at Q = {qq}"
+        assert np.min(np.abs(f - np.interp(qq, q, u))) <= FOLD_U_TOL
+    near = FOLD_DU + FOLD_SLOPE * FOLD_Q_TOL
+    assert q[0] - FOLD_Q_TOL > 0.98
+    outside, inside = folds(q[0] - FOLD_Q_TOL), folds(q[0] + FOLD_Q_TOL)
+    assert not np.any(np.abs(outside - u[0]) <= near), outside
+    assert np.any(np.abs(inside - u[0]) <= near), inside
