@@ -31,8 +31,10 @@ def draw_stability_map(ax: Any, m: Any) -> None:
     region = np.asarray(m.region).T
     overlay = np.ma.masked_where(region < BOTH, region)
     overlay = np.ma.masked_where(region == GALLOPING, overlay)
-    ax.pcolormesh(q, u, overlay, cmap=cmap, vmin=-0.5, vmax=len(REGIONS) - 0.5,
-                  shading="nearest", rasterized=True)
+    q_edges, cells, gaps = _centred_cells(q)
+    drawn = np.ma.masked_where(np.broadcast_to(gaps, (u.size, gaps.size)), overlay[:, cells])
+    ax.pcolormesh(q_edges, _edges(u), drawn, cmap=cmap, vmin=-0.5,
+                  vmax=len(REGIONS) - 0.5, shading="flat", rasterized=True)
     for i, c in enumerate(m.hopf.curves):
         ax.plot(c.q, c.u, color=COLORS[0], lw=1.6, label="Hopf curve" if i == 0 else None)
     for t in m.hopf.turns:
@@ -52,6 +54,26 @@ def draw_stability_map(ax: Any, m: Any) -> None:
                 for k in range(3)]
     ax.legend(handles=handles, loc="upper left", ncols=2)
     ax.set_title(f"(Q, U) stability map, beta2 = {m.hopf.beta2:g} ({m.variant})")
+
+
+def _edges(x: np.ndarray) -> np.ndarray:
+    """Cell edges of the points ``x``: midpoints, the ends half a step out."""
+    if x.size < 2:
+        return np.array([x[0] - 0.5, x[0] + 0.5])
+    mid = 0.5 * (x[1:] + x[:-1])
+    return np.r_[2 * x[0] - mid[0], mid, 2 * x[-1] - mid[-1]]
+
+
+def _centred_cells(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Edges of cells centred on each ``q``, half as wide as its nearer neighbour gap, with
+    masked gaps between them: a value sampled at one Q is not drawn far from it (a coarse,
+    uneven grid would otherwise stretch it halfway to a distant neighbour). Returns the
+    edges, the index of each cell's Q and whether the cell is a gap."""
+    e = _edges(q)
+    half = np.minimum(q - e[:-1], e[1:] - q)
+    edges = np.ravel(np.column_stack([q - half, q + half]))
+    idx = np.repeat(np.arange(q.size), 2)[:-1]
+    return edges, idx, np.arange(idx.size) % 2 == 1
 
 
 def plot_stability_map(m: Any, path: str | Path) -> Path:
