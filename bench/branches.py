@@ -17,7 +17,7 @@ import argparse
 import math
 import time
 
-from figures_out import print_figures
+from figures_out import print_figures, timed
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.theory.continuation import limit_cycle_branches
 from seesaw_ros.theory.direct import settled_amplitude
@@ -26,12 +26,6 @@ from seesaw_ros.theory.orbits import collocation_orbit, periodic_orbit
 P = ModelParameters(q=1.022, beta2=0.028)
 U_RANGE = (3.0, 12.0)
 MAX_STEP = 0.1  # arclength step of the bench's branch: about 250 cycles over [3, 12]
-
-
-def _timed(fn, *args, **kwargs):
-    t0, c0 = time.perf_counter(), time.process_time()
-    out = fn(*args, **kwargs)
-    return out, time.perf_counter() - t0, time.process_time() - c0
 
 
 def _brute_force(bs, dwell: float, *, sweep: bool):
@@ -69,8 +63,8 @@ def main() -> None:
     ap.add_argument("--sweep-dwell", type=float, default=20_000.0,
                     help="dwell per wind of the sweep from the previous state (default 20000)")
     args = ap.parse_args()
-    _, first_wall, _ = _timed(limit_cycle_branches, P, u_range=(3.0, 4.5), max_step=MAX_STEP)
-    runs = [_timed(limit_cycle_branches, P, u_range=U_RANGE, max_step=MAX_STEP)
+    _, first_wall, _ = timed(limit_cycle_branches, P, u_range=(3.0, 4.5), max_step=MAX_STEP)
+    runs = [timed(limit_cycle_branches, P, u_range=U_RANGE, max_step=MAX_STEP)
             for _ in range(3)]
     bs, wall, cpu = min(runs, key=lambda r: r[1])  # best of 3: the machine is shared
     pts = [q for b in bs.branches for q in b.points]
@@ -83,7 +77,7 @@ def main() -> None:
         "special_points": [f"{s.type} {s.u:.4f}" for b in bs.branches for s in b.special],
         "safe_wind": bs.safe_wind,
     }
-    eta0, wall0, _ = _timed(limit_cycle_branches, ModelParameters(q=1.022, eta7=0.0),
+    eta0, wall0, _ = timed(limit_cycle_branches, ModelParameters(q=1.022, eta7=0.0),
                             u_range=U_RANGE, max_step=MAX_STEP)
     pts0 = [q for b in eta0.branches for q in b.points]
     out.update({"eta7=0 continuation_wall_s": wall0, "eta7=0 cycles": len(pts0),
@@ -107,9 +101,9 @@ def main() -> None:
     out["unstable cycles brute force cannot find (eta7=0)"] = sum(not q.stable for q in pts0)
 
     guess = periodic_orbit(P, 4.5, state0=[0.15, 0.0, 0.0, 0.0])
-    shoot, shoot_wall, _ = _timed(periodic_orbit, P, 4.5, state0=guess.state0,
+    shoot, shoot_wall, _ = timed(periodic_orbit, P, 4.5, state0=guess.state0,
                                   period=guess.period)
-    coll, coll_wall, _ = _timed(collocation_orbit, P, 4.5, state0=guess.state0,
+    coll, coll_wall, _ = timed(collocation_orbit, P, 4.5, state0=guess.state0,
                                 period=guess.period)
     out.update({"orbit U=4.5 shooting_s": shoot_wall, "orbit U=4.5 solve_bvp_s": coll_wall,
                 "orbit amplitude shooting": shoot.amplitude,

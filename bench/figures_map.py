@@ -11,10 +11,9 @@ Run: ``.venv/bin/python bench/figures_map.py``.
 from __future__ import annotations
 
 import dataclasses
-import time
 
 import numpy as np
-from figures_out import print_figures
+from figures_out import print_figures, timed
 
 from seesaw_ros.model.parameters import preset
 from seesaw_ros.report.figures import QUICK, FigureSettings, stability_maps
@@ -25,9 +24,8 @@ CASES = (("preset", P), ("eta7_0", dataclasses.replace(P, eta7=0.0)))
 
 
 def _maps(s: FigureSettings):
-    t0, c0 = time.perf_counter(), time.process_time()
-    m = stability_maps(CASES, n_q=s.map_n_q, n_u=s.map_n_u, refine_ends=s.map_refine_ends)
-    return m, time.perf_counter() - t0, time.process_time() - c0
+    return timed(stability_maps, CASES, n_q=s.map_n_q, n_u=s.map_n_u,
+                 refine_ends=s.map_refine_ends)
 
 
 def main() -> None:
@@ -42,15 +40,17 @@ def main() -> None:
     for cq, cf in zip(quick.cases, full.cases):
         k = cq.key
         out[f"{k} fold curves quick / default"] = f"{len(cq.map.folds)} / {len(cf.map.folds)}"
-        for fq, ff in zip(cq.map.folds, cf.map.folds):
+        for i, (fq, ff) in enumerate(zip(cq.map.folds, cf.map.folds)):
             q, u = np.array(fq.q), np.array(fq.u)
             rq, ru = np.array(ff.q), np.array(ff.u)
             inside = (rq >= q[0]) & (rq <= q[-1])
-            out[f"{k} max |dU| at default points"] = float(
-                np.max(np.abs(np.interp(rq[inside], q, u) - ru[inside])))
-            out[f"{k} dQ low end"] = float(q[0] - rq[0])
-            out[f"{k} dQ high end"] = float(q[-1] - rq[-1])
-            out[f"{k} dU low end"] = float(u[0] - ru[0])
+            name = f"{k} fold curve {i}"
+            if inside.any():
+                out[f"{name} max |dU| at default points"] = float(
+                    np.max(np.abs(np.interp(rq[inside], q, u) - ru[inside])))
+            out[f"{name} dQ low end"] = float(q[0] - rq[0])
+            out[f"{name} dQ high end"] = float(q[-1] - rq[-1])
+            out[f"{name} dU low end"] = float(u[0] - ru[0])
         bq = max(s for s in cq.map.safe_wind if s is not None)
         bf = max(s for s in cf.map.safe_wind if s is not None)
         out[f"{k} best safe wind on grid quick / default"] = f"{bq:.4f} / {bf:.4f}"

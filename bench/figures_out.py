@@ -1,8 +1,17 @@
-"""Printing of a benchmark's figures: one aligned line each, then the whole as JSON."""
+"""What the benchmarks share: timing a call, and printing the figures (one aligned line
+each, then the whole as JSON)."""
 
 from __future__ import annotations
 
 import json
+import time
+
+
+def timed(fn, *args, **kwargs):
+    """``(fn(*args, **kwargs), wall seconds, CPU seconds)``."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    out = fn(*args, **kwargs)
+    return out, time.perf_counter() - t0, time.process_time() - c0
 
 
 def print_figures(out: dict) -> None:

@@ -9,10 +9,9 @@ Run: ``.venv/bin/python bench/stability_map.py`` (or ``make bench``).
 
 from __future__ import annotations
 
-import time
 
 import numpy as np
-from figures_out import print_figures
+from figures_out import print_figures, timed
 
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.theory.bifurcation_map import (
@@ -31,20 +30,14 @@ P = ModelParameters()
 Q_RANGE = (0.98, 1.05)
 
 
-def _timed(fn, *args, **kwargs):
-    t0, c0 = time.perf_counter(), time.process_time()
-    out = fn(*args, **kwargs)
-    return out, time.perf_counter() - t0, time.process_time() - c0
-
-
 def main() -> None:
     """Run and print the figures."""
-    _timed(limit_cycle_branches, P.replace(q=1.022), u_range=(3.0, 4.5))  # numba cache load
+    timed(limit_cycle_branches, P.replace(q=1.022), u_range=(3.0, 4.5))  # numba cache load
     out: dict = {"case": "beta2=0.028, Q in [0.98, 1.05], U in [0, 12], full model"}
-    _, wall, _ = _timed(hopf_curves, P, q_range=Q_RANGE)
+    _, wall, _ = timed(hopf_curves, P, q_range=Q_RANGE)
     out["hopf curves wall_s (701 Q)"] = wall
     for label, p in (("eta7=eta1/eta3", P), ("eta7=0", P.replace(eta7=0.0))):
-        m, wall, cpu = _timed(stability_map, p, q_range=Q_RANGE)
+        m, wall, cpu = timed(stability_map, p, q_range=Q_RANGE)
         region = np.asarray(m.region)
         out.update({
             f"map {label} wall_s": wall, f"map {label} cpu_s": cpu,
@@ -56,18 +49,18 @@ def main() -> None:
             f"map {label} safe wind below U_c at": sum(
                 s is not None and s < u - 1e-9 for s, u in zip(m.safe_wind, m.first_instability)),
         })
-    lin, wall, _ = _timed(optimal_tuning, P)
+    lin, wall, _ = timed(optimal_tuning, P)
     out["linear optimum wall_s"] = wall
-    s, wall, _ = _timed(safe_wind_optimum, P, linear=lin)
+    s, wall, _ = timed(safe_wind_optimum, P, linear=lin)
     out.update({"safe-wind optimum wall_s": wall, "safe-wind optimum": s.safe_wind,
                 "safe-wind optimum proven equal to the linear one": s.proven})
-    r, wall, _ = _timed(robust_tuning, P)
+    r, wall, _ = timed(robust_tuning, P)
     out.update({"robust (first instability) wall_s": wall, "robust Q": r.q,
                 "robust beta2": r.beta2, "robust U_c": r.u, "robust worst U_c": r.worst.value})
-    rs, wall, _ = _timed(robust_safe_tuning, P, start=r)
+    rs, wall, _ = timed(robust_safe_tuning, P, start=r)
     out.update({"robust (safe wind, 3x3 band) wall_s": wall,
                 "robust worst safe wind": rs.worst.value})
-    c, wall, _ = _timed(cliff_distance, P.replace(q=lin.q, beta2=lin.beta2))
+    c, wall, _ = timed(cliff_distance, P.replace(q=lin.q, beta2=lin.beta2))
     out.update({"cliff distance wall_s": wall, "linear optimum cliff (bands)": c.bands})
     print_figures(out)
 
