@@ -12,12 +12,15 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from seesaw_ros.errors import MessageError, SeesawError
 from seesaw_ros.topics import ESTIMATE_COLUMNS, STATE_COLUMNS
+
+if TYPE_CHECKING:
+    from seesaw_ros.wind.schedule import WindSchedule
 
 #: Longest JSON text accepted on a rig topic, characters (a schedule from a 1 MB command
 #: with a 10000-row csv profile is well below it).
@@ -26,17 +29,15 @@ MAX_JSON_CHARS = 8_000_000
 _NUMBER = "number"
 _KINDS: dict[str, tuple[type, ...]] = {
     "string": (str,), "number": (int, float), "boolean": (bool,), "object": (dict,),
-    "integer": (int,),
 }
 
-#: The keys a receiver relies on, per JSON topic: key -> JSON kind, a trailing '?' meaning
-#: that null is allowed too. Other keys are not checked (the pages document them).
+#: The keys a receiver relies on, per JSON topic: key -> JSON kind. Other keys are not
+#: checked (the pages document them).
 JSON_FIELDS: dict[str, dict[str, str]] = {
     "simulator/status": {"state": "string", "t": _NUMBER, "u": _NUMBER, "variant": "string",
                          "sent": "object"},
     "wind/status": {"accepted": "boolean", "t": _NUMBER},
     "wind/progress": {"event": "string", "t": _NUMBER},
-    "wind/schedule": {},
     "analysis/events": {"type": "string", "t": _NUMBER},
     "analysis/plateaus": {"type": "string", "u": _NUMBER},
     "recorder/status": {"received": "object"},
@@ -59,10 +60,10 @@ def _finite_float(text: str) -> float:
     return x
 
 
-def _schedule(data: dict[str, Any]) -> None:
+def _schedule(data: dict[str, Any]) -> WindSchedule:
     from seesaw_ros.wind.schedule import WindSchedule
 
-    WindSchedule.from_dict(data)
+    return WindSchedule.from_dict(data)
 
 
 def _sim_status(data: dict[str, Any]) -> None:
@@ -77,7 +78,7 @@ def _sim_status(data: dict[str, Any]) -> None:
 
 
 #: Whole-payload checks beyond the keys, per topic: raise on a bad payload.
-_PAYLOAD_CHECKS: dict[str, Callable[[dict[str, Any]], None]] = {
+_PAYLOAD_CHECKS: dict[str, Callable[[dict[str, Any]], Any]] = {
     "wind/schedule": _schedule, "simulator/status": _sim_status}
 
 
@@ -89,6 +90,33 @@ def json_object(topic: str, text: Any) -> dict[str, Any]:
             Infinity and overflowing numbers are refused), not an object, a relied-on key
             missing or of the wrong kind, or (``wind/schedule``) not a valid schedule.
     """
+    data = _fields(topic, text)
+    check = _PAYLOAD_CHECKS.get(topic)
+    if check is not None:
+        _payload(topic, check, data)
+    return data
+
+
+def wind_schedule(text: Any) -> WindSchedule:
+    """The schedule a ``wind/schedule`` String carries, checked as :func:`json_object`
+    checks it, built once.
+
+    Raises:
+        MessageError: as :func:`json_object`.
+    """
+    return _payload("wind/schedule", _schedule, _fields("wind/schedule", text))
+
+
+def _payload(topic: str, check: Callable[[dict[str, Any]], Any], data: dict[str, Any]) -> Any:
+    try:
+        return check(data)
+    except (SeesawError, ValueError, TypeError) as exc:
+        msg = f"{topic}: {exc}"
+        raise MessageError(msg) from None
+
+
+def _fields(topic: str, text: Any) -> dict[str, Any]:
+    """The JSON object of ``text`` with the keys :data:`JSON_FIELDS` names checked."""
     if not isinstance(text, str):
         msg = f"{topic}: expected JSON text, got {type(text).__name__}"
         raise MessageError(msg)
@@ -106,24 +134,12 @@ def json_object(topic: str, text: Any) -> dict[str, Any]:
         msg = f"{topic}: expected a JSON object, got {kind}: {_show(text)}"
         raise MessageError(msg)
     for key, kind in JSON_FIELDS.get(topic, {}).items():
-        nullable = kind.endswith("?")
-        kind = kind.rstrip("?")
         value = data.get(key)
-        if value is None and nullable and key in data:
-            continue
-        ok = isinstance(value, _KINDS[kind]) and not (
-            kind in ("number", "integer") and isinstance(value, bool))
+        ok = isinstance(value, _KINDS[kind]) and not (kind == _NUMBER and isinstance(value, bool))
         if not ok:
             got = "missing" if key not in data else f"{type(value).__name__} {value!r:.40}"
             msg = f"{topic}: key {key!r} must be a JSON {kind}, got {got}"
             raise MessageError(msg)
-    check = _PAYLOAD_CHECKS.get(topic)
-    if check is not None:
-        try:
-            check(data)
-        except (SeesawError, ValueError, TypeError) as exc:
-            msg = f"{topic}: {exc}"
-            raise MessageError(msg) from None
     return data
 
 

@@ -22,7 +22,7 @@ from seesaw_ros.nodes.common import (
     ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, json_message, run_node,
     state_message, topic_qos,
 )
-from seesaw_ros.validate import json_object
+from seesaw_ros.validate import wind_schedule
 from seesaw_ros.nodes.parameters import declare_model_parameters, model_changes
 from seesaw_ros.wind.schedule import WindSchedule
 
@@ -78,8 +78,8 @@ class SimulatorNode(Node):
                                                 topic_qos("simulator/status"))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", topic_qos("/diagnostics"))
         self.inputs = Inputs(self)
-        self.inputs.subscribe(String, "wind/schedule", self._on_schedule, lambda m: (
-            WindSchedule.from_dict(json_object("wind/schedule", m.data))))
+        self.inputs.subscribe(String, "wind/schedule", self._on_schedule,
+                              lambda m: wind_schedule(m.data))
         self.create_service(Trigger, "simulator/reset", self._on_reset)
         self.create_service(SetBool, "simulator/pause", self._on_pause)
         self.create_service(Trigger, "simulator/kick", self._on_kick)
