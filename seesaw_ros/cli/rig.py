@@ -156,7 +156,11 @@ def simulator_parameters(overrides: list[str], *, preset_name: str | None = None
             raise ParameterError(msg) from None
     SimulatorOptions(**{k: params[k] for k in ("sample_rate", "max_step", "psi_max")
                         if k in params})
-    resolved = from_mapping(model, base=preset(str(params.get("preset", "paper"))))
+    # The node's base: the preset, then the params file over it.
+    base = preset(str(params.get("preset", "paper")))
+    if params.get("params_file"):
+        base = load_parameters(str(params["params_file"]), base=base)
+    resolved = from_mapping(model, base=base)
     for key in {canonical_name(k) for k in model}:
         if key in ("cn", "c1", "c3"):
             params["cn"] = [float(c) for c in resolved.cn]

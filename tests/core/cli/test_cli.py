@@ -73,6 +73,16 @@ def test_up_set_is_typed_checked_and_shares_the_model_names():
         simulator_parameters(["max_step:=0"])
 
 
+def test_up_set_resolves_model_names_over_the_params_file(tmp_path):
+    """``c3:=`` replaces only c3 of the params file's C_N, as the node reads preset + file."""
+    from seesaw_ros.cli.rig import simulator_parameters
+
+    f = tmp_path / "model.yaml"
+    f.write_text("cn: [-0.5, 2.0]\n", encoding="utf-8")
+    p = simulator_parameters([f"params_file:={f}", "c3:=-1.5"])
+    assert p == {"params_file": str(f), "cn": [-0.5, -1.5]}
+
+
 def test_theory_takes_ros_style_overrides_like_plain_ones():
     """``--set Q:=1.022`` and ``--set Q=1.022`` are the same override everywhere."""
     from seesaw_ros.model.parameters import parse_override, resolve
