@@ -133,7 +133,8 @@ def _run_node(name: str, params: dict[str, object], *, namespace: str, network: 
             rig.start()
             supervise(rig, stop)
         finally:
-            code = rig.stop(timeout=CHILD_STOP_TIMEOUT)[name]
+            codes = rig.stop(timeout=CHILD_STOP_TIMEOUT)
+    code = codes[name]
     if code < 0:
         print(f"seesaw-rig: {name} {exit_text(code)}", file=sys.stderr)
         return 128 - code
@@ -145,7 +146,8 @@ def cmd_record(args: argparse.Namespace) -> int:
     try:
         recorded_topics(args.topics, regex=args.regex, exclude=args.exclude)
     except ParameterError as exc:
-        flag = "--regex" if "regex" in str(exc) else "--topics/--exclude"
+        # Only a bad pattern is the regex's fault; "no topic left" names every selector.
+        flag = "--regex" if str(exc).startswith("parameter 'regex'") else "--topics/--exclude"
         msg = f"{flag}: {exc}"
         raise ParameterError(msg) from None
     check_bag_output(args.output, what="output", overwrite=args.overwrite)
@@ -328,13 +330,16 @@ def recovery_notes(report: RecoveryReport) -> list[str]:
             lines.append(f"recover: {f.name}: skipped {skip.describe()}")
         if not f.skipped and f.problem:
             lines.append(f"recover: {f.name}: {f.problem}")
-    lost = [s.messages for f in report.files for s in f.skipped]
-    if lost:
-        known = sum(n for n in lost if n is not None)
-        unknown = sum(n is None for n in lost)
+    skips = [s for f in report.files for s in f.skipped]
+    if skips:
+        known = sum(s.messages for s in skips if s.messages is not None)
+        unknown = sum(s.messages is None for s in skips)
         extra = f" and {_count(unknown, 'range')} of unknown content" if unknown else ""
-        lines.append(f"recover: skipped {_count(len(lost), 'damaged byte range')} "
-                     f"({known} messages lost per their indexes{extra}); all else was kept")
+        # sqlite3 skips whole rows (exact counts); MCAP skips bytes, counted by chunk indexes.
+        rows = all(s.unit == "rows" for s in skips)
+        what, source = ("row", "") if rows else ("byte", " per their indexes")
+        lines.append(f"recover: skipped {_count(len(skips), f'damaged {what} range')} "
+                     f"({known} messages lost{source}{extra}); all else was kept")
     return lines
 
 

@@ -416,3 +416,7 @@ def test_sqlite3_corrupt_page_is_skipped_and_the_rest_kept(
     assert report.message_count == len(messages) - skip.messages
     kept = messages[:skip.start - 1] + messages[skip.end - 1:]
     assert sorted(_read(tmp_path / "out")) == sorted(tuple(m) for m in kept)
+    from seesaw_ros.cli.bag import recovery_notes
+
+    assert recovery_notes(report)[-1] == (f"recover: skipped 1 damaged row range "
+                                          f"({skip.messages} messages lost); all else was kept")
