@@ -8,7 +8,9 @@ import json
 from pathlib import Path
 
 from seesaw_ros.cli.options import add_model_arguments, model_parameters, number
-from seesaw_ros.cli.theory_map import add_map_arguments, extend_summary, run_map, wants_map
+from seesaw_ros.cli.theory_map import (
+    add_map_arguments, extend_summary, run_map, wants_map, write_plot,
+)
 from seesaw_ros.errors import TheoryError
 
 
@@ -69,11 +71,7 @@ def run(args: argparse.Namespace) -> int:
         if args.plot:
             from seesaw_ros.report.bifurcation_plots import save_bifurcation_diagram
 
-            try:
-                save_bifurcation_diagram(bs, params, args.plot)
-            except OSError as exc:
-                msg = f"--plot {args.plot!r} cannot be written: {exc.strerror or exc}"
-                raise TheoryError(msg) from None
+            write_plot(lambda b, path: save_bifurcation_diagram(b, params, path), bs, args.plot)
     extra = extend_summary(args, params, d, u_range)
     text = format_summary(d)
     if args.branches and not args.json:

@@ -64,7 +64,8 @@ def wants_map(args: argparse.Namespace) -> bool:
     return bool(args.map)
 
 
-def _write_plot(draw: Any, data: Any, path: str) -> None:
+def write_plot(draw: Any, data: Any, path: str) -> None:
+    """``draw(data, path)``; a file that cannot be written is one ``--plot`` error line."""
     try:
         draw(data, path)
     except OSError as exc:
@@ -83,7 +84,7 @@ def run_map(args: argparse.Namespace, p: ModelParameters, u_range: tuple[float, 
     if args.plot:
         from seesaw_ros.report.stability_map_plot import plot_stability_map
 
-        _write_plot(plot_stability_map, m, args.plot)
+        write_plot(plot_stability_map, m, args.plot)
     print(json.dumps(m.to_dict()) if args.json else format_map(m))
     return 0
 
@@ -177,7 +178,7 @@ def extend_summary(args: argparse.Namespace, p: ModelParameters, d: dict[str, An
         if args.plot and not args.branches:
             from seesaw_ros.report.stability_map_plot import plot_eta_scan
 
-            _write_plot(plot_eta_scan, sens, args.plot)
+            write_plot(plot_eta_scan, sens, args.plot)
     return "\n".join(lines)
 
 

@@ -20,9 +20,9 @@ or safe wind) over the tolerance band Q +- dQ, beta2 +- dbeta2; :func:`robust_tu
 and :func:`robust_safe_tuning` maximize it.
 
 The nonlinear picture, on top of the continued branches
-(:mod:`~seesaw_ros.theory.continuation`): :func:`stability_map` (fold-of-cycles curves over a Q grid and the
-rest / both / galloping shading), :func:`safe_wind` (the lowest wind at which the seesaw
-can gallop) and :func:`safe_wind_optimum`, and :func:`eta_sensitivity` (the branches for
+(:mod:`~seesaw_ros.theory.continuation`): :func:`stability_map` (fold-of-cycles curves over a
+Q grid and the rest / both / galloping shading), :func:`safe_wind` (the lowest wind at which
+the seesaw can gallop) and :func:`safe_wind_optimum`, and :func:`eta_sensitivity` (the branches for
 each value of a coupling the paper does not give).
 
 Pure numpy/scipy; no ROS.
@@ -50,7 +50,7 @@ from seesaw_ros.theory.linear import (
     instability_bound,
     state_matrix,
 )
-from seesaw_ros.theory.continuation import BranchSet, limit_cycle_branches
+from seesaw_ros.theory.continuation import BranchSet, check_u_range, limit_cycle_branches
 from seesaw_ros.theory.optimum import (
     Optimum,
     first_instability,
@@ -350,7 +350,7 @@ def first_root(p: ModelParameters) -> float:
 
 
 @dataclass(frozen=True)
-class CliffDistance:
+class CliffDistance(_Plain):
     """Smallest mistuning that opens an unstable window below the first instability.
 
     Attributes:
@@ -372,12 +372,6 @@ class CliffDistance:
     beta2_plus: float | None
     beta2_minus: float | None
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain, JSON-ready mapping (infinity as ``None``)."""
-        d = dataclasses.asdict(self)
-        d["bands"] = None if math.isinf(self.bands) else self.bands
-        return d
-
 
 def _ray_cliff(make: Callable[[float], ModelParameters], s_max: float
                ) -> tuple[float, float] | None:
@@ -389,8 +383,7 @@ def _ray_cliff(make: Callable[[float], ModelParameters], s_max: float
                    np.linspace(1e-2 * s_max, s_max, 240)[1:]]
     p0 = make(0.0)
     ub = instability_bound(p0)
-    r = hopf_roots(p0)
-    track = float(r[0]) if r.size else ub
+    track = first_root(p0)
     s_prev = 0.0
     for s, r in zip(s_grid, _roots_batch([make(float(s)) for s in s_grid])):
         if r.size == 0:
@@ -609,16 +602,19 @@ def branch_set(p: ModelParameters, *, u_range: tuple[float, float] = (0.0, 12.0)
                                 **(MAP_OPTIONS if options is None else options))
 
 
-def galloping_wind(p: ModelParameters, branches: BranchSet, *, variant: str = "full") -> float:
+def galloping_wind(p: ModelParameters, branches: BranchSet, *, variant: str = "full",
+                   u_c: float | None = None) -> float:
     """Safe wind as a design number: the lowest U at which the seesaw can gallop.
 
     That is the lowest U with a stable cycle (``branches.safe_wind``) or, if lower, the
     first instability of the trivial state (above it the seesaw gallops whether or not a
     stable cycle was found). It is at most the first instability, and below it where a
-    fold carries a stable branch below the first Hopf point.
+    fold carries a stable branch below the first Hopf point. ``u_c``: that first
+    instability if already computed (``math.inf`` for none).
     """
-    first = first_instability(p, variant=variant)
-    u_c = first.u if first is not None else math.inf
+    if u_c is None:
+        first = first_instability(p, variant=variant)
+        u_c = first.u if first is not None else math.inf
     return min(u_c, math.inf if branches.safe_wind is None else branches.safe_wind)
 
 
@@ -795,10 +791,7 @@ def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1
         if int(n) != n or n < 2:
             msg = f"{name} = {n!r} must be an integer >= 2"
             raise TheoryError(msg)
-    u_lo, u_hi = (float(x) for x in u_range)
-    if not (math.isfinite(u_lo) and math.isfinite(u_hi) and 0.0 <= u_lo < u_hi):
-        msg = f"u_range = {u_range!r} must be two finite winds 0 <= LO < HI"
-        raise TheoryError(msg)
+    u_lo, u_hi = check_u_range(u_range)
     if not any(u_lo <= u <= u_hi for c in hopf.curves for u in c.u):
         msg = (f"no Hopf point of the trivial state in U range [{u_lo:g}, {u_hi:g}] for Q in "
                f"[{lo:g}, {hi:g}]: no cycle is born there; widen the range (e.g. 0:12)")
@@ -822,7 +815,7 @@ def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1
                                  for s in trivial_stable))
             continue
         folds.append([(f.u, f.amplitude) for f in bs.folds()])
-        safe.append(galloping_wind(pq, bs, variant=variant))
+        safe.append(galloping_wind(pq, bs, variant=variant, u_c=firsts[-1]))
         cyc = [bool(bs.stable_amplitudes_at(float(u))) for u in us]
         regions.append(tuple((BOTH if c else REST) if s else GALLOPING
                              for s, c in zip(trivial_stable, cyc)))

@@ -463,6 +463,19 @@ def hopf_points(p: ModelParameters, *, variant: str, u_range: tuple[float, float
     return sorted(out)
 
 
+def check_u_range(u_range: tuple[float, float]) -> tuple[float, float]:
+    """``(LO, HI)`` of a wind range as floats.
+
+    Raises:
+        TheoryError: unless both are finite and 0 <= LO < HI.
+    """
+    lo, hi = (float(u_range[0]), float(u_range[1]))
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
+        msg = f"u_range = {u_range!r} must be two finite winds 0 <= LO < HI"
+        raise TheoryError(msg)
+    return lo, hi
+
+
 def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
                          u_range: tuple[float, float] = (0.0, 12.0), max_step: float = MAX_STEP,
                          min_step: float = 1e-6, first_step: float = 2e-3,
@@ -478,10 +491,7 @@ def limit_cycle_branches(params: ModelParameters, *, variant: str = "full",
         TheoryError: on a bad range or variant, when the range holds no Hopf point, or
             when the orbit next to a Hopf point does not converge.
     """
-    lo, hi = (float(u_range[0]), float(u_range[1]))
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 <= lo < hi):
-        msg = f"u_range = {u_range!r} must be two finite winds 0 <= LO < HI"
-        raise TheoryError(msg)
+    lo, hi = check_u_range(u_range)
     for name, v in (("max_step", max_step), ("min_step", min_step), ("first_step", first_step),
                     ("tol", tol)):
         if not (math.isfinite(v) and v > 0.0):
