@@ -261,7 +261,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
     status are written should the run end early."""
     # The in-process client discovers localhost-only, like the node processes.
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    from seesaw_ros.nodes.client import RigClient, RigClientError
+    from seesaw_ros.nodes.client import END_EVENTS, RigClient, RigClientError
 
     def alive() -> None:
         _check_interrupted(spec, interrupted, bag)
@@ -306,6 +306,12 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         shown = 0
         finished: dict | None = None
 
+        def check_diverged() -> None:
+            st = c.sim_status
+            if st is not None and st.get("state") == "diverged":
+                msg = f"{spec.name}: the simulation diverged at τ = {st['t']:g}"
+                raise ExperimentDiverged(msg)
+
         def progressed() -> bool:
             nonlocal shown, finished
             while shown < len(c.progress):
@@ -315,14 +321,12 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
                     continue  # another command's
                 if on_progress is not None:
                     on_progress(ev)
-                if ev.get("event") in ("finished", "stopped", "replaced"):
+                if ev.get("event") in END_EVENTS:
                     finished = ev
                     return True
             # A diverged simulation never reaches the end: say so now, not at the timeout.
+            check_diverged()
             st = c.sim_status
-            if st is not None and st.get("state") == "diverged":
-                msg = f"{spec.name}: the simulation diverged at τ = {st['t']:g}"
-                raise ExperimentDiverged(msg)
             # The simulator idle at the end of the final schedule also ends it, should the
             # wind node's 'finished' not come (the result says which one ended it).
             if (end is not None and st is not None and st.get("state") == "idle"
@@ -336,9 +340,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         if finished["event"] not in ("finished", "idle"):
             msg = f"{spec.name}: the experiment was {finished['event']} by another command"
             raise ExperimentError(msg)
-        if c.sim_status and c.sim_status.get("state") == "diverged":
-            msg = f"{spec.name}: the simulation diverged at τ = {c.sim_status['t']:g}"
-            raise ExperimentDiverged(msg)
+        check_diverged()
         wait(lambda: len(c.plateaus) >= levels, SETTLE_TIMEOUT,
              f"the analysis did not report all {levels} plateaus "
              f"(got {len(c.plateaus)})")
