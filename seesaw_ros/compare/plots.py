@@ -182,6 +182,8 @@ def boundary_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
         if u[0] <= c.theory.critical_u <= u[-1]:
             ax.plot(c.theory.critical_u, y, ls="", marker="X", ms=9, color="tab:purple")
         for r in c.boundaries:
+            if r.kind == "jump":  # at its onset's U: drawn there already
+                continue
             dy = 0.22 if r.direction == "up" else -0.22
             face = col if r.kind == "onset" else "white"
             if r.method == "amplitude_collapse":

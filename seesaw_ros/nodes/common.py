@@ -344,7 +344,8 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
             close = getattr(node, "close", None)
             if close is not None:
                 close()
-                _wait_acked(node, CLOSE_ACK_SECONDS)
+                if node.context.ok():  # a node that shut rclpy down itself waited already
+                    _wait_acked(node, CLOSE_ACK_SECONDS)
             if executor is not None:
                 executor.remove_node(node)
             node.destroy_node()
