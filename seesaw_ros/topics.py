@@ -127,3 +127,21 @@ def recorded_topics(names: Sequence[str] | None = None, *, regex: str = "",
         msg = f"no topic left to record (topics={names}, regex, exclude={sorted(excluded)})"
         raise ParameterError(msg)
     return specs
+
+
+def parse_remaps(remaps: list[str]) -> dict[str, str]:
+    """``['old:=new', ...]`` -> ``{'old': 'new'}``.
+
+    Raises:
+        ParameterError: an item not of the form ``old:=new``.
+    """
+    from seesaw_ros.errors import ParameterError
+
+    out = {}
+    for item in remaps:
+        old, sep, new = item.partition(":=")
+        if not sep or not old or not new:
+            msg = f"remap {item!r} is not of the form 'old:=new'"
+            raise ParameterError(msg)
+        out[old] = new
+    return out

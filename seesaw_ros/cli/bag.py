@@ -21,7 +21,7 @@ from seesaw_ros.bag.recovery import RecoveryReport
 from seesaw_ros.compare.load import recorded_setup
 from seesaw_ros.errors import BagError, ExperimentError, ParameterError
 from seesaw_ros.launcher import Rig, StopSignals, exit_text, supervise
-from seesaw_ros.topics import recorded_topics
+from seesaw_ros.topics import parse_remaps, recorded_topics
 
 
 class ExampleBag(NamedTuple):
@@ -188,8 +188,6 @@ def cmd_replay(args: argparse.Namespace) -> int:
     """Run the replay node in the foreground; returns when the bag is played."""
     open_bag(args.bag).close()  # a bad bag is a one-line error here, not in the child
     if args.remap:
-        from seesaw_ros.nodes.replay import parse_remaps
-
         try:
             parse_remaps(args.remap)
         except ParameterError as exc:

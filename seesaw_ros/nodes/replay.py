@@ -33,25 +33,13 @@ from seesaw_ros.bag import Bag, BagMessage, open_bag
 from seesaw_ros.errors import BagError, ParameterError
 from seesaw_ros.nodes.common import qos, run_node
 from seesaw_ros.nodes.recorder import message_class
-from seesaw_ros.topics import TOPICS, QosSpec
+from seesaw_ros.topics import TOPICS, QosSpec, parse_remaps
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 _DEFAULT_QOS = QosSpec(reliable=True, depth=100)
 # rate 0: wall time per tick, and messages between waits for every subscriber's ack, so a
 # KEEP_LAST writer never overwrites a sample a reliable reader has not yet taken.
 _TICK_S, _ACK_EVERY = 0.02, 50
-
-
-def parse_remaps(remaps: list[str]) -> dict[str, str]:
-    """``['old:=new', ...]`` -> ``{'old': 'new'}``."""
-    out = {}
-    for item in remaps:
-        old, sep, new = item.partition(":=")
-        if not sep or not old or not new:
-            msg = f"remap {item!r} is not of the form 'old:=new'"
-            raise ParameterError(msg)
-        out[old] = new
-    return out
 
 
 def relative_name(recorded: str, namespace: str) -> str:
