@@ -71,8 +71,7 @@ def main() -> None:
     plain, wall_plain = replay(spec, sched)
     assert np.array_equal(rows, plain), "the settle checks changed the trajectory"
     rule = spec.profile.settle
-    checks = sum(len([c for c in rule.check_times(p.t0, p.t1) if c <= p.t1])
-                 for p in sched.plateaus)
+    checks = sum(len(rule.check_times(p.t0, p.t1)) for p in sched.plateaus)
     fixed = spec.profile.duration
     print(f"galloping-branch: {len(sched.plateaus)} levels")
     print(f"  with settling : {rows[-1, 0]:10.0f} tau simulated in {wall:6.2f} s wall")

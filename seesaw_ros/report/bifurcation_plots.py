@@ -35,14 +35,11 @@ def stability_runs(branch: Branch) -> list[tuple[bool, list[float], list[float]]
                 runs[-1][2].append(a)
             joint = (u, a)
             continue
-        if not runs or runs[-1][0] != stable or joint is not None:
+        if not runs or runs[-1][0] != stable:
             start = joint or ((runs[-1][1][-1], runs[-1][2][-1]) if runs else None)
-            if runs and runs[-1][0] == stable and joint is not None:
-                start = None  # a special point without a change of stability
-            else:
-                runs.append((stable, [] if start is None else [start[0]],
-                             [] if start is None else [start[1]]))
-            joint = None
+            runs.append((stable, [] if start is None else [start[0]],
+                         [] if start is None else [start[1]]))
+        joint = None  # a special point without a change of stability continues its run
         runs[-1][1].append(u)
         runs[-1][2].append(a)
     return runs
