@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 
 class SeesawError(Exception):
     """Base of every error the rig raises on purpose."""
@@ -41,3 +43,14 @@ class TheoryError(SeesawError, ValueError):
 
 class MessageError(SeesawError, ValueError):
     """A received message is malformed: not the JSON, layout or values its topic carries."""
+
+
+def close_matches(name: str, known: Iterable[str]) -> str:
+    """``" (did you mean 'beta2'?)"`` for the known names closest to ``name``, else ``""``."""
+    import difflib
+
+    pool = list(known)
+    # Case-insensitive first: 'BETA2' and 'Beta2' are one edit from nothing difflib sees.
+    folded = [k for k in pool if k.lower() == name.lower()]
+    near = folded or difflib.get_close_matches(name, pool, n=3, cutoff=0.6)
+    return f" (did you mean {' or '.join(map(repr, near))}?)" if near else ""

@@ -179,6 +179,8 @@ class Rig:
     domain_id: int | None = None
     extra_state_subscribers: int = 0
     procs: dict[str, subprocess.Popen] = field(default_factory=dict, init=False)
+    #: The ``-p`` parameters each node was started with (what ``up`` echoes).
+    node_parameters: dict[str, dict[str, object]] = field(default_factory=dict, init=False)
     _logs: list[IO] = field(default_factory=list, init=False)
 
     def start(self) -> None:
@@ -197,6 +199,7 @@ class Rig:
             if name == "simulator":
                 params.setdefault("min_state_subscribers", gate["state"])
                 params.setdefault("min_applied_subscribers", gate["wind/applied"])
+            self.node_parameters[name] = params
             cmd = node_command(name, namespace=self.namespace, params_file=self.params_file,
                                parameters=params)
             out: IO | None = None

@@ -9,6 +9,13 @@ from typing import Any
 
 from seesaw_ros.errors import AnalysisError
 
+#: Settings that must be > 0, >= 0, and the integer ones with their least value.
+POSITIVE = ("steady_window_tau", "min_plateau_tau", "linear_amplitude_max", "amplitude_on",
+            "amplitude_off", "amplitude_quiet", "envelope_window_tau", "slope_window_tau",
+            "jump_log", "max_period_tau", "psi_bound")
+NON_NEGATIVE = ("settle_tau", "saturation_rate_max", "rate_on")
+LEAST_INTEGER = {"min_fit_cycles": 3, "persist_cycles": 1}
+
 
 @dataclass(frozen=True)
 class AnalysisSettings:
@@ -75,20 +82,16 @@ class AnalysisSettings:
     psi_bound: float = 10.0
 
     def __post_init__(self) -> None:
-        positive = ("steady_window_tau", "min_plateau_tau", "linear_amplitude_max",
-                    "amplitude_on", "amplitude_off", "amplitude_quiet", "envelope_window_tau",
-                    "slope_window_tau", "jump_log", "max_period_tau", "psi_bound")
-        non_negative = ("settle_tau", "saturation_rate_max", "rate_on")
-        for name in positive + non_negative:
+        for name in POSITIVE + NON_NEGATIVE:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 msg = f"analysis setting {name!r} = {v!r} must be a finite number"
                 raise AnalysisError(msg)
-            if v < 0 or (v == 0 and name in positive):
-                bound = "> 0" if name in positive else ">= 0"
+            if v < 0 or (v == 0 and name in POSITIVE):
+                bound = "> 0" if name in POSITIVE else ">= 0"
                 msg = f"analysis setting {name!r} = {v!r} is out of range (allowed: {bound})"
                 raise AnalysisError(msg)
-        for name, least in (("min_fit_cycles", 3), ("persist_cycles", 1)):
+        for name, least in LEAST_INTEGER.items():
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < least:
                 msg = f"analysis setting {name!r} = {v!r} must be an integer >= {least}"

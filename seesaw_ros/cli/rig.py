@@ -7,58 +7,22 @@ import json
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Sequence
 
 from seesaw_ros.cli.options import (
-    check_bag_output, finite_float, non_negative_float, number, positive_float, ros_namespace,
+    check_bag_output, finite_float, non_negative_float, positive_float, ros_namespace,
     timeout_seconds, writable_location,
 )
-from seesaw_ros.errors import ParameterError, SeesawError, WindSpecError
+from seesaw_ros.errors import ParameterError, SeesawError, WindSpecError, close_matches
 from seesaw_ros.launcher import (
     DEFAULT_NODES, NODES, Rig, StopSignals, rig_environment, supervise,
 )
-from seesaw_ros.model.equations import VARIANTS
-from seesaw_ros.model.parameters import (
-    PRESETS, canonical_name, from_mapping, load_parameters, parse_overrides, preset,
+from seesaw_ros.model.parameters import ALIASES, KEYS, PRESETS, alias_text, parse_overrides
+from seesaw_ros.node_parameters import (
+    NODE_NAMES, NODE_PARAMETERS, RCLPY_PARAMETERS, accepted_names, node_values, resolve_name,
+    unknown_names,
 )
-from seesaw_ros.model.simulator import SimulatorOptions, parse_state
 from seesaw_ros.textfile import read_text_file
-
-
-def _choice(*allowed: str) -> Callable[[str], str]:
-    def parse(text: str) -> str:
-        if text not in allowed:
-            msg = f"{text!r} is not one of {', '.join(allowed)}"
-            raise ParameterError(msg)
-        return text
-    return parse
-
-
-def _checked(check: Callable[[str], object]) -> Callable[[str], str]:
-    def parse(text: str) -> str:
-        check(text)
-        return text
-    return parse
-
-
-#: The simulator node's ROS parameters other than the model's, each with the parser that
-#: turns a ``--set NAME:=VALUE`` text into the value of the type the node declares (a
-#: double for ``real_time_factor:=500``), checked as the node checks it.
-SIMULATOR_PARAMETERS: dict[str, Callable[[str], object]] = {
-    "preset": _choice(*PRESETS),
-    "variant": _choice(*VARIANTS),
-    "params_file": _checked(load_parameters),
-    "initial": _checked(parse_state),
-    "sample_rate": positive_float,
-    "max_step": positive_float,
-    "psi_max": positive_float,
-    "batch_size": number(low=1, high=1_000_000, integer=True),
-    "real_time_factor": non_negative_float,
-    "joint_state_rate": positive_float,
-    "kick_size": finite_float,
-    "min_state_subscribers": number(low=0, high=1000, integer=True),
-    "min_applied_subscribers": number(low=0, high=1000, integer=True),
-}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -72,8 +36,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     up.add_argument("--params-file", help="ROS --params-file passed to every node")
     up.add_argument("--set", dest="sim_params", action="append", default=[],
                     metavar="NAME:=VALUE",
-                    help="a simulator parameter, e.g. Q:=1.022 or real_time_factor:=500 "
-                         f"(names: {', '.join(SIMULATOR_PARAMETERS)}, and the model's)")
+                    help="a node parameter, e.g. Q:=1.022 or real_time_factor:=500 (the "
+                         "simulator's and the model's, or one of another node started here; "
+                         "NAME=VALUE works too)")
     up.add_argument("--experiment", metavar="JSON", help="wind command to start with")
     up.add_argument("--record", metavar="DIR", help="also record every rig topic to a bag")
     up.add_argument("--network", action="store_true",
@@ -126,53 +91,67 @@ def node_list(text: str) -> list[str]:
     return nodes
 
 
-def simulator_parameters(overrides: list[str], *, preset_name: str | None = None
-                         ) -> dict[str, object]:
-    """The simulator's ROS parameters for ``up --set`` items, typed and checked.
+def set_parameters(overrides: list[str], *, nodes: Sequence[str] = ("simulator",),
+                   preset_name: str | None = None) -> dict[str, dict[str, object]]:
+    """Each node's ROS parameters for ``up --set`` items, typed and checked.
 
-    Model names and aliases are those of ``theory --set`` (``Q:=1.022`` or ``q=1.022``);
+    A name (or alias: ``Q:=1.022`` or ``q=1.022``, as ``theory --set`` takes them) goes to
+    the simulator if it has it, else to the one other node of ``nodes`` that has it;
     ``c1``/``c3`` become the ``cn`` list. Raises :class:`ParameterError` naming an unknown
-    name (with the known ones) or a bad value, before any node starts.
+    name (with the closest ones) or a bad value, before any node starts.
     """
-    model: dict[str, str] = {}
-    params: dict[str, object] = {"preset": preset_name} if preset_name else {}
+    given: dict[str, dict[str, object]] = {n: {} for n in nodes}
+    if preset_name:
+        given.setdefault("simulator", {})["preset"] = preset_name
     for key, text in parse_overrides(overrides).items():
+        owners = [n for n in nodes if accepts(n, key)]
+        if not owners:
+            pool = [name for n in nodes for name in accepted_names(n)]
+            if "simulator" in nodes:
+                pool += [*KEYS, *ALIASES]
+            listing = "; ".join(f"{n}: {', '.join(s.name for s in NODE_PARAMETERS[n])}"
+                                for n in nodes)
+            aliases = f"; model aliases: {alias_text()}" if "simulator" in nodes else ""
+            other = [n for n in NODE_PARAMETERS if n not in nodes and accepts(n, key)]
+            hint = (f"; it is a parameter of the {' and '.join(other)} node, not started "
+                    "here" if other else "")
+            msg = (f"--set {key}: unknown parameter {key!r}{close_matches(key, pool)}{hint} "
+                   f"(parameters of the nodes started: {listing}{aliases})")
+            raise ParameterError(msg)
         if key == "preset" and preset_name:
             msg = f"--set preset:={text}: the preset is already set by --preset; give one"
             raise ParameterError(msg)
-        parse = SIMULATOR_PARAMETERS.get(key)
-        if parse is None:
-            try:
-                canonical_name(key)
-            except ParameterError as exc:
-                msg = f"--set {key}: {exc}; simulator settings: {', '.join(SIMULATOR_PARAMETERS)}"
-                raise ParameterError(msg) from None
-            model[key] = text
-            continue
+        given[owners[0]][key] = text
+    out = {}
+    for node, values in given.items():
         try:
-            params[key] = parse(text)
-        except (argparse.ArgumentTypeError, ValueError) as exc:
-            msg = f"--set {key}:={text}: {exc}"
+            out[node] = node_values(node, values)
+        except ParameterError as exc:
+            msg = f"--set: {exc}"
             raise ParameterError(msg) from None
-    SimulatorOptions(**{k: params[k] for k in ("sample_rate", "max_step", "psi_max")
-                        if k in params})
-    # The node's base: the preset, then the params file over it.
-    base = preset(str(params.get("preset", "paper")))
-    if params.get("params_file"):
-        base = load_parameters(str(params["params_file"]), base=base)
-    resolved = from_mapping(model, base=base)
-    for key in {canonical_name(k) for k in model}:
-        if key in ("cn", "c1", "c3"):
-            params["cn"] = [float(c) for c in resolved.cn]
-        else:
-            params[key] = float(getattr(resolved, key))
-    return params
+    return {n: v for n, v in out.items() if v}
+
+
+def accepts(node: str, name: str) -> bool:
+    """True if ``node`` has a parameter ``name`` (or one it is an alias of)."""
+    try:
+        resolve_name(node, name)
+    except ParameterError:
+        return False
+    return True
+
+
+def simulator_parameters(overrides: list[str], *, preset_name: str | None = None
+                         ) -> dict[str, object]:
+    """The simulator's ROS parameters for ``up --set`` items (see :func:`set_parameters`)."""
+    return set_parameters(overrides, preset_name=preset_name).get("simulator", {})
 
 
 def up_parameters(args: argparse.Namespace) -> dict[str, dict[str, object]]:
     """Per-node parameters of ``up``, every one checked before a node starts."""
-    parameters: dict[str, dict[str, object]] = {
-        "simulator": simulator_parameters(args.sim_params, preset_name=args.preset)}
+    nodes = [*args.nodes, *(["recorder"] if args.record is not None else [])]
+    parameters = set_parameters(args.sim_params, nodes=[n for n in NODES if n in nodes],
+                                preset_name=args.preset)
     if args.experiment is not None:
         from seesaw_ros.wind.commands import parse_command
 
@@ -181,12 +160,13 @@ def up_parameters(args: argparse.Namespace) -> dict[str, dict[str, object]]:
         except WindSpecError as exc:
             msg = f"--experiment: {exc}"
             raise WindSpecError(msg) from None
-        parameters["wind"] = {"experiment": args.experiment}
+        parameters.setdefault("wind", {})["experiment"] = args.experiment
     return parameters
 
 
 def check_ros_params_file(path: str) -> None:
-    """A ROS ``--params-file``: a readable YAML mapping of node names to ``ros__parameters``."""
+    """A ROS ``--params-file``: a readable YAML mapping of node names to ``ros__parameters``,
+    whose names and values the rig's nodes accept (``/**`` entries: any rig node's)."""
     import yaml
 
     text = read_text_file(path, what="--params-file", error=SeesawError)
@@ -202,6 +182,40 @@ def check_ros_params_file(path: str) -> None:
         msg = (f"--params-file {path!r} is not a ROS parameter file; it needs "
                "'<node name or /**>: {ros__parameters: {name: value}}' entries")
         raise SeesawError(msg)
+    by_name = {ros: short for short, ros in NODE_NAMES.items()}
+    for entry, body in data.items():
+        names = [k for k in body["ros__parameters"] if k not in RCLPY_PARAMETERS
+                 and not str(k).startswith("qos_overrides.")]
+        node = by_name.get(str(entry).rstrip("/").rsplit("/", 1)[-1])
+        try:
+            if node is not None:
+                node_values(node, {k: body["ros__parameters"][k] for k in names})
+            elif "*" in str(entry):
+                unknown = unknown_names(names)
+                if unknown:
+                    pool = {n for s in NODE_PARAMETERS.values() for p in s for n in (p.name,)}
+                    msg = (f"unknown parameter {unknown[0]!r}"
+                           f"{close_matches(unknown[0], pool)}: no rig node has it")
+                    raise ParameterError(msg)
+        except ParameterError as exc:
+            msg = f"--params-file {path!r}, {entry}: {exc}"
+            raise ParameterError(msg) from None
+
+
+def parameter_echo(rig: Rig) -> str:
+    """The parameters ``up`` gave each node, one compact line per node."""
+    lines = []
+    for name in rig.procs:
+        given = rig.node_parameters.get(name) or {}
+        text = ", ".join(f"{k}={_short(v)}" for k, v in given.items()) or "defaults"
+        lines.append(f"  {name}: {text}")
+    extra = f" (and --params-file {rig.params_file})" if rig.params_file else ""
+    return "parameters" + extra + ":\n" + "\n".join(lines)
+
+
+def _short(value: object, width: int = 60) -> str:
+    text = json.dumps(value, ensure_ascii=False) if isinstance(value, (list, str)) else str(value)
+    return text if len(text) <= width else text[:width - 3] + "..."
 
 
 def cmd_up(args: argparse.Namespace) -> int:
@@ -211,7 +225,7 @@ def cmd_up(args: argparse.Namespace) -> int:
     if args.record is not None:
         check_bag_output(args.record, what="--record", overwrite=False)
         nodes.append("recorder")
-        parameters["recorder"] = {"output": args.record}
+        parameters.setdefault("recorder", {})["output"] = args.record
     if args.log_dir is not None:
         writable_location(args.log_dir, what="--log-dir", create=True, directory=True)
     if args.params_file:
@@ -228,6 +242,7 @@ def cmd_up(args: argparse.Namespace) -> int:
                   f"{env.get('ROS_DOMAIN_ID', '0')}, discovery "
                   f"{env['ROS_AUTOMATIC_DISCOVERY_RANGE']}): "
                   + ", ".join(f"{n}[{p.pid}]" for n, p in rig.procs.items()), flush=True)
+            print(parameter_echo(rig), flush=True)
             dead = supervise(rig, stop, poll=0.2)
             if dead:
                 print("node(s) exited:\n  " + (rig.describe_exits(dead) or ", ".join(

@@ -8,23 +8,55 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
-from seesaw_ros.errors import ParameterError, ParameterFileError
+from seesaw_ros.errors import ParameterError, ParameterFileError, close_matches
 from seesaw_ros.textfile import read_text_file
 
-#: Accepted spellings of a parameter name, mapped to the field that holds it.
-_ALIASES = {
-    "epsilon": "eps",
+#: Accepted spellings of a parameter name, mapped to the field that holds it: the paper's
+#: symbols (Q, the Greek letters, c~3) and their spelled-out forms.
+ALIASES = {
+    "epsilon": "eps", "ε": "eps",
     "Q": "q",
-    "c3_tilde": "c3",
-    "ct3": "c3",
+    "β1": "beta1", "β2": "beta2",
+    **{f"η{i}": f"eta{i}" for i in range(1, 8)},
+    "c3_tilde": "c3", "ct3": "c3", "c̃3": "c3",
 }
 SCALAR_KEYS = (
     "eps", "beta1", "beta2", "q",
     "eta1", "eta2", "eta3", "eta4", "eta5", "eta6", "eta7",
     "u_min",
 )
+
+
+class Bound(NamedTuple):
+    """The allowed interval of a scalar parameter and the text an error shows for it."""
+
+    low: float | None
+    high: float | None
+    low_open: bool
+    high_open: bool
+    allowed: str
+
+    def contains(self, x: float) -> bool:
+        """True if ``x`` lies in the interval."""
+        above = self.low is None or x > self.low or (x == self.low and not self.low_open)
+        below = self.high is None or x < self.high or (x == self.high and not self.high_open)
+        return above and below
+
+
+_ETA = "{} >= 0 (it is a ratio of masses, lengths and stiffnesses)"
+#: The range of every scalar field; :class:`ModelParameters` and the ROS parameter
+#: descriptors of the simulator both take them from here.
+BOUNDS: dict[str, Bound] = {
+    "eps": Bound(0.0, 1.0, True, True, "0 < eps < 1"),
+    "beta1": Bound(0.0, None, True, False,
+                   "beta1 > 0; U is defined relative to the structural damping"),
+    "beta2": Bound(0.0, None, False, False, "beta2 >= 0"),
+    "q": Bound(0.0, None, True, False, "Q > 0"),
+    **{f"eta{i}": Bound(0.0, None, False, False, _ETA.format(f"eta{i}")) for i in range(1, 8)},
+    "u_min": Bound(0.0, 1.0, True, True, "0 < u_min < 1 (below the no-absorber onset U = 1)"),
+}
 KEYS = (*SCALAR_KEYS, "cn", "c1", "c3")
 
 
@@ -138,22 +170,14 @@ class ModelParameters:
 
 
 def _check_ranges(p: ModelParameters) -> None:
-    def bad(name: str, value: float, allowed: str) -> None:
+    def bad(name: str, value: object, allowed: str) -> None:
         msg = f"parameter {name!r} = {value!r} is out of range (allowed: {allowed})"
         raise ParameterError(msg)
 
-    if not 0.0 < p.eps < 1.0:
-        bad("eps", p.eps, "0 < eps < 1")
-    if p.beta1 <= 0.0:
-        bad("beta1", p.beta1, "beta1 > 0; U is defined relative to the structural damping")
-    if p.beta2 < 0.0:
-        bad("beta2", p.beta2, "beta2 >= 0")
-    if p.q <= 0.0:
-        bad("q", p.q, "Q > 0")
-    for name in ("eta1", "eta2", "eta3", "eta4", "eta5", "eta6", "eta7"):
+    for name, bound in BOUNDS.items():
         v = getattr(p, name)
-        if v < 0.0:
-            bad(name, v, f"{name} >= 0 (it is a ratio of masses, lengths and stiffnesses)")
+        if not bound.contains(v):
+            bad(name, v, bound.allowed)
     if p.eps * p.eta3 >= 1.0:
         bad("eta3", p.eta3, f"eps*eta3 < 1 so that the inertia matrix is positive definite "
             f"(eps = {p.eps!r})")
@@ -161,8 +185,14 @@ def _check_ranges(p: ModelParameters) -> None:
         bad("cn", p.cn, "at least the linear coefficient c1")
     if p.c1 >= 0.0:
         bad("c1", p.c1, "c1 < 0 (a galloping-prone section; U = -c1 mu / beta1)")
-    if not 0.0 < p.u_min < 1.0:
-        bad("u_min", p.u_min, "0 < u_min < 1 (below the no-absorber onset U = 1)")
+
+
+def alias_text() -> str:
+    """The aliases grouped by field: ``epsilon/ε=eps, Q=q, ...``."""
+    groups: dict[str, list[str]] = {}
+    for alias, key in ALIASES.items():
+        groups.setdefault(key, []).append(alias)
+    return ", ".join(f"{'/'.join(names)}={key}" for key, names in groups.items())
 
 
 def canonical_name(name: str) -> str:
@@ -171,10 +201,10 @@ def canonical_name(name: str) -> str:
     Raises:
         ParameterError: ``name`` is neither a parameter nor an alias, naming both lists.
     """
-    key = _ALIASES.get(name, name)
+    key = ALIASES.get(name, name)
     if key not in KEYS:
-        msg = (f"unknown parameter {name!r} (known: {', '.join(KEYS)}; aliases: "
-               f"{', '.join(f'{a}={k}' for a, k in _ALIASES.items())})")
+        msg = (f"unknown parameter {name!r}{close_matches(name, (*KEYS, *ALIASES))} (known: "
+               f"{', '.join(KEYS)}; aliases: {alias_text()})")
         raise ParameterError(msg)
     return key
 
@@ -292,7 +322,7 @@ def parse_overrides(overrides: list[str] | tuple[str, ...]) -> dict[str, str]:
     seen: dict[str, str] = {}
     for text in overrides:
         key, value = parse_override(text)
-        field_name = _ALIASES.get(key, key)
+        field_name = ALIASES.get(key, key)
         if field_name in seen:
             msg = (f"override {text!r}: {field_name!r} is already set by "
                    f"{seen[field_name]!r}; give each parameter once")

@@ -17,6 +17,7 @@ from seesaw_ros.analysis.envelope import load_compiled
 from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
+from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.nodes.common import (
     ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, json_message, run_node,
     state_samples, topic_qos, use_sim_time,
@@ -38,9 +39,7 @@ class AnalysisNode(Node):
         super().__init__("seesaw_analysis")
         self.inputs = Inputs(self)
         use_sim_time(self, self.inputs)
-        defaults = AnalysisSettings().to_dict()
-        self.settings = AnalysisSettings.from_dict(
-            {k: self.declare_parameter(k, v).value for k, v in defaults.items()})
+        self.settings = AnalysisSettings.from_dict(declare_node_parameters(self, "analysis"))
         self.stream = StateStream(self.settings)
         # The compiled envelope fit (0.3 s from numba's cache) loads now, not mid-run.
         load_compiled()

@@ -1,41 +1,153 @@
-"""Model parameters as ROS parameters: declare from a preset/file, validate changes."""
+"""Node parameters as ROS users expect: declared with descriptors from one table.
+
+Every parameter of :mod:`seesaw_ros.node_parameters` is declared with a
+``ParameterDescriptor`` (description, range, read-only), so rclpy enforces them and
+``ros2 param describe`` shows them. Before anything is declared, the node's overrides
+(``-p``, ``--params-file``) are resolved as ``seesaw-rig up`` resolves them: aliases
+(``Q:=1.3``) name their parameter, an integer for a double becomes a double, and a name no
+rig node knows stops the node with an error naming the closest ones. A set-parameters
+request is treated alike: aliases and integers are converted before rclpy checks it, and
+what a descriptor cannot say (open bounds, finiteness, choices) is checked after.
+"""
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from typing import Any
 
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import (
+    FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult,
+)
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from seesaw_ros.model.parameters import SCALAR_KEYS, ModelParameters, load_parameters, preset
+from seesaw_ros.errors import ParameterError
+from seesaw_ros.model.parameters import SCALAR_KEYS, ModelParameters, from_mapping
+from seesaw_ros.node_parameters import (
+    ParamSpec, check, coerce, model_base, node_values, resolve_name, specs, unknown_names,
+)
 
-#: ROS parameter name of each model field (ROS names cannot hold the alias 'Q').
+#: ROS parameter name of each model field.
 MODEL_KEYS = (*SCALAR_KEYS, "cn")
 
+_TYPES = {"bool": Parameter.Type.BOOL, "integer": Parameter.Type.INTEGER,
+          "double": Parameter.Type.DOUBLE, "string": Parameter.Type.STRING,
+          "double_array": Parameter.Type.DOUBLE_ARRAY,
+          "string_array": Parameter.Type.STRING_ARRAY}
 
-def declare_model_parameters(node: Node) -> ModelParameters:
-    """Declare ``preset``, ``params_file`` and one parameter per model field.
 
-    Each model field defaults to its value in the preset (plus file), so ``-p q:=1.022``
-    overrides one value on top. Raises :class:`~seesaw_ros.errors.ParameterError` on a bad
-    value, naming it.
+def descriptor(spec: ParamSpec) -> ParameterDescriptor:
+    """The ROS descriptor of ``spec``: type, description, range, read-only, constraints."""
+    d = ParameterDescriptor(name=spec.name, type=_TYPES[spec.type].value,
+                            description=spec.description, read_only=spec.read_only,
+                            additional_constraints=spec.constraints())
+    if spec.low is None and spec.high is None:
+        return d
+    if spec.type == "double":
+        d.floating_point_range = [FloatingPointRange(
+            from_value=-math.inf if spec.low is None else float(spec.low),
+            to_value=math.inf if spec.high is None else float(spec.high), step=0.0)]
+    elif spec.type == "integer":
+        d.integer_range = [IntegerRange(from_value=int(spec.low or 0),
+                                        to_value=int(spec.high or 2**63 - 1), step=1)]
+    return d
+
+
+def _overrides(node: Node) -> dict[str, Parameter]:
+    # rclpy has no public access to the overrides it read from -p and --params-file.
+    return node._parameter_overrides
+
+
+def declare_node_parameters(node: Node, short: str) -> dict[str, Any]:
+    """Declare every parameter of node ``short`` (``'simulator'``...); their values by name.
+
+    Raises:
+        ParameterError: an override no rig node knows (naming the closest names), a name
+            given twice (by an alias), or a bad value, each naming the parameter.
     """
-    name = node.declare_parameter("preset", "paper",
-                                  ParameterDescriptor(description="model preset")).value
-    path = node.declare_parameter(
-        "params_file", "", ParameterDescriptor(description="YAML/JSON model parameter file")
-    ).value
-    base = preset(name)
-    if path:
-        base = load_parameters(path, base=base)
-    values: dict[str, Any] = {}
-    for key, default in base.to_dict().items():
-        if key == "cn":
-            default = [float(c) for c in default]
-        values[key] = node.declare_parameter(key, default).value
-    values["cn"] = list(values["cn"])
-    return base.replace(**values)
+    table = specs(short)
+    overrides = _overrides(node)
+    mine: dict[str, Any] = {}
+    for name, param in overrides.items():
+        try:
+            resolve_name(short, name)
+        except ParameterError:
+            if unknown_names([name]):
+                raise
+            continue  # another node's (a /** params file) or rclpy's own
+        mine[name] = param.value
+    fixed = node_values(short, {k: v for k, v in mine.items()
+                                if resolve_name(short, k) in ("preset", "params_file")})
+    base = model_base(fixed) if short == "simulator" else None
+    values = node_values(short, mine, base=base)
+    for name in mine:
+        if name not in values:
+            del overrides[name]  # an alias: its value is under the parameter's name now
+    for name, value in values.items():
+        overrides[name] = Parameter(name, _TYPES[table[name].type], value)
+    defaults = base.to_dict() if base is not None else {}
+    out = {}
+    for spec in table.values():
+        default = defaults.get(spec.name, spec.default)
+        value = _TYPES[spec.type] if default is None else default
+        out[spec.name] = node.declare_parameter(spec.name, value, descriptor(spec)).value
+    node.add_pre_set_parameters_callback(lambda params: _renamed(node, short, params))
+    node.add_on_set_parameters_callback(lambda params: _checked(short, params))
+    return out
+
+
+def _renamed(node: Node, short: str, params: list[Parameter]) -> list[Parameter]:
+    """A set request with aliases under their parameter's name and numbers of its type.
+
+    What cannot be converted is passed on as it is, for rclpy or the checks to refuse.
+    """
+    table = specs(short)
+    out = []
+    for p in params:
+        try:
+            key = resolve_name(short, p.name)
+        except ParameterError:
+            out.append(p)
+            continue
+        value = p.value
+        if key in ("c1", "c3"):
+            key, value = "cn", _cn_with(node, key, value)
+        try:
+            value = coerce(table[key], value)
+        except ParameterError:
+            out.append(p if key == p.name else Parameter(key, p.type_, p.value))
+            continue
+        out.append(Parameter(key, _TYPES[table[key].type], value))
+    return out
+
+
+def _cn_with(node: Node, key: str, value: Any) -> Any:
+    """The current ``cn`` with ``c1`` or ``c3`` replaced by ``value`` (if a number)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return value
+    cn = list(node.get_parameter("cn").value)
+    i = 0 if key == "c1" else 1
+    cn += [0.0] * (i + 1 - len(cn))
+    cn[i] = float(value)
+    return cn
+
+
+def _checked(short: str, params: list[Parameter]) -> SetParametersResult:
+    """Refuse values a descriptor cannot: an open bound, a non-finite number, a choice."""
+    table = specs(short)
+    try:
+        for p in params:
+            if p.name in table:
+                check(table[p.name], p.value)
+    except ParameterError as exc:
+        return SetParametersResult(successful=False, reason=str(exc))
+    return SetParametersResult(successful=True)
+
+
+def model_parameters(values: Mapping[str, Any]) -> ModelParameters:
+    """The model from the simulator's declared values (by ROS name)."""
+    return from_mapping({k: values[k] for k in MODEL_KEYS})
 
 
 def model_changes(current: ModelParameters, params: list[Parameter]) -> ModelParameters | None:

@@ -26,7 +26,6 @@ import std_msgs.msg
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.qos import HistoryPolicy, QoSProfile
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import String
@@ -38,6 +37,7 @@ from seesaw_ros.errors import ParameterError
 from seesaw_ros.nodes.common import (
     OK_LEVEL, Inputs, diagnostic, json_message, qos, run_node, topic_qos, use_sim_time,
 )
+from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec, recorded_topics
 from seesaw_ros.validate import json_object
 
@@ -132,24 +132,17 @@ class RecorderNode(Node):
         self.inputs = Inputs(self)
         use_sim_time(self, self.inputs)
         self.writer: BagWriter | None = None
-        output = str(self.declare_parameter("output", "").value)
-        storage = str(self.declare_parameter("storage", "mcap").value)
-        version = int(self.declare_parameter("version", 9).value)
-        compression = str(self.declare_parameter("compression", "").value)
-        names = list(self.declare_parameter("topics", Parameter.Type.STRING_ARRAY).value or ())
-        regex = str(self.declare_parameter("regex", "").value)
-        exclude = set(self.declare_parameter("exclude", Parameter.Type.STRING_ARRAY).value or ())
-        split_bytes = int(self.declare_parameter("split_max_bytes", 0).value)
-        split_tau = float(self.declare_parameter("split_max_duration", 0.0).value)
-        overwrite = bool(self.declare_parameter("overwrite", False).value)
+        values = declare_node_parameters(self, "recorder")
+        output, storage, version = values["output"], values["storage"], values["version"]
+        compression, regex = values["compression"], values["regex"]
+        names = list(values["topics"] or ())
+        exclude = set(values["exclude"] or ())
+        split_bytes, split_tau = values["split_max_bytes"], values["split_max_duration"]
+        overwrite = values["overwrite"]
         # Provenance: the command that asked for this recording (seesaw/command).
-        command = str(self.declare_parameter("command_line", "").value)
+        command = values["command_line"]
         if not output:
             msg = "parameter 'output' (bag directory) is required"
-            raise ParameterError(msg)
-        if split_bytes < 0 or split_tau < 0:
-            msg = (f"split_max_bytes ({split_bytes}) and split_max_duration ({split_tau:g}) "
-                   "must be >= 0 (0 = no split)")
             raise ParameterError(msg)
         specs = recorded_topics(names, regex=regex, exclude=exclude)
         self.namespace = self.get_namespace()

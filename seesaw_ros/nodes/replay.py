@@ -32,6 +32,7 @@ from std_srvs.srv import SetBool
 from seesaw_ros.bag import Bag, BagMessage, open_bag
 from seesaw_ros.errors import BagError, ParameterError
 from seesaw_ros.nodes.common import qos, run_node
+from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.nodes.recorder import message_class
 from seesaw_ros.topics import TOPICS, QosSpec, parse_remaps
 
@@ -67,28 +68,18 @@ class ReplayNode(Node):
         # This node is the clock source: its timers must run on wall time.
         self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, False)])
         self.bag: Bag | None = None
-        path = str(self.declare_parameter("bag", "").value)
-        self.rate = float(self.declare_parameter("rate", 1.0).value)
-        wanted = list(self.declare_parameter("topics", Parameter.Type.STRING_ARRAY).value or ())
-        remaps = parse_remaps(list(
-            self.declare_parameter("remap", Parameter.Type.STRING_ARRAY).value or ()))
-        offset = float(self.declare_parameter("start_offset", 0.0).value)
-        self.loop = bool(self.declare_parameter("loop", False).value)
-        self.wait_for = list(self.declare_parameter(
-            "wait_for_subscribers", Parameter.Type.STRING_ARRAY).value or ())
-        self.min_subscribers = int(self.declare_parameter("min_subscribers", 1).value)
-        progress = float(self.declare_parameter("progress", 0.0).value)
+        values = declare_node_parameters(self, "replay")
+        path = values["bag"]
+        self.rate = values["rate"]
+        wanted = list(values["topics"] or ())
+        remaps = parse_remaps(list(values["remap"] or ()))
+        offset = values["start_offset"]
+        self.loop = values["loop"]
+        self.wait_for = list(values["wait_for_subscribers"] or ())
+        self.min_subscribers = values["min_subscribers"]
+        progress = values["progress"]
         if not path:
             msg = "parameter 'bag' (bag directory or file) is required"
-            raise ParameterError(msg)
-        if not self.rate >= 0.0:
-            msg = f"parameter 'rate' must be >= 0 (0 = as fast as possible), got {self.rate!r}"
-            raise ParameterError(msg)
-        if not progress >= 0.0:
-            msg = f"parameter 'progress' must be >= 0 wall seconds (0 = none), got {progress!r}"
-            raise ParameterError(msg)
-        if not offset >= 0.0:
-            msg = f"parameter 'start_offset' must be >= 0 tau, got {offset!r}"
             raise ParameterError(msg)
         self.bag = open_bag(path)
         namespace = self.bag.custom_metadata.get("seesaw/namespace", "/")

@@ -16,14 +16,16 @@ from std_msgs.msg import Float64, Float64MultiArray, String
 from std_srvs.srv import SetBool, Trigger
 
 from seesaw_ros import __version__
-from seesaw_ros.errors import ParameterError, SeesawError
+from seesaw_ros.errors import SeesawError
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
 from seesaw_ros.nodes.common import (
     ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, json_message, run_node,
     state_message, topic_qos,
 )
 from seesaw_ros.validate import wind_schedule
-from seesaw_ros.nodes.parameters import declare_model_parameters, model_changes
+from seesaw_ros.nodes.parameters import (
+    declare_node_parameters, model_changes, model_parameters,
+)
 from seesaw_ros.wind.schedule import WindSchedule
 
 _NUMERIC = ("sample_rate", "max_step", "psi_max")
@@ -45,22 +47,20 @@ class SimulatorNode(Node):
 
     def __init__(self) -> None:
         super().__init__("seesaw_simulator")
-        self.params = declare_model_parameters(self)
-        variant = self.declare_parameter("variant", "full").value
-        opts = {k: self.declare_parameter(k, float(getattr(SimulatorOptions(), k))).value
-                for k in _NUMERIC}
-        self.batch = int(self.declare_parameter("batch_size", 8192).value)
-        self.rtf = float(self.declare_parameter("real_time_factor", 0.0).value)
-        self.js_period = 1.0 / float(self.declare_parameter("joint_state_rate", 30.0).value)
-        self.kick_size = float(self.declare_parameter("kick_size", 0.01).value)
-        initial = parse_state(self.declare_parameter("initial", "").value)
+        values = declare_node_parameters(self, "simulator")
+        self.params = model_parameters(values)
+        variant = values["variant"]
+        opts = {k: values[k] for k in _NUMERIC}
+        self.batch = values["batch_size"]
+        self.rtf = values["real_time_factor"]
+        self.js_period = 1.0 / values["joint_state_rate"]
+        self.kick_size = values["kick_size"]
+        initial = parse_state(values["initial"])
         # Integrate only once this many subscribers are matched on 'state' and on
         # 'wind/applied', so nothing published is lost to discovery still in progress
         # (the launcher sets both from the nodes it starts).
-        self.min_subscribers = {
-            "state": int(self.declare_parameter("min_state_subscribers", 0).value),
-            "wind/applied": int(self.declare_parameter("min_applied_subscribers", 0).value)}
-        self._check_loop(self.batch, self.rtf, self.js_period, self.kick_size)
+        self.min_subscribers = {"state": values["min_state_subscribers"],
+                                "wind/applied": values["min_applied_subscribers"]}
         self.sim = Simulator(self.params, variant=variant,
                              options=SimulatorOptions(**opts), initial=initial)
         # Load the compiled kernel now (about 1 s from numba's cache), not on the first batch.
@@ -101,23 +101,10 @@ class SimulatorNode(Node):
         self._publish_clock()
         self._report(force=True)
 
-    # --- validation ------------------------------------------------------------------
-    @staticmethod
-    def _check_loop(batch: int, rtf: float, js_period: float, kick: float) -> None:
-        if batch < 1 or batch > 1_000_000:
-            msg = f"parameter 'batch_size' = {batch!r} is out of range (allowed: 1..1000000)"
-            raise ParameterError(msg)
-        if not (math.isfinite(rtf) and rtf >= 0.0):
-            msg = f"parameter 'real_time_factor' = {rtf!r} is out of range (allowed: >= 0)"
-            raise ParameterError(msg)
-        if not (math.isfinite(js_period) and js_period > 0.0):
-            msg = "parameter 'joint_state_rate' must be finite and > 0"
-            raise ParameterError(msg)
-        if not math.isfinite(kick):
-            msg = f"parameter 'kick_size' = {kick!r} must be finite"
-            raise ParameterError(msg)
-
+    # --- parameters ------------------------------------------------------------------
     def _on_set_parameters(self, params) -> SetParametersResult:
+        # rclpy has checked types, ranges and read-only, and the shared callback open
+        # bounds and choices; what is left is the model as a whole and the variant.
         try:
             new = model_changes(self.sim.params, params)
             values = {p.name: p.value for p in params}
@@ -127,17 +114,11 @@ class SimulatorNode(Node):
             rtf = float(values.get("real_time_factor", self.rtf))
             jsr = float(values.get("joint_state_rate", 1.0 / self.js_period))
             kick = float(values.get("kick_size", self.kick_size))
-            if jsr <= 0.0:
-                raise ParameterError(f"parameter 'joint_state_rate' = {jsr!r} must be > 0")
-            self._check_loop(batch, rtf, 1.0 / jsr, kick)
             for key, topic in (("min_state_subscribers", "state"),
                                ("min_applied_subscribers", "wind/applied")):
                 if key in values:
                     self.min_subscribers[topic] = int(values[key])
                     self._matched = False
-            for name in _NUMERIC + ("preset", "params_file", "initial"):
-                if name in values:
-                    raise ParameterError(f"parameter {name!r} can only be set at start-up")
         except (SeesawError, TypeError, ValueError) as exc:
             return SetParametersResult(successful=False, reason=str(exc))
         if new is not None:

@@ -18,6 +18,7 @@ from seesaw_ros.errors import ParameterError, WindSpecError
 from seesaw_ros.nodes.common import (
     OK_LEVEL, Inputs, diagnostic, json_data, json_message, run_node, topic_qos, use_sim_time,
 )
+from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.validate import finite_number
 from seesaw_ros.wind.commands import command_id, command_schedule, describe, parse_command
 from seesaw_ros.wind.profiles import U_MAX
@@ -53,19 +54,15 @@ class WindNode(Node):
         self.inputs = Inputs(self)
         # The node clock, and _advance_clock, follow each valid /clock message.
         use_sim_time(self, self.inputs, lambda t: self._advance_clock(t))
-        startup = self.declare_parameter("experiment", "").value
-        self.lookahead_wall = float(self.declare_parameter("lookahead_wall", 0.5).value)
-        self.lookahead_min = float(self.declare_parameter("lookahead_min", 2.0).value)
+        values = declare_node_parameters(self, "wind")
+        startup = values["experiment"]
+        self.lookahead_wall = values["lookahead_wall"]
+        self.lookahead_min = values["lookahead_min"]
         # The only directory csv paths of commands may name files in (default: the cwd).
-        self.csv_dir = Path(str(self.declare_parameter("csv_dir", "").value) or os.getcwd())
+        self.csv_dir = Path(values["csv_dir"] or os.getcwd())
         if not self.csv_dir.is_dir():
             msg = f"parameter 'csv_dir' = {str(self.csv_dir)!r} is not a directory"
             raise ParameterError(msg)
-        for name, value in (("lookahead_wall", self.lookahead_wall),
-                            ("lookahead_min", self.lookahead_min)):
-            if not (math.isfinite(value) and value > 0):
-                msg = f"parameter {name!r} = {value!r} is out of range (allowed: > 0)"
-                raise ParameterError(msg)
         self.lookahead = self.lookahead_min
         self._extended: tuple[float, float] | None = None  # (wall s, sim tau) then
         self.pub_schedule = self.create_publisher(String, "wind/schedule",

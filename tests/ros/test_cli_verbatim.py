@@ -66,11 +66,10 @@ def test_up_passes_json_experiment_record_path_and_typed_set_verbatim(tmp_path):
 
 
 def test_up_set_names_are_the_simulator_nodes_parameters(tmp_path):
-    """``up --set`` knows exactly the parameters the simulator node declares (no drift)."""
+    """The parameter table ``up --set`` checks against is exactly what the simulator declares."""
     from rcl_interfaces.srv import ListParameters
 
-    from seesaw_ros.cli.rig import SIMULATOR_PARAMETERS
-    from seesaw_ros.nodes.parameters import MODEL_KEYS
+    from seesaw_ros.node_parameters import RCLPY_PARAMETERS, specs
     from tests.ros.rig import running_rig
 
     with running_rig(tmp_path, nodes=("simulator",)) as (_, client):
@@ -80,6 +79,5 @@ def test_up_set_names_are_the_simulator_nodes_parameters(tmp_path):
         fut = cli.call_async(ListParameters.Request())
         assert client.spin_until(fut.done, 20.0)
         declared = set(fut.result().result.names)
-    known = {*SIMULATOR_PARAMETERS, *MODEL_KEYS}
     # use_sim_time, start_type_description_service: rclpy's own, not the rig's.
-    assert declared - {"use_sim_time", "start_type_description_service"} == known
+    assert declared - set(RCLPY_PARAMETERS) == set(specs("simulator"))

@@ -64,8 +64,9 @@ def test_up_set_is_typed_checked_and_shares_the_model_names():
                  "initial": "psi=0.1,w=0.2", "variant": "no_absorber"}
     assert type(p["real_time_factor"]) is float and type(p["batch_size"]) is int
     assert simulator_parameters(["q=1"]) == {"q": 1.0}
-    with pytest.raises(ParameterError, match=r"unknown parameter 'beta_2' \(known: eps, .*Q=q"
-                                             r".*simulator settings: preset, variant"):
+    with pytest.raises(ParameterError, match=r"unknown parameter 'beta_2' \(did you mean "
+                                             r"'beta2'.*simulator: preset, params_file, eps, "
+                                             r".*Q=q"):
         simulator_parameters(["beta_2:=0.5"])
     with pytest.raises(ParameterError, match="'q' is already set by 'Q:=1.1'"):
         simulator_parameters(["Q:=1.1", "q:=1.2"])
