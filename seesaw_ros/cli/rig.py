@@ -6,7 +6,6 @@ import argparse
 import json
 import os
 import sys
-import time
 from collections.abc import Sequence
 
 from seesaw_ros.cli.options import (
@@ -76,7 +75,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     st = sub.add_parser("status", help="show a running rig's nodes, wind, amplitude and state")
     st.add_argument("--namespace", default="/", type=ros_namespace)
     st.add_argument("--timeout", type=timeout_seconds, default=3.0)
-    st.add_argument("--json", action="store_true")
+    st.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    st.add_argument("--follow", action="store_true",
+                    help="keep updating it (redrawn in place on a terminal, appended "
+                         "otherwise; JSON lines with --json) until Ctrl-C")
+    st.add_argument("--interval", type=positive_float, default=1.0,
+                    help="seconds between updates with --follow (default 1)")
     st.set_defaults(func=cmd_status)
 
 
@@ -302,50 +306,18 @@ def cmd_wind(args: argparse.Namespace) -> int:
 
 
 def cmd_status(args: argparse.Namespace) -> int:
-    """Print the running rig's nodes, wind, amplitude and state."""
+    """Print the running rig's nodes, wind, amplitude, state and last events."""
     os.environ.update(rig_environment())
+    from seesaw_ros.cli.status import follow, format_report, gather
     from seesaw_ros.nodes.client import RigClient
 
+    ns = "/" + args.namespace.strip("/")
     with RigClient(args.namespace, name="seesaw_rig_status") as client:
-        ns = "/" + args.namespace.strip("/")
-
-        def rig_nodes() -> list[str]:
-            return sorted(f"{a.rstrip('/')}/{b}" for a, b in client.node_names()
-                          if a == ns and not b.startswith("seesaw_rig_"))
-
-        # Data first, then a graph that has stopped growing for half a second: discovery
-        # of the node list can trail the latched status messages.
-        deadline = time.monotonic() + args.timeout
-        client.spin_until(lambda: client.sim_status is not None and client.estimate is not None,
-                          args.timeout)
-        seen, stable_since = rig_nodes(), time.monotonic()
-        while time.monotonic() < deadline and time.monotonic() - stable_since < 0.5:
-            client.spin_until(lambda: False, 0.1)
-            now = rig_nodes()
-            if now != seen:
-                seen, stable_since = now, time.monotonic()
-        nodes = seen
-        report = {"namespace": ns, "nodes": nodes, "simulator": client.sim_status,
-                  "analysis": client.estimate,
-                  "events": client.events[-5:]}
-    if args.json:
-        print(json.dumps(report))
-        return 0 if nodes else 1
-    if not nodes:
-        print(f"no rig nodes found in namespace {ns}")
-        return 1
-    print(f"rig {ns}: nodes {', '.join(nodes)}")
-    sim = report["simulator"]
-    if sim:
-        print(f"  simulator: {sim['state']}, tau = {sim['t']:.6g}, U = {sim['u']:.6g}, "
-              f"variant {sim['variant']}")
-    est = report["analysis"]
-    if est:
-        from seesaw_ros.analysis import OnsetState
-
-        print(f"  analysis: amplitude {est['amplitude']:.4g}, frequency {est['frequency']:.5g}, "
-              f"growth rate {est['growth_rate']:.3g}, state "
-              f"{list(OnsetState)[int(est['state'])].value}")
-    for ev in report["events"]:
-        print(f"  event: {ev}")
-    return 0
+        if args.follow:
+            with StopSignals() as stop:
+                follow(client, ns, interval=args.interval, timeout=args.timeout,
+                       as_json=args.json, stop=stop)
+            return 0
+        report = gather(client, ns, args.timeout)
+    print(json.dumps(report) if args.json else "\n".join(format_report(report)))
+    return 0 if report["nodes"] else 1

@@ -193,7 +193,7 @@ class WindNode(Node):
         self._publish_schedule()
         self._publish(self.pub_status, "wind/status", {
             "accepted": True, "id": cid, "action": cmd.action, "name": cmd.name, "t": t0,
-            "source": source, "summary": describe(cmd),
+            "source": source, "summary": describe(cmd, running=running is not None),
             "end": self.end if math.isfinite(self.end) else None,
             "levels": len(new.plateaus)})
         if cmd.action == "start":
@@ -201,7 +201,7 @@ class WindNode(Node):
                 "event": "started", "id": cid, "name": cmd.name, "t": t0, "u": u_now,
                 "levels": len(new.plateaus),
                 "end": self.end if math.isfinite(self.end) else None})
-        self.get_logger().info(f"{describe(cmd)} at tau = {t0:g}")
+        self.get_logger().info(f"{describe(cmd, running=running is not None)} at tau = {t0:g}")
 
     def _diagnostics(self) -> None:
         running = not self.finished and self.schedule is not None

@@ -332,15 +332,19 @@ def command_to_json(cmd: WindCommand) -> str:
     return json.dumps(command_to_dict(cmd), allow_nan=False)
 
 
-def describe(cmd: WindCommand) -> str:
-    """One-line human summary, e.g. for a log line or a status message."""
+def describe(cmd: WindCommand, *, running: bool = True) -> str:
+    """One-line human summary, e.g. for a log line or a status message.
+
+    ``running``: an experiment runs as ``cmd`` arrives; only then does a start say whether
+    it replaces it.
+    """
     who = f" {cmd.name!r}" if cmd.name else ""
     if cmd.action == "start":
         assert cmd.profile is not None  # noqa: S101 - guaranteed by WindCommand
         how = "replaces a running experiment" if cmd.replace else "refused while one runs"
         init = ("" if cmd.initial is None else ", from state " + ", ".join(
             f"{k}={v:.6g}" for k, v in zip(STATE_KEYS, cmd.initial, strict=True) if v))
-        return f"start{who}: {cmd.profile.summary()}{init} ({how})"
+        return f"start{who}: {cmd.profile.summary()}{init}" + (f" ({how})" if running else "")
     if cmd.u is None:
         return f"stop{who}: hold the current wind"
     if cmd.ramp_in:

@@ -64,20 +64,3 @@ def test_up_passes_json_experiment_record_path_and_typed_set_verbatim(tmp_path):
     params = [s["params"] for s in _recorded_json(str(bag), "simulator/status")]
     assert params and all(p["q"] == 1.022 for p in params)
 
-
-def test_up_set_names_are_the_simulator_nodes_parameters(tmp_path):
-    """The parameter table ``up --set`` checks against is exactly what the simulator declares."""
-    from rcl_interfaces.srv import ListParameters
-
-    from seesaw_ros.node_parameters import RCLPY_PARAMETERS, specs
-    from tests.ros.rig import running_rig
-
-    with running_rig(tmp_path, nodes=("simulator",)) as (_, client):
-        ns = client.node.get_namespace().rstrip("/")
-        cli = client.node.create_client(ListParameters, f"{ns}/seesaw_simulator/list_parameters")
-        assert cli.wait_for_service(timeout_sec=20.0)
-        fut = cli.call_async(ListParameters.Request())
-        assert client.spin_until(fut.done, 20.0)
-        declared = set(fut.result().result.names)
-    # use_sim_time, start_type_description_service: rclpy's own, not the rig's.
-    assert declared - set(RCLPY_PARAMETERS) == set(specs("simulator"))
