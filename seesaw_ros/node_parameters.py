@@ -68,9 +68,9 @@ class ParamSpec(NamedTuple):
             return "one of " + ", ".join(repr(c) for c in self.choices)
         parts = []
         if self.low is not None and math.isfinite(self.low):
-            parts.append(f"{'>' if self.low_open else '>='} {self.low:g}")
+            parts.append(f"{'>' if self.low_open else '>='} {_number_text(self.low)}")
         if self.high is not None and math.isfinite(self.high):
-            parts.append(f"{'<' if self.high_open else '<='} {self.high:g}")
+            parts.append(f"{'<' if self.high_open else '<='} {_number_text(self.high)}")
         kind = {"integer": "an integer", "double": "a finite number",
                 "double_array": "finite numbers"}.get(self.type, f"a {self.type}")
         return " ".join([kind, " and ".join(parts)]).strip()
@@ -87,6 +87,10 @@ class ParamSpec(NamedTuple):
         if self.aliases:
             notes.append("alias: " + ", ".join(self.aliases))
         return "; ".join(notes)
+
+
+def _number_text(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e16 else f"{x:g}"
 
 
 def _model_specs() -> tuple[ParamSpec, ...]:
@@ -215,7 +219,7 @@ RECORDER: tuple[ParamSpec, ...] = (
               read_only=True),
     ParamSpec("exclude", "string_array", None, "topics not to record", read_only=True),
     ParamSpec("split_max_bytes", "integer", 0, "start a new file past this size (0 = never)",
-              low=0, high=2**62, read_only=True),
+              low=0, read_only=True),
     ParamSpec("split_max_duration", "double", 0.0,
               "start a new file past this span, tau (0 = never)", low=0.0, high=_INF,
               read_only=True),
@@ -469,3 +473,47 @@ def unknown_names(names: Iterable[str]) -> list[str]:
     known = {n for node in NODE_PARAMETERS for n in accepted_names(node)}
     known |= {*KEYS, *ALIASES, *RCLPY_PARAMETERS}
     return [n for n in names if n not in known and not n.startswith("qos_overrides.")]
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return "unset"
+    text = json.dumps(value, ensure_ascii=False) if isinstance(value, (str, list)) else repr(value)
+    return "`" + text + "`"
+
+
+def markdown() -> str:
+    """``msgs_docs/parameters.md``: every node's parameters as tables, from this module."""
+    out = [
+        "# Node parameters",
+        "",
+        "Generated from `seesaw_ros/node_parameters.py` by "
+        "`python -m seesaw_ros.node_parameters > msgs_docs/parameters.md`; "
+        "`tests/core/test_node_parameters.py` checks that it is current.",
+        "",
+        "Every parameter is declared with a `ParameterDescriptor` (`ros2 param describe` shows "
+        "it): rclpy enforces its type, its range and read-only (a start-up value). An integer "
+        "given for a double is taken as a double, aliases name their parameter (`-p Q:=1.3`, "
+        "`ros2 param set ... Q 1.3`, `seesaw-rig up --set Q:=1.3`), and a name no rig node "
+        "has stops the node (and `up`, before any node starts) with an error naming the "
+        "closest ones. A range `> 0` is declared as `[0, inf]`; the bound itself, "
+        "non-finite numbers and strings outside their choices are refused by the node's "
+        "own check (`additional_constraints` says which). The simulator's model parameters "
+        "default to its `preset` (plus `params_file`) and take the model aliases "
+        f"({alias_text()}); `c1` and `c3` set one element of `cn`.",
+    ]
+    for short, table in NODE_PARAMETERS.items():
+        out += ["", f"## `{NODE_NAMES[short]}`", "",
+                "| name | type | default | allowed | start-up only | meaning |",
+                "|---|---|---|---|---|---|"]
+        for s in table:
+            allowed = s.allowed() if s.type in ("integer", "double") or s.choices else ""
+            name = f"`{s.name}`" + (" (" + ", ".join(f"`{a}`" for a in s.aliases) + ")"
+                                    if s.aliases else "")
+            out.append(f"| {name} | {s.type} | {_cell(s.default)} | {allowed} | "
+                       f"{'yes' if s.read_only else ''} | {s.description.replace('|', '&#124;')} |")
+    return "\n".join(out) + "\n"
+
+
+if __name__ == "__main__":
+    print(markdown(), end="")

@@ -49,8 +49,9 @@ def descriptor(spec: ParamSpec) -> ParameterDescriptor:
             from_value=-math.inf if spec.low is None else float(spec.low),
             to_value=math.inf if spec.high is None else float(spec.high), step=0.0)]
     elif spec.type == "integer":
-        d.integer_range = [IntegerRange(from_value=int(spec.low or 0),
-                                        to_value=int(spec.high or 2**63 - 1), step=1)]
+        d.integer_range = [IntegerRange(
+            from_value=-(2**63) if spec.low is None else int(spec.low),
+            to_value=2**63 - 1 if spec.high is None else int(spec.high), step=1)]
     return d
 
 

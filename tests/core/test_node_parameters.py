@@ -104,3 +104,13 @@ def test_bad_values_name_the_parameter_the_value_and_what_is_allowed(node, name,
     """Every bad value raises ParameterError naming it; nothing is clamped."""
     with pytest.raises(ParameterError, match=match):
         node_values(node, {name: value})
+
+
+def test_the_parameter_page_is_generated_from_the_table():
+    """msgs_docs/parameters.md is current (regenerate: python -m seesaw_ros.node_parameters)."""
+    from pathlib import Path
+
+    from seesaw_ros.node_parameters import markdown
+
+    page = Path(__file__).resolve().parents[2] / "msgs_docs" / "parameters.md"
+    assert page.read_text(encoding="utf-8") == markdown()
