@@ -37,6 +37,7 @@ from rclpy.qos import (  # noqa: E402
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String  # noqa: E402
 
 from seesaw_ros.errors import SeesawError  # noqa: E402
+from seesaw_ros.nodes.parameters import check_overrides  # noqa: E402
 from seesaw_ros.topics import STATE_LABELS, QosSpec, topic  # noqa: E402
 from seesaw_ros.validate import clock_seconds, json_object, state_rows  # noqa: E402
 
@@ -329,6 +330,7 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
         executor = node_executor()
         wake = SignalWake(executor, stop)
         node = factory()
+        check_overrides(node)
         executor.add_node(node)
         while not stop["now"] and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)

@@ -22,10 +22,11 @@ from rcl_interfaces.msg import (
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from seesaw_ros.errors import ParameterError
+from seesaw_ros.errors import ParameterError, close_matches
 from seesaw_ros.model.parameters import SCALAR_KEYS, ModelParameters, from_mapping
 from seesaw_ros.node_parameters import (
-    ParamSpec, check, coerce, model_base, node_values, resolve_name, specs, unknown_names,
+    NODE_NAMES, ParamSpec, check, coerce, model_base, node_values, resolve_name, specs,
+    unknown_names,
 )
 
 #: ROS parameter name of each model field.
@@ -63,9 +64,11 @@ def _overrides(node: Node) -> dict[str, Parameter]:
 def declare_node_parameters(node: Node, short: str) -> dict[str, Any]:
     """Declare every parameter of node ``short`` (``'simulator'``...); their values by name.
 
+    Overrides of names the node does not have are left for :func:`check_overrides`.
+
     Raises:
-        ParameterError: an override no rig node knows (naming the closest names), a name
-            given twice (by an alias), or a bad value, each naming the parameter.
+        ParameterError: a name given twice (by an alias), or a bad value, naming the
+            parameter.
     """
     table = specs(short)
     overrides = _overrides(node)
@@ -74,9 +77,7 @@ def declare_node_parameters(node: Node, short: str) -> dict[str, Any]:
         try:
             resolve_name(short, name)
         except ParameterError:
-            if unknown_names([name]):
-                raise
-            continue  # another node's (a /** params file) or rclpy's own
+            continue  # rclpy's, another node's (a /** file), or unknown: check_overrides
         mine[name] = param.value
     fixed = node_values(short, {k: v for k, v in mine.items()
                                 if resolve_name(short, k) in ("preset", "params_file")})
@@ -96,6 +97,23 @@ def declare_node_parameters(node: Node, short: str) -> dict[str, Any]:
     node.add_pre_set_parameters_callback(lambda params: _renamed(node, short, params))
     node.add_on_set_parameters_callback(lambda params: _checked(short, params))
     return out
+
+
+def check_overrides(node: Node) -> None:
+    """Refuse an override the built node did not declare and no rig node (nor rclpy) has.
+
+    Raises:
+        ParameterError: naming the first such name and the closest declared ones.
+    """
+    declared = set(node._parameters)  # rclpy has no public list of declared names
+    stray = [n for n in unknown_names(_overrides(node)) if n not in declared]
+    if not stray:
+        return
+    short = next((s for s, ros in NODE_NAMES.items() if ros == node.get_name()), None)
+    if short is not None:
+        resolve_name(short, stray[0])  # raises, naming the closest names and the known ones
+    msg = f"unknown parameter {stray[0]!r}{close_matches(stray[0], declared)}"
+    raise ParameterError(msg)
 
 
 def _renamed(node: Node, short: str, params: list[Parameter]) -> list[Parameter]:

@@ -200,3 +200,51 @@ def test_status_reads_as_lines_or_json_and_follows_until_ctrl_c(rig):
         assert not any("seesaw_rig_status" in n for n in report["other_nodes"])
         assert any(e["type"] == "boundary" for e in report["events"])
     assert f"{ns}/seesaw_rig_client" in reports[-1]["other_nodes"], reports[-1]
+
+
+@pytest.fixture
+def context():
+    """An rclpy context of this test's own (localhost discovery, the run's domain)."""
+    import rclpy
+
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, args=[])
+    try:
+        yield ctx
+    finally:
+        rclpy.shutdown(context=ctx)
+
+
+def _node(context, short: str, **overrides):
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+
+    return Node(NODE_NAMES[short], namespace=namespace(), context=context,
+                parameter_overrides=[Parameter(k, value=v) for k, v in overrides.items()])
+
+
+def test_overrides_resolve_aliases_and_integers_and_refuse_stray_names(context):
+    """In a node: an alias and an integer override become the parameter and a double; a
+    name no rig node has fails after the node is built (its own declarations count), one
+    of another node's (a ``/**`` params file) passes."""
+    from seesaw_ros.errors import ParameterError
+    from seesaw_ros.nodes.parameters import check_overrides, declare_node_parameters
+
+    node = _node(context, "simulator", Q=1.3, real_time_factor=500, c3=4, lookahead_min=3.0)
+    try:
+        values = declare_node_parameters(node, "simulator")
+        assert (values["q"], values["real_time_factor"], values["cn"]) == (1.3, 500.0, [-3.0, 4.0])
+        assert type(values["real_time_factor"]) is float
+        assert node.get_parameter("q").value == 1.3 and not node.has_parameter("Q")
+        check_overrides(node)
+    finally:
+        node.destroy_node()
+    node = _node(context, "wind", lookahed_min=3.0, extra=1)
+    try:
+        declare_node_parameters(node, "wind")
+        node.declare_parameter("extra", 0)
+        with pytest.raises(ParameterError, match=r"'lookahed_min' of the wind node \(did you "
+                                                 r"mean 'lookahead_min'"):
+            check_overrides(node)
+    finally:
+        node.destroy_node()
