@@ -102,6 +102,12 @@ def last_sample_time(cdr: bytes | bytearray | memoryview) -> float | None:
         The time of row n - 1 (column 0), or None for an empty block, one that is not
         little-endian CDR, or one whose layout or length does not fit its data.
     """
+    return sample_time(cdr, last=True)
+
+
+def sample_time(cdr: bytes | bytearray | memoryview, *, last: bool) -> float | None:
+    """t of the first (or ``last``) sample of a serialized state block; see
+    :func:`last_sample_time`."""
     buf = memoryview(cdr)
     if len(buf) < 8 or buf[0] != 0 or buf[1] != 1:  # CDR_LE encapsulation
         return None
@@ -126,10 +132,11 @@ def last_sample_time(cdr: bytes | bytearray | memoryview) -> float | None:
         n, k = (sizes[0], sizes[1]) if len(sizes) == 2 else (0, 0)
         if n == 0 or k == 0 or offset + n * k > count or pos + 8 * count > len(buf):
             return None
-        (t,) = struct.unpack_from("<d", buf, pos + 8 * (offset + (n - 1) * k))
+        row = n - 1 if last else 0
+        (t,) = struct.unpack_from("<d", buf, pos + 8 * (offset + row * k))
     except struct.error:
         return None
-    return t
+    return float(t)
 
 
 def _write_csv(out: Path, columns: tuple[str, ...], table: np.ndarray) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import shlex
 import shutil
 import sys
@@ -13,11 +14,17 @@ from typing import Any, NamedTuple
 
 from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
+from seesaw_ros.bag.recovery import RecoveryReport
 from seesaw_ros.cli.options import (
-    check_bag_output, non_empty, non_negative_float, number, ros_namespace, timeout_seconds,
+    RenamedOption,
+    check_bag_output,
+    non_empty,
+    non_negative_float,
+    number,
+    ros_namespace,
+    timeout_seconds,
     writable_location,
 )
-from seesaw_ros.bag.recovery import RecoveryReport
 from seesaw_ros.compare.load import recorded_setup
 from seesaw_ros.errors import BagError, ExperimentError, ParameterError
 from seesaw_ros.launcher import Rig, StopSignals, exit_text, supervise
@@ -54,37 +61,55 @@ CHILD_STOP_TIMEOUT = 30.0
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the sub-commands."""
-    rec = sub.add_parser("record", help="record the rig's topics to a bag (foreground)")
-    rec.add_argument("output", help="bag directory to create")
+    rec = sub.add_parser("record", help="record the rig's topics to a bag (foreground)",
+                         description="Record the rig's topics; the flags of ros2 bag record "
+                                     "work as well (-o, -s, -e, -x, -b, -d, "
+                                     "--compression-mode/--compression-format).")
+    rec.add_argument("output", nargs="?", help="bag directory to create (or -o)")
+    rec.add_argument("-o", "--output", dest="output_option", metavar="DIR",
+                     help="bag directory to create (default: rosbag2_YYYY_MM_DD-HH_MM_SS)")
     rec.add_argument("--namespace", default="/", type=ros_namespace,
                      help="namespace of the rig to record")
-    rec.add_argument("--storage", choices=("mcap", "sqlite3"), default="mcap")
-    rec.add_argument("--version", type=int, choices=(8, 9), default=9,
+    rec.add_argument("-s", "--storage", choices=("mcap", "sqlite3"), default="mcap",
+                     help="storage id (default: %(default)s)")
+    rec.add_argument("--bag-version", type=int, choices=(8, 9), default=9,
                      help="rosbag2 metadata version (default: %(default)s)")
-    rec.add_argument("--compression", choices=("", "zstd"), default="")
+    rec.add_argument("--version", action=RenamedOption, new="--bag-version", nargs="?",
+                     help=argparse.SUPPRESS)
+    rec.add_argument("--compression", choices=("", "zstd"), default="",
+                     help="zstd: MCAP chunk compression, or per message for sqlite3")
+    rec.add_argument("--compression-mode", choices=("none", "message", "file"),
+                     default="none", help="as ros2 bag: message (file is not supported)")
+    rec.add_argument("--compression-format", choices=("zstd",), help="as ros2 bag")
     rec.add_argument("--topics", nargs="+", help="rig topics to record (default: all)")
-    rec.add_argument("--regex", default="", help="record only topics matching this regex")
-    rec.add_argument("--exclude", nargs="+", default=[], help="rig topics not to record")
-    rec.add_argument("--split-max-bytes", type=number(low=0, high=2**62, integer=True),
-                     default=0, help="0: no split")
-    rec.add_argument("--split-max-duration", type=non_negative_float, default=0.0,
-                     help="tau of sim time per file; 0: no split")
+    rec.add_argument("-e", "--regex", default="", help="record only topics matching this regex")
+    rec.add_argument("--exclude", "--exclude-topics", dest="exclude", nargs="+", default=[],
+                     metavar="TOPIC", help="rig topics not to record")
+    rec.add_argument("-x", "--exclude-regex", default="", metavar="REGEX",
+                     help="do not record topics matching this regex")
+    rec.add_argument("-b", "--max-bag-size", "--split-max-bytes", dest="split_max_bytes",
+                     type=number(low=0, high=2**62, integer=True), default=0, metavar="BYTES",
+                     help="split the bag into files of this size; 0: no split")
+    rec.add_argument("-d", "--max-bag-duration", "--split-max-duration",
+                     dest="split_max_duration", type=non_negative_float, default=0.0,
+                     metavar="TAU", help="tau of sim time per file; 0: no split")
     rec.add_argument("--overwrite", action="store_true", help="replace an existing bag")
     rec.add_argument("--network", action="store_true",
                      help="allow DDS discovery beyond localhost")
     rec.set_defaults(func=cmd_record)
 
-    rep = sub.add_parser("replay", help="play a bag back onto the graph, with /clock")
+    rep = sub.add_parser("replay", aliases=["play"],
+                         help="play a bag back onto the graph, with /clock (alias: play)")
     rep.add_argument("bag", type=non_empty)
     rep.add_argument("--namespace", default="/", type=ros_namespace,
                      help="namespace to replay into")
-    rep.add_argument("--rate", type=non_negative_float, default=1.0,
+    rep.add_argument("-r", "--rate", type=non_negative_float, default=1.0,
                      help="speed factor; 0: as fast as possible")
     rep.add_argument("--topics", nargs="+", help="recorded topics to replay (default: all)")
-    rep.add_argument("--remap", nargs="+", default=[], metavar="OLD:=NEW")
+    rep.add_argument("-m", "--remap", nargs="+", default=[], metavar="OLD:=NEW")
     rep.add_argument("--start-offset", type=non_negative_float, default=0.0,
                      help="tau to skip at the start")
-    rep.add_argument("--loop", action="store_true")
+    rep.add_argument("-l", "--loop", action="store_true")
     rep.add_argument("--progress", type=number(low=0.0, high=86400.0), default=1.0,
                      metavar="SECONDS",
                      help="print tau, %% of the bag and messages sent every SECONDS of wall "
@@ -96,6 +121,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     kinds = bag.add_subparsers(dest="bag_command", required=True, metavar="ACTION")
     info = kinds.add_parser("info", help="topics, counts, time range, custom metadata")
     info.add_argument("bag", type=non_empty)
+    info.add_argument("-t", "--topic-name", action="store_true",
+                      help="print the topic names only, one a line")
+    info.add_argument("-v", "--verbose", action="store_true",
+                      help="also each topic's first and last stamp and its bytes")
     info.set_defaults(func=cmd_info)
     exp = kinds.add_parser("export", help="write one topic to CSV or NPZ")
     exp.add_argument("bag", type=non_empty)
@@ -141,30 +170,87 @@ def _run_node(name: str, params: dict[str, object], *, namespace: str, network: 
     return code
 
 
+def record_compression(args: argparse.Namespace) -> str:
+    """The recorder's ``compression`` ('' or 'zstd') from ``--compression`` or the ros2 bag
+    pair ``--compression-mode``/``--compression-format``."""
+    mode, fmt = args.compression_mode, args.compression_format
+    if mode == "none" and fmt:
+        msg = (f"--compression-format {fmt} needs a --compression-mode; "
+               "add --compression-mode message")
+        raise ParameterError(msg)
+    if mode == "file":
+        msg = ("--compression-mode file is not supported; use --compression-mode message "
+               "(zstd chunks in MCAP, per message in sqlite3)")
+        raise ParameterError(msg)
+    if mode == "message" and not fmt:
+        msg = "--compression-mode message needs --compression-format zstd"
+        raise ParameterError(msg)
+    if mode == "message" and args.compression == "":
+        return str(fmt)
+    return str(args.compression)
+
+
+def record_output(args: argparse.Namespace) -> str:
+    """The bag directory: the positional, or ``-o``, or ros2 bag's default name."""
+    if args.output is not None and args.output_option is not None:
+        msg = (f"give the bag directory once: {args.output!r} or -o {args.output_option!r}, "
+               "not both")
+        raise ParameterError(msg)
+    chosen = args.output if args.output is not None else args.output_option
+    return chosen if chosen is not None else time.strftime("rosbag2_%Y_%m_%d-%H_%M_%S")
+
+
 def cmd_record(args: argparse.Namespace) -> int:
     """Run the recorder node in the foreground until Ctrl-C."""
+    params = record_parameters(args)
+    return _run_node("recorder", params, namespace=args.namespace, network=args.network)
+
+
+def record_parameters(args: argparse.Namespace) -> dict[str, object]:
+    """The recorder's ROS parameters for the ``record`` arguments, every one checked."""
+    output = record_output(args)
+    compression = record_compression(args)
     try:
-        recorded_topics(args.topics, regex=args.regex, exclude=args.exclude)
+        exclude = list(args.exclude) + excluded_by_regex(args.exclude_regex)
+    except ParameterError as exc:
+        msg = f"--exclude-regex: {exc}"
+        raise ParameterError(msg) from None
+    try:
+        recorded_topics(args.topics, regex=args.regex, exclude=exclude)
     except ParameterError as exc:
         # Only a bad pattern is the regex's fault; "no topic left" names every selector.
         flag = "--regex" if str(exc).startswith("parameter 'regex'") else "--topics/--exclude"
         msg = f"{flag}: {exc}"
         raise ParameterError(msg) from None
-    check_bag_output(args.output, what="output", overwrite=args.overwrite)
+    check_bag_output(output, what="output", overwrite=args.overwrite)
     params: dict[str, object] = {
-        "output": args.output, "storage": args.storage, "version": args.version,
+        "output": output, "storage": args.storage, "version": args.bag_version,
         "split_max_bytes": args.split_max_bytes,
         "split_max_duration": float(args.split_max_duration), "overwrite": args.overwrite,
     }
-    if args.compression:
-        params["compression"] = args.compression
+    if compression:
+        params["compression"] = compression
     if args.regex:
         params["regex"] = args.regex
     if args.topics:
         params["topics"] = args.topics
-    if args.exclude:
-        params["exclude"] = args.exclude
-    return _run_node("recorder", params, namespace=args.namespace, network=args.network)
+    if exclude:
+        params["exclude"] = sorted(set(exclude))
+    return params
+
+
+def excluded_by_regex(regex: str) -> list[str]:
+    """The rig topics (names relative to the namespace) that ``regex`` matches anywhere."""
+    from seesaw_ros.topics import TOPICS
+
+    if not regex:
+        return []
+    try:
+        pattern = re.compile(regex)
+    except re.error as exc:
+        msg = f"{regex!r} is not a regular expression: {exc}"
+        raise ParameterError(msg) from None
+    return [t.name for t in TOPICS if pattern.search(t.name)]
 
 
 def replay_parameters(bag: str, *, rate: float = 1.0, topics: list[str] | None = None,
@@ -200,8 +286,13 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    """Print the bag summary, then the recorded experiment and analysis results."""
-    print(bag_info(args.bag).format())
+    """Print the bag summary, then the recorded experiment and analysis results
+    (``-t``: the topic names only)."""
+    info = bag_info(args.bag)
+    if args.topic_name:
+        print(info.topic_names())
+        return 0
+    print(info.format(verbose=args.verbose))
     print(experiment_summary(args.bag))
     return 0
 

@@ -163,3 +163,18 @@ def _override_text(text: str) -> str:
 def model_parameters(args: argparse.Namespace) -> ModelParameters:
     """The parameters the model arguments select."""
     return resolve(preset_name=args.preset, params_file=args.params, overrides=args.overrides)
+
+
+class RenamedOption(argparse.Action):
+    """A removed spelling of an option: using it is a usage error naming the new one."""
+
+    def __init__(self, option_strings: list[str], dest: str, *, new: str,
+                 **kwargs: object) -> None:
+        self.new = new
+        super().__init__(option_strings, dest, **kwargs)  # type: ignore[arg-type]
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        """Refuse the option, pointing to its new name."""
+        parser.error(f"argument {option_string}: this option was renamed {self.new} "
+                     f"(e.g. {self.new} {values or '9'})")
