@@ -6,13 +6,13 @@ delay), and the wind at which the amplitude becomes visible overestimates the on
 Never reported here. Two methods are used instead:
 
 ``plateau_sigma_interp``
-    Both plateaus are in the 'linear' regime (their growth rate is the linear rate of the
-    trivial state) and the rates have opposite signs. The boundary is where the straight
+    Both plateaus have a linear rate (regime 'linear', or 'saturated' after growing from
+    the kick: ``linear_growth``) and the rates have opposite signs. The boundary is where the straight
     line through (u_lo, sigma_lo) and (u_hi, sigma_hi) crosses zero; its standard error
     follows from the two rates' errors. This works on either leg and for both kinds,
     including an onset seen only as growth out of quiet. It is not used when either
-    plateau is saturated or nonlinear: a limit cycle's envelope slope is about 0 and says
-    nothing about the linear rate.
+    plateau's rate is only an envelope slope (saturated from the start, or nonlinear): a
+    limit cycle's envelope slope is about 0 and says nothing about the linear rate.
 
 ``amplitude_collapse``
     The earlier plateau ended galloping and the later one ended out of galloping (its
@@ -136,7 +136,7 @@ def boundary_between(previous: PlateauReport, current: PlateauReport, *,
         return None
     lo, hi = (previous, current) if previous.u < current.u else (current, previous)
     s_lo, s_hi = lo.growth_rate, hi.growth_rate
-    if (lo.regime == "linear" and hi.regime == "linear" and s_lo * s_hi < 0.0):
+    if lo.has_linear_rate and hi.has_linear_rate and s_lo * s_hi < 0.0:
         du, ds = hi.u - lo.u, s_hi - s_lo
         u = (lo.u * s_hi - hi.u * s_lo) / ds
         u_stderr = abs(du) / ds ** 2 * math.hypot(s_hi * lo.growth_rate_stderr,

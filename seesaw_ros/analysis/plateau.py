@@ -9,7 +9,9 @@ Growth rate: if at least ``min_fit_cycles`` consecutive settled cycles are no la
 ``linear_amplitude_max``, the fit uses the longest such run and the rate is the linear
 rate of the trivial state (regime 'linear'); this is the only rate the boundary estimate
 trusts. Otherwise every settled cycle is fitted and the rate is just the envelope slope of
-a large oscillation ('saturated' or 'nonlinear').
+a large oscillation ('saturated' or 'nonlinear'). A plateau that ends on a limit cycle
+(steady amplitude >= ``amplitude_on``, flat envelope) is 'saturated' even when it grew
+there from its kick; its linear rate is then kept, with ``linear_growth`` set.
 
 Memory: a plateau keeps three floats per cycle (:class:`PlateauCycles`), and at most the
 newest :data:`MAX_PLATEAU_CYCLES` cycles. That covers the longest finite profile the wind
@@ -113,16 +115,18 @@ def plateau_report(*, u: float, t0: float, t1: float, leg: str,
     periods = period_all[settled][steady]
     frequency = 2.0 * math.pi / float(np.mean(periods)) if n_steady else math.nan
 
+    # Saturated: the plateau ends on a limit cycle, whatever it did before.
+    saturated = (amplitude >= s.amplitude_on and n_steady >= 3
+                 and abs(fit_growth_rate(tm[steady], amp[steady]).slope)
+                 <= s.saturation_rate_max)
     run = _longest_run(amp <= s.linear_amplitude_max)
+    linear_growth = False
     if run.stop - run.start >= s.min_fit_cycles:
         fit = fit_growth_rate(tm[run], amp[run])
-        regime = "linear"
+        regime, linear_growth = ("saturated", True) if saturated else ("linear", False)
     elif tm.size >= s.min_fit_cycles:
         fit = fit_growth_rate(tm, amp)
-        steady_flat = (n_steady >= 3 and abs(fit_growth_rate(tm[steady], amp[steady]).slope)
-                       <= s.saturation_rate_max)
-        regime = ("saturated" if amplitude >= s.amplitude_on and steady_flat
-                  else "nonlinear")
+        regime = "saturated" if saturated else "nonlinear"
     else:
         fit = None
         regime = "unresolved"
@@ -131,4 +135,4 @@ def plateau_report(*, u: float, t0: float, t1: float, leg: str,
         growth_rate=fit.slope if fit else math.nan,
         growth_rate_stderr=fit.stderr if fit else math.nan,
         frequency=frequency, n_cycles=fit.n if fit else 0, regime=regime,
-        final_state=final_state)
+        final_state=final_state, linear_growth=linear_growth)

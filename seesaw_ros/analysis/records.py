@@ -87,8 +87,12 @@ class PlateauReport(NamedTuple):
             plateau ends on a limit cycle (steady amplitude >= ``amplitude_on``, flat
             envelope); the rate is the envelope slope, about 0, not a linear rate.
             'nonlinear': neither; the envelope slope of a large, changing oscillation.
-            'unresolved': fewer than ``min_fit_cycles`` cycles after settling.
+            'unresolved': fewer than ``min_fit_cycles`` cycles after settling. A plateau
+            that grew from its kick through ``linear_amplitude_max`` and then settled on
+            a limit cycle is 'saturated' with ``linear_growth`` set.
         final_state: the onset state when the plateau ended.
+        linear_growth: the plateau is 'saturated', but ``growth_rate`` and ``n_cycles``
+            are the linear rate fitted over its small cycles before it saturated.
     """
 
     u: float
@@ -103,6 +107,12 @@ class PlateauReport(NamedTuple):
     n_cycles: int
     regime: str
     final_state: OnsetState
+    linear_growth: bool = False
+
+    @property
+    def has_linear_rate(self) -> bool:
+        """Whether ``growth_rate`` is the linear rate of the trivial state."""
+        return self.regime == "linear" or self.linear_growth
 
 
 class BoundaryEstimate(NamedTuple):

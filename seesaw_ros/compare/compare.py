@@ -5,8 +5,9 @@ Three tables per run:
 1. amplitudes of the galloping plateaus against the slow-flow amplitude A(U) of (3.43)
    (A0 of (3.44) without absorber) and against A0; only 'saturated' plateaus (a limit
    cycle reached) are compared, a 'nonlinear' one is still moving;
-2. growth rates of the 'linear' plateaus against max Re(lambda) of the linearization and
-   against the slow-flow rate -(eps/2) a(U) of (3.42);
+2. growth rates of the plateaus with a linear rate ('linear' ones, and 'saturated' ones
+   that grew from their kick) against max Re(lambda) of the linearization and against
+   the slow-flow rate -(eps/2) a(U) of (3.42);
 3. located stability boundaries against the nearest linear boundary of the same kind and
    against the asymptotic critical wind (which predicts one onset and no
    re-stabilization).
@@ -14,16 +15,21 @@ Three tables per run:
 A fourth check, the ``limit_cycle`` verdict, puts the saturated amplitudes and measured
 collapses against the continued branches of limit cycles (:mod:`.limit_cycle`).
 
-A boundary located by 'plateau_sigma_interp' agrees when it is within ``boundary_u`` of
-theory. One located by 'amplitude_collapse' is only bracketed (galloping was lost
-somewhere between two plateaus, possibly late: the cycle decays slowly), so it agrees
-when the theory's boundary lies in its bracket widened by ``boundary_u``.
+A boundary located by 'plateau_sigma_interp' is where the straight line through the two
+plateaus' rates crosses zero. Over a wide bracket that chord misses the true zero of a
+curved sigma(U) (a 5.5..6.5 bracket at Q = 1.022 puts it 0.16 below the linear
+boundary), so it is compared with the same chord of the theory's rate over the same
+bracket: it agrees when within ``boundary_u`` of that chord's zero (of the boundary
+itself when the theory's rate does not change sign in the bracket). One located by
+'amplitude_collapse' is only bracketed (galloping was lost somewhere between two
+plateaus, possibly late: the cycle decays slowly), so it agrees when the theory's
+boundary lies in its bracket widened by ``boundary_u``.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from typing import NamedTuple
 
@@ -145,6 +151,10 @@ class BoundaryRow(NamedTuple):
         asymptotic_u: the asymptotic critical wind for an onset, NaN for a
             re-stabilization (the slow flow has none). diff_asymptotic: u - asymptotic_u.
         agrees_asymptotic: as for linear; False for any re-stabilization.
+        linear_chord_u: where the chord of max Re(lambda) over [u_lo, u_hi] crosses zero,
+            what a 'plateau_sigma_interp' boundary is compared with (NaN: another
+            method, or the rate keeps its sign over the bracket).
+        asymptotic_chord_u: the same for the slow-flow rate (3.42).
     """
 
     u: float
@@ -160,6 +170,8 @@ class BoundaryRow(NamedTuple):
     asymptotic_u: float
     diff_asymptotic: float
     agrees_asymptotic: bool
+    linear_chord_u: float = math.nan
+    asymptotic_chord_u: float = math.nan
 
 
 class Verdict(NamedTuple):
@@ -282,7 +294,7 @@ def growth_rows(run: RunData, tol: Tolerances) -> tuple[GrowthRow, ...]:
     """Linear-regime plateaus with a measured rate against both theories."""
     out = []
     for pl in run.plateaus:
-        if pl.regime != "linear" or not math.isfinite(pl.growth_rate):
+        if not pl.has_linear_rate or not math.isfinite(pl.growth_rate):
             continue
         lin = _f(linear_sigma(run.params, run.variant, pl.u))
         slow = _f(slow_flow_sigma(run.params, run.variant, pl.u))
@@ -292,12 +304,23 @@ def growth_rows(run: RunData, tol: Tolerances) -> tuple[GrowthRow, ...]:
     return tuple(out)
 
 
+def chord_zero(sigma: Callable[[np.ndarray], np.ndarray], lo: float, hi: float) -> float:
+    """Where the straight line through (lo, sigma(lo)) and (hi, sigma(hi)) crosses zero, as
+    'plateau_sigma_interp' locates a boundary; NaN when sigma keeps its sign."""
+    s_lo, s_hi = (float(x) for x in np.asarray(sigma(np.array([lo, hi])), dtype=float))
+    if not (math.isfinite(s_lo) and math.isfinite(s_hi)) or s_lo * s_hi >= 0.0:
+        return math.nan
+    return (lo * s_hi - hi * s_lo) / (s_hi - s_lo)
+
+
 def _bracket_ok(b_u: float, method: str, lo: float, hi: float, th: float,
-                tol: Tolerances) -> bool:
+                tol: Tolerances, chord: float = math.nan) -> bool:
     if not math.isfinite(th):
         return False
     if method == "amplitude_collapse":
         return lo - tol.boundary_u <= th <= hi + tol.boundary_u
+    if method == "plateau_sigma_interp" and math.isfinite(chord):
+        return abs(b_u - chord) <= tol.boundary_u
     return abs(b_u - th) <= tol.boundary_u
 
 
@@ -311,10 +334,17 @@ def boundary_rows(run: RunData, theory: TheoryCurves, tol: Tolerances
         same = [t.u for t in theory.boundaries if t.direction == _KIND_DIRECTION.get(u_kind)]
         lin = min(same, key=lambda x: abs(x - b.u)) if same else math.nan
         asym = theory.critical_u if u_kind == "onset" else math.nan
+        chord_lin = chord_asym = math.nan
+        if b.method == "plateau_sigma_interp":
+            chord_lin = chord_zero(lambda u: linear_sigma(run.params, run.variant, u),
+                                   b.u_lo, b.u_hi)
+            chord_asym = chord_zero(lambda u: slow_flow_sigma(run.params, run.variant, u),
+                                    b.u_lo, b.u_hi)
         out.append(BoundaryRow(
             b.u, b.direction, b.kind, b.method, b.u_lo, b.u_hi, b.u_stderr, lin, b.u - lin,
-            _bracket_ok(b.u, b.method, b.u_lo, b.u_hi, lin, tol), asym, b.u - asym,
-            _bracket_ok(b.u, b.method, b.u_lo, b.u_hi, asym, tol)))
+            _bracket_ok(b.u, b.method, b.u_lo, b.u_hi, lin, tol, chord_lin), asym,
+            b.u - asym, _bracket_ok(b.u, b.method, b.u_lo, b.u_hi, asym, tol, chord_asym),
+            chord_lin, chord_asym))
     return tuple(out)
 
 
@@ -351,8 +381,9 @@ def _unlocated(run: RunData, theory: TheoryCurves, rows: Sequence[BoundaryRow],
         for t in theory.boundaries:
             if not lo < t.u < hi:
                 continue
-            found = any(r.direction == leg and _bracket_ok(r.u, r.method, r.u_lo, r.u_hi, t.u, tol)
-                        for r in rows)
+            found = any(r.direction == leg and _bracket_ok(
+                r.u, r.method, r.u_lo, r.u_hi, t.u, tol,
+                r.linear_chord_u if r.linear_u == t.u else math.nan) for r in rows)
             if not found:
                 notes.append(f"note: the linear {t.direction} boundary U={t.u:.4f} lies inside "
                              f"the {leg} leg (U {lo:g}..{hi:g}) but no boundary was located "

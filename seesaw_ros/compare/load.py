@@ -16,7 +16,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from seesaw_ros.analysis.payload import record_payload
+from seesaw_ros.analysis.payload import RECORD_TYPES, record_payload
 from seesaw_ros.analysis.records import BoundaryEstimate, OnsetEvent, PlateauReport
 from seesaw_ros.analysis.settings import AnalysisSettings
 from seesaw_ros.analysis.stream import StateStream
@@ -187,6 +187,14 @@ def _differences(label: str, rec: dict[str, Any], ref: dict[str, Any]) -> list[s
     return out
 
 
+def _payload_defaults(kind: object) -> dict[str, Any]:
+    """The field defaults of the record type whose payload ``type`` is ``kind``."""
+    for cls, name in RECORD_TYPES.items():
+        if name == kind:
+            return dict(cls._field_defaults)
+    return {}
+
+
 def _cross_check(bag: Bag, topic: str, recomputed: list[dict[str, Any]]) -> CrossCheck:
     recorded = []
     for i, m in enumerate(bag.messages(topics=[topic])):
@@ -200,6 +208,8 @@ def _cross_check(bag: Bag, topic: str, recomputed: list[dict[str, Any]]) -> Cros
     if len(recorded) != len(recomputed):
         bad.append(f"{len(recorded)} recorded payloads, {len(recomputed)} recomputed")
     for i, (rec, ref) in enumerate(zip(recorded, recomputed)):
+        # A field added since the bag was recorded is absent there: it had its default.
+        rec = {**_payload_defaults(ref.get("type")), **rec}
         bad += _differences(f"{topic}[{i}] ({ref.get('type')})", rec, ref)
     return CrossCheck(topic, len(recorded), len(recomputed), tuple(bad))
 
