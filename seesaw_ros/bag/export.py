@@ -21,6 +21,7 @@ import numpy as np
 
 from seesaw_ros.bag.reader import Bag, BagMessage, open_bag
 from seesaw_ros.errors import BagError
+from seesaw_ros.progress import Report, silent
 
 STATE_MSGTYPE = "std_msgs/msg/Float64MultiArray"
 STATE_COLUMNS = ("t", "psi", "dpsi", "w", "dw", "u")
@@ -151,6 +152,7 @@ def export_state(
     *,
     out: Path | str,
     fmt: str = "csv",
+    progress: Report = silent,
 ) -> ExportResult:
     """Concatenate the state blocks of `topic` into named columns in a CSV or NPZ file.
 
@@ -169,7 +171,9 @@ def export_state(
     blocks: list[np.ndarray] = []
     columns: tuple[str, ...] | None = None
     with open_bag(path) as bag:
+        total = bag.topics[topic].message_count if topic in bag.topics else 0
         for index, message in enumerate(_topic_messages(bag, topic, STATE_MSGTYPE)):
+            progress(f"message {index + 1}/{total}")
             where = f"{bag.path}: {topic} message {index} at {message.timestamp_ns} ns"
             names, block = state_block(bag.deserialize(message), where=where)
             if columns is None:
@@ -227,6 +231,7 @@ def export_topic(
     *,
     out: Path | str,
     fmt: str = "csv",
+    progress: Report = silent,
 ) -> ExportResult:
     """Write `topic` as ``timestamp_ns`` plus flattened fields, one row per message.
 
@@ -243,7 +248,9 @@ def export_topic(
     rows: list[dict[str, Any]] = []
     columns: dict[str, None] = {"timestamp_ns": None}
     with open_bag(path) as bag:
-        for message in _topic_messages(bag, topic, None):
+        total = bag.topics[topic].message_count if topic in bag.topics else 0
+        for index, message in enumerate(_topic_messages(bag, topic, None)):
+            progress(f"message {index + 1}/{total}")
             row = {"timestamp_ns": message.timestamp_ns, **flatten(bag.deserialize(message))}
             columns.update(dict.fromkeys(row))
             rows.append(row)

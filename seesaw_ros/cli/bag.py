@@ -17,6 +17,7 @@ from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recov
 from seesaw_ros.bag.recovery import RecoveryReport
 from seesaw_ros.cli.options import (
     RenamedOption,
+    add_quiet_argument,
     check_bag_output,
     non_empty,
     non_negative_float,
@@ -28,6 +29,7 @@ from seesaw_ros.cli.options import (
 from seesaw_ros.compare.load import recorded_setup
 from seesaw_ros.errors import BagError, ExperimentError, ParameterError
 from seesaw_ros.launcher import Rig, StopSignals, exit_text, supervise
+from seesaw_ros.progress import Progress, Report, silent
 from seesaw_ros.topics import parse_remaps, recorded_topics
 
 
@@ -132,11 +134,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                      help="topic, recorded name or relative to the recording namespace")
     exp.add_argument("--format", choices=("csv", "npz"), default="csv")
     exp.add_argument("--out", required=True)
+    add_quiet_argument(exp)
     exp.set_defaults(func=cmd_export)
     rcv = kinds.add_parser("recover", help="salvage a bag left by a killed recorder")
     rcv.add_argument("broken", type=non_empty)
     rcv.add_argument("out")
     rcv.add_argument("--overwrite", action="store_true")
+    add_quiet_argument(rcv)
     rcv.set_defaults(func=cmd_recover)
     mk = kinds.add_parser("make-examples",
                           help="record the example bags with the live rig (MCAP + zstd)")
@@ -145,6 +149,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                     help="record only these examples")
     mk.add_argument("--timeout", type=timeout_seconds, default=300.0,
                     help="wall seconds allowed per experiment (default: %(default)s)")
+    add_quiet_argument(mk)
     mk.set_defaults(func=cmd_make_examples)
 
 
@@ -386,10 +391,10 @@ def cmd_export(args: argparse.Namespace) -> int:
         raise BagError(msg)
     writable_location(args.out, what="--out", probe=True)
     name, msgtype = resolve_topic(args.bag, args.topic)
-    if name.rsplit("/", 1)[-1] == "state" and msgtype == "std_msgs/msg/Float64MultiArray":
-        result = export_state(args.bag, name, out=args.out, fmt=args.format)
-    else:
-        result = export_topic(args.bag, name, out=args.out, fmt=args.format)
+    export = (export_state if name.rsplit("/", 1)[-1] == "state"
+              and msgtype == "std_msgs/msg/Float64MultiArray" else export_topic)
+    with Progress(f"bag export {name}", quiet=args.quiet) as progress:
+        result = export(args.bag, name, out=args.out, fmt=args.format, progress=progress)
     print(f"{result.path}: {result.rows} rows x {len(result.columns)} columns "
           f"from {result.messages} messages of {name}")
     return 0
@@ -398,7 +403,9 @@ def cmd_export(args: argparse.Namespace) -> int:
 def cmd_recover(args: argparse.Namespace) -> int:
     """Recover a broken bag into a new one."""
     check_bag_output(args.out, what="out", overwrite=args.overwrite)
-    report = recover_bag(args.broken, args.out, overwrite=args.overwrite)
+    with Progress("bag recover", quiet=args.quiet) as progress:
+        progress(f"scanning {args.broken}")
+        report = recover_bag(args.broken, args.out, overwrite=args.overwrite)
     print(f"{report.out_path}: recovered {report.message_count} messages "
           f"({', '.join(f'{k}: {v}' for k, v in sorted(report.counts.items()))})",
           file=sys.stdout)
@@ -432,7 +439,8 @@ def recovery_notes(report: RecoveryReport) -> list[str]:
     return lines
 
 
-def record_example(example: ExampleBag, out: Path, *, command: str, timeout: float) -> Path:
+def record_example(example: ExampleBag, out: Path, *, command: str, timeout: float,
+                   progress: Report = silent) -> Path:
     """Run recorder, simulator, wind and analysis; record `example` into ``out/<name>``.
 
     Raises:
@@ -452,6 +460,7 @@ def record_example(example: ExampleBag, out: Path, *, command: str, timeout: flo
                                        "command_line": command},
                           "simulator": example.simulator},
               log_dir=log_dir)
+    progress(f"{example.name}: starting the rig")
     rig.start()
     try:
         with RigClient(EXAMPLE_NAMESPACE) as c:
@@ -463,8 +472,13 @@ def record_example(example: ExampleBag, out: Path, *, command: str, timeout: flo
             if not answer.get("accepted"):
                 msg = f"{example.name}: the wind node refused the experiment: {answer}"
                 raise ExperimentError(msg)
+            def level(ev: dict) -> None:
+                if ev.get("event") == "level":
+                    progress(f"{example.name}: level {ev['index'] + 1}/{ev['levels']}, "
+                             f"U = {ev['u']:g}")
+
             try:
-                c.wait_finished(timeout=timeout, command_id=answer["id"])
+                c.wait_finished(timeout=timeout, command_id=answer["id"], on_progress=level)
             except RigClientError as exc:
                 msg = f"{example.name}: {exc}"
                 raise ExperimentError(msg) from None
@@ -490,8 +504,9 @@ def cmd_make_examples(args: argparse.Namespace) -> int:
         if args.only and example.name not in args.only:
             continue
         t0 = time.monotonic()
-        bag = record_example(example, out, command=f"{command} (seesaw_ros {__version__})",
-                             timeout=args.timeout)
+        with Progress("bag make-examples", quiet=args.quiet) as progress:
+            bag = record_example(example, out, command=f"{command} (seesaw_ros {__version__})",
+                                 timeout=args.timeout, progress=progress)
         info = bag_info(bag)
         print(f"{bag}: {info.size_bytes / 1e6:.2f} MB, {info.message_count} messages, "
               f"{info.duration_ns / 1e9:g} tau, recorded in {time.monotonic() - t0:.1f} s")

@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from seesaw_ros.cli.options import non_empty
+from seesaw_ros.cli.options import add_format_argument, add_quiet_argument, non_empty
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,13 +17,15 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "compare amplitudes, growth rates and stability boundaries with the "
                     "linear and asymptotic theories and with the continued limit cycles "
                     "(saturated amplitudes, collapses against folds), and write report.md, "
-                    "compare.json and PNG figures.")
+                    "compare.json and PNG (or PDF, SVG) figures.")
     p.add_argument("bags", nargs="+", metavar="BAG", type=non_empty, help="rig bag directory or storage file")
     p.add_argument("--out", metavar="DIR",
                    help="output directory (default: ./compare-<first bag name>)")
     p.add_argument("--state-topic", metavar="TOPIC",
                    help="state topic (default: <seesaw/namespace>/state)")
     p.add_argument("--json", action="store_true", help="print the JSON document")
+    add_format_argument(p)
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
@@ -36,13 +38,15 @@ def default_out_dir(bag: str) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     """Compare and print the verdicts (or the JSON)."""
-    from seesaw_ros.compare.report import compare_bags
-
     from seesaw_ros.cli.options import writable_location
+    from seesaw_ros.compare.report import compare_bags
+    from seesaw_ros.progress import Progress
 
     out = Path(args.out) if args.out else default_out_dir(args.bags[0])
     writable_location(out, what="--out", create=True, directory=True)
-    doc = compare_bags(args.bags, out_dir=out, state_topic=args.state_topic)
+    with Progress("compare", 2 * len(args.bags) + 2, quiet=args.quiet) as progress:
+        doc = compare_bags(args.bags, out_dir=out, state_topic=args.state_topic,
+                           progress=progress, formats=args.formats)
     if args.json:
         print(json.dumps(doc, allow_nan=False))
         return 0

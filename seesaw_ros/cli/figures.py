@@ -4,14 +4,21 @@ from __future__ import annotations
 
 import argparse
 
-from seesaw_ros.cli.options import add_set_argument, model_parameters, writable_location
+from seesaw_ros.cli.options import (
+    add_format_argument,
+    add_quiet_argument,
+    add_set_argument,
+    model_parameters,
+    writable_location,
+)
 from seesaw_ros.model.parameters import PRESETS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the sub-command."""
     p = sub.add_parser("figures", help="regenerate the paper's Figures 2-5, the bifurcation "
-                                       "diagrams and the (Q, U) map (CSV, PNG, figures.json) "
+                                       "diagrams and the (Q, U) map (CSV, PNG/PDF/SVG, "
+                                       "figures.json) "
                                        "from the theory and the rig's core")
     g = p.add_argument_group("model")
     g.add_argument("--preset", default="paper", choices=sorted(PRESETS),
@@ -23,17 +30,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quick", action="store_true",
                    help="fewer simulated winds, shorter runs, a coarser Fig. 2(b) grid and a "
                         "coarser (Q, U) map")
+    add_format_argument(p)
+    add_quiet_argument(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Write the figures and print what was written."""
-    from seesaw_ros.report.figures import QUICK, FigureSettings, write_figures
+    from seesaw_ros.progress import Progress
+    from seesaw_ros.report.figures import FIGURE_STAGES, QUICK, FigureSettings, write_figures
 
     params = model_parameters(args)
     writable_location(args.out, what="--out", create=True, directory=True)
-    report = write_figures(args.out, params=params,
-                           settings=QUICK if args.quick else FigureSettings())
+    with Progress("figures", FIGURE_STAGES, quiet=args.quiet) as progress:
+        report = write_figures(args.out, params=params,
+                               settings=QUICK if args.quick else FigureSettings(),
+                               progress=progress, formats=args.formats)
     s = report.summary
     o, q1 = s["optimum"], s["q1"]
     bounds = ", ".join(f"{b['u']:.3f}" for b in s["boundaries_q1022"]["eigenvalues"])

@@ -178,3 +178,29 @@ class RenamedOption(argparse.Action):
         """Refuse the option, pointing to its new name."""
         parser.error(f"argument {option_string}: this option was renamed {self.new} "
                      f"(e.g. {self.new} {values or '9'})")
+
+
+def figure_formats(text: str) -> tuple[str, ...]:
+    """An argparse type: a comma list of figure formats, e.g. ``png,pdf,svg``."""
+    from seesaw_ros.report import FIGURE_FORMATS
+
+    formats = tuple(dict.fromkeys(f.strip().lower() for f in text.split(",") if f.strip()))
+    bad = [f for f in formats if f not in FIGURE_FORMATS]
+    if not formats or bad:
+        got = f"unknown format(s) {', '.join(map(repr, bad))}" if bad else f"{text!r}"
+        msg = f"{got}: give a comma list of {', '.join(FIGURE_FORMATS)}, e.g. png,pdf"
+        raise argparse.ArgumentTypeError(msg)
+    return formats
+
+
+def add_format_argument(parser: argparse.ArgumentParser) -> None:
+    """``--format png,pdf,svg`` into ``args.formats`` (default: png)."""
+    parser.add_argument("--format", dest="formats", type=figure_formats, default=("png",),
+                        metavar="LIST", help="figure formats, a comma list of png, pdf and "
+                                             "svg (default: png)")
+
+
+def add_quiet_argument(parser: argparse.ArgumentParser) -> None:
+    """``-q/--quiet``: no progress line on stderr (none is drawn unless it is a TTY)."""
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="no progress on stderr (shown only on a terminal)")

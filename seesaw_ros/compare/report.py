@@ -21,6 +21,7 @@ from seesaw_ros.compare.compare import (
 from seesaw_ros.compare.load import RunData, load_run
 from seesaw_ros.compare.plots import write_plots
 from seesaw_ros.errors import BagError
+from seesaw_ros.progress import Report, silent
 
 REPORT_FILE = "report.md"
 JSON_FILE = "compare.json"
@@ -235,7 +236,8 @@ def _names(paths: Sequence[Path]) -> list[str]:
 def compare_bags(paths: Sequence[Path | str], *, out_dir: Path | str,
                  settings: AnalysisSettings | None = None,
                  tolerances: Tolerances | None = None,
-                 state_topic: str | None = None) -> dict[str, Any]:
+                 state_topic: str | None = None, progress: Report = silent,
+                 formats: Sequence[str] = ("png",)) -> dict[str, Any]:
     """Compare bags with theory; write figures, ``report.md`` and ``compare.json``.
 
     Args:
@@ -244,6 +246,8 @@ def compare_bags(paths: Sequence[Path | str], *, out_dir: Path | str,
         settings: analysis settings of the live run (defaults when omitted).
         tolerances: agreement tolerances (defaults when omitted).
         state_topic: the state topic, when not ``<seesaw/namespace>/state``.
+        progress: called as each of the ``2 * len(paths) + 2`` stages starts.
+        formats: figure formats (``png``, ``pdf``, ``svg``); the report links the first.
 
     Returns:
         The JSON document written to ``compare.json``.
@@ -257,12 +261,19 @@ def compare_bags(paths: Sequence[Path | str], *, out_dir: Path | str,
         raise BagError(msg)
     tol = tolerances or Tolerances()
     bag_paths = [Path(p) for p in paths]
-    runs = [load_run(p, settings=settings, state_topic=state_topic, name=n)
-            for p, n in zip(bag_paths, _names(bag_paths))]
-    comparisons = [compare_run(r, tolerances=tol) for r in runs]
+    runs = []
+    for p, n in zip(bag_paths, _names(bag_paths)):
+        progress(f"reading {n}")
+        runs.append(load_run(p, settings=settings, state_topic=state_topic, name=n))
+    comparisons = []
+    for r in runs:
+        progress(f"comparing {r.name}")
+        comparisons.append(compare_run(r, tolerances=tol))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    plots = write_plots(comparisons, out)
+    progress("plots")
+    plots = write_plots(comparisons, out, formats=formats)
+    progress("report")
     report = out / REPORT_FILE
     report.write_text(markdown_report(comparisons, tolerances=tol, plots=plots, out_dir=out),
                       encoding="utf-8")

@@ -43,8 +43,9 @@ from seesaw_ros.cli.simulate import steady_oscillation
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.model.parameters import ModelParameters, preset
 from seesaw_ros.model.simulator import Simulator
+from seesaw_ros.progress import Report, silent
 from seesaw_ros.report import plotting
-from seesaw_ros.report.bifurcation_plots import draw_branches, save_bifurcation_diagram
+from seesaw_ros.report.bifurcation_plots import bifurcation_figure, draw_branches
 from seesaw_ros.report.stability_map_plot import draw_stability_map
 from seesaw_ros.theory.asymptotic import (
     amplitude,
@@ -799,12 +800,20 @@ def _sim_vs_asymptotic(p: ModelParameters, sim: Table) -> dict[str, Any]:
                 _json_number(float(dev.max())) if dev.size else None}
 
 
+#: Stages :func:`write_figures` reports to its ``progress`` callable.
+FIGURE_STAGES = 10
+
+
 def write_figures(out: str | Path, *, params: ModelParameters | None = None,
-                  settings: FigureSettings | None = None) -> FiguresReport:
+                  settings: FigureSettings | None = None,
+                  progress: Report = silent,
+                  formats: Sequence[str] = ("png",)) -> FiguresReport:
     """Compute, write and plot Figures 2(a)-5 into the directory ``out`` (created if needed).
 
     ``params`` defaults to the ``paper`` preset; Q and beta2 are set per figure as in the
     paper (Figures 3-5 use beta2 = 0.028; Figure 3 Q = 1.022; Figure 5 Q = 1).
+    ``progress`` is called with the name of each of the :data:`FIGURE_STAGES` stages;
+    each figure is written once per format of ``formats`` (png, pdf, svg).
 
     Raises:
         ParameterError: if ``out`` exists and is not a directory.
@@ -818,27 +827,34 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
         raise ParameterError(msg)
     root.mkdir(parents=True, exist_ok=True)
     files: list[Path] = []
+
+    def draw(fig: Any, name: str) -> list[Path]:
+        with plotting.style():
+            return plotting.save_all(fig, root / name, formats)
+
     q_grid = _grid(*s.q_range, s.q_step)
     paper_b2 = PAPER_OPTIMUM["beta2"]
 
+    progress("Fig. 2(a): critical wind vs tuning")
     fig2a = critical_wind_vs_tuning(base, beta2s=s.beta2s, q_grid=q_grid)
     files += [fig2a.branches.write_csv(root / "fig2a_branches.csv"),
               fig2a.first.write_csv(root / "fig2a_first_instability.csv"),
-              plotting.save(plot_critical_wind_vs_tuning(fig2a), root / "fig2a.png")]
+              *draw(plot_critical_wind_vs_tuning(fig2a), "fig2a")]
 
+    progress("Fig. 2(b): optimum projection")
     fig2b = optimum_projection(base, beta2_grid=_grid(*s.beta2_range, s.beta2_step),
                                q_range=s.q_range, n_q=s.n_q_coarse)
     files += [fig2b.curve.write_csv(root / "fig2b.csv"),
-              plotting.save(plot_optimum_projection(fig2b), root / "fig2b.png")]
+              *draw(plot_optimum_projection(fig2b), "fig2b")]
 
+    progress("Fig. 3: frequencies and stability diagram")
     q3 = 1.022
     p3 = _tuned(base, q3, paper_b2)
     fig3a = periodic_frequencies(_tuned(base, 1.0, paper_b2), q_grid=q_grid)
     fig3b = stability_diagram(p3)
     files += [fig3a.write_csv(root / "fig3a.csv"),
-              plotting.save(plot_periodic_frequencies(
-                  fig3a, beta2=paper_b2, marks=fig3b.harmonic_balance, q_mark=q3),
-                  root / "fig3a.png")]
+              *draw(plot_periodic_frequencies(
+                  fig3a, beta2=paper_b2, marks=fig3b.harmonic_balance, q_mark=q3), "fig3a")]
     bounds = _table([
         ("route", ["eigenvalues"] * len(fig3b.boundaries)
          + ["harmonic balance"] * len(fig3b.harmonic_balance)),
@@ -848,15 +864,15 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
         ("direction", [b.direction for b in (*fig3b.boundaries, *fig3b.harmonic_balance)])])
     files += [fig3b.curve.write_csv(root / "fig3b.csv"),
               bounds.write_csv(root / "fig3b_boundaries.csv"),
-              plotting.save(plot_stability_diagram(fig3b), root / "fig3b.png")]
+              *draw(plot_stability_diagram(fig3b), "fig3b")]
 
+    progress("Fig. 4: amplitude ratios")
     p45 = _tuned(base, 1.0, paper_b2)
     u4 = _with_onsets(np.round(np.linspace(1.0, 40.0, 1561), 10)[1:],
                       [critical_u(_tuned(base, q, paper_b2)) for q in s.ratio_qs])
     fig4 = amplitude_ratios(p45, qs=s.ratio_qs, u_grid=u4)
     files += [fig4.write_csv(root / "fig4.csv"),
-              plotting.save(plot_amplitude_ratios(fig4, qs=s.ratio_qs, beta2=paper_b2),
-                            root / "fig4.png")]
+              *draw(plot_amplitude_ratios(fig4, qs=s.ratio_qs, beta2=paper_b2), "fig4")]
 
     u5 = _with_onsets(np.round(np.linspace(0.0, 12.0, 1201), 10)[1:],
                       [1.0, critical_u(p45)])
@@ -864,23 +880,25 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
     # and with eta7 = 0 (the paper gives none): no hysteresis against a fold near 6.72.
     cycle_cases = {"q1": (p45, (0.5, 12.0)), "q1022": (p3, (3.0, 10.0)),
                    "q1022_eta7_0": (dataclasses.replace(p3, eta7=0.0), (3.0, 10.0))}
-    cycles = {key: limit_cycle_branches(pk, u_range=rng)
-              for key, (pk, rng) in cycle_cases.items()}
+    cycles = {}
+    for key, (pk, rng) in cycle_cases.items():
+        progress(f"limit cycles {key}")
+        cycles[key] = limit_cycle_branches(pk, u_range=rng)
     for key, bs in cycles.items():
-        files.append(save_bifurcation_diagram(bs, cycle_cases[key][0],
-                                              root / f"bifurcation_{key}.png"))
+        files += draw(bifurcation_figure(bs, cycle_cases[key][0]), f"bifurcation_{key}")
+    progress("(Q, U) stability maps")
     maps = stability_maps((("preset", p3), ("eta7_0", cycle_cases["q1022_eta7_0"][0])),
                           n_q=s.map_n_q, n_u=s.map_n_u, refine_ends=s.map_refine_ends)
     files += [maps.curves.write_csv(root / "map_curves.csv"),
               maps.safe_wind.write_csv(root / "map_safe_wind.csv"),
-              plotting.save(plot_stability_maps(maps), root / "stability_map.png")]
+              *draw(plot_stability_maps(maps), "stability_map")]
+    progress(f"Fig. 5: {2 * len(s.sim_winds)} simulations")
     fig5 = amplitude_comparison(p45, u_grid=u5, winds=s.sim_winds, duration=s.duration,
                                 window=s.window, initial=s.initial)
     files += [fig5.theory.write_csv(root / "fig5_asymptotic.csv"),
               fig5.simulation.write_csv(root / "fig5_simulation.csv"),
-              plotting.save(plot_amplitude_comparison(fig5, q=1.0, beta2=paper_b2,
-                                                      branches=cycles["q1"]),
-                            root / "fig5.png")]
+              *draw(plot_amplitude_comparison(fig5, q=1.0, beta2=paper_b2,
+                                                      branches=cycles["q1"]), "fig5")]
 
     o = fig2b.optimum
     summary: dict[str, Any] = {
@@ -921,6 +939,7 @@ def write_figures(out: str | Path, *, params: ModelParameters | None = None,
                           "refine_ends": s.map_refine_ends,
                           "cases": {c.key: map_summary(c) for c in maps.cases}},
     }
+    progress("figures.json")
     wall = time.perf_counter() - start
     summary["wall_seconds"] = wall
     path = root / "figures.json"

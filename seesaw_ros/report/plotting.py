@@ -6,7 +6,7 @@ plotting never opens a window, never needs a display and leaves no global figure
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -16,6 +16,8 @@ matplotlib.use("Agg")
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
+
+from seesaw_ros.report import FIGURE_FORMATS  # noqa: E402
 
 #: Line colours in drawing order (colour-blind safe, Okabe-Ito).
 COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
@@ -65,9 +67,36 @@ def figure(nrows: int = 1, ncols: int = 1, *, width: float = 7.5, height: float 
     return fig, list(axes.flat)
 
 
-def save(fig: Figure, path: str | Path, *, dpi: int = 150) -> Path:
-    """Write ``fig`` as a PNG to ``path`` (parent directories must exist); return the path."""
+#: Figure formats :func:`save_all` writes (vector PDF and SVG for papers).
+FORMATS = FIGURE_FORMATS
+#: No creation date in PDF and SVG files, so the same figure gives the same bytes.
+_METADATA = {"pdf": {"CreationDate": None}, "svg": {"Date": None}, "png": {}}
+
+
+def save_all(fig: Figure, path: str | Path, formats: Sequence[str] = ("png",), *,
+             dpi: int = 150) -> list[Path]:
+    """Write ``fig`` once per format, as ``path`` with that suffix; return the paths.
+
+    Raises:
+        ValueError: a format other than :data:`FORMATS`.
+    """
     out = Path(path)
+    paths = []
+    for fmt in formats:
+        if fmt not in FORMATS:
+            msg = f"figure format {fmt!r} is not supported; use {', '.join(FORMATS)}"
+            raise ValueError(msg)
+        target = out.with_suffix(f".{fmt}")
+        # A fixed salt for the SVG element ids: the same figure gives the same file.
+        with matplotlib.rc_context({"svg.hashsalt": "seesaw_ros"}):
+            fig.savefig(target, dpi=dpi, format=fmt, metadata=_METADATA[fmt])
+        paths.append(target)
+    return paths
+
+
+def save(fig: Figure, path: str | Path, *, dpi: int = 150,
+         formats: Sequence[str] = ("png",)) -> Path:
+    """Write ``fig`` to ``path`` (a PNG, and the other ``formats`` beside it; parent
+    directories must exist); return the path of the first format."""
     with style():
-        fig.savefig(out, dpi=dpi, format="png")
-    return out
+        return save_all(fig, path, formats, dpi=dpi)[0]

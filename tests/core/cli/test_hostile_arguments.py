@@ -199,6 +199,8 @@ CASES = [
     (["compare", "FIFO"], "not a bag"),
     (["compare", "BIN"], "not a storage file"),
     (["compare", "BADCOUNT", "--out", "UNDER_FILE"], "not a directory"),
+    (["compare", "BADCOUNT", "--format", "png,gif"], "gif"),
+    (["figures", "--out", "x", "--format", ""], "format"),
     (["demo", "--rig"], "--rig"),
 ]
 

@@ -120,7 +120,14 @@ def test_outputs_pngs_report_and_json(bags: dict[str, Path], tmp_path: Path) -> 
     """Two bags on one set of figures; valid PNGs > 300 px and > 10 kB; report links them;
     compare.json equals the returned document and has no NaN."""
     out = tmp_path / "both"
-    doc = compare_bags([bags["noabs"], bags["q1022"]], out_dir=out)
+    stages: list[str] = []
+    doc = compare_bags([bags["noabs"], bags["q1022"]], out_dir=out, progress=stages.append,
+                       formats=("png", "pdf", "svg"))
+    assert stages == ["reading noabs", "reading q1022", "comparing noabs", "comparing q1022",
+                      "plots", "report"]
+    for name in ("amplitude_vs_u", "growth_rate_vs_u", "boundaries"):
+        assert (out / f"{name}.pdf").read_bytes().startswith(b"%PDF")
+        assert b"<svg" in (out / f"{name}.svg").read_bytes()[:500]
     assert [b["name"] for b in doc["bags"]] == ["noabs", "q1022"]
     for name in ("amplitude", "growth_rate", "boundaries"):
         path = Path(doc["plots"][name])

@@ -87,3 +87,20 @@ def test_wide_bracket_is_judged_against_the_theory_chord(tmp_path: Path) -> None
 def test_chord_zero_without_a_sign_change_is_nan() -> None:
     assert math.isnan(chord_zero(lambda u: u * 0 + 1.0, 1.0, 2.0))
     assert chord_zero(lambda u: u - 1.25, 1.0, 2.0) == pytest.approx(1.25)
+
+
+def test_a_run_without_plateaus_says_so(tmp_path: Path) -> None:
+    """A pure ramp holds no wind long enough for a plateau: every figure says so in text
+    (SVG with real text) instead of drawing empty axes at U = 1."""
+    import matplotlib
+
+    from seesaw_ros.compare.report import compare_bags
+
+    bag = write_rig_bag(tmp_path / "ramp", params=Q1022, variant="full",
+                        profile={"type": "ramp", "u0": 3.0, "u1": 4.0, "duration": 400})
+    with matplotlib.rc_context({"svg.fonttype": "none"}):
+        doc = compare_bags([bag], out_dir=tmp_path / "out", formats=("svg",))
+    assert doc["plateaus"] == [] and doc["bags"][0]["samples"] > 0
+    for path in doc["plots"].values():
+        text = Path(path).read_text(encoding="utf-8")
+        assert "no plateaus in ramp" in text, path

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import json
 import math
 import struct
+import sys
 
 import numpy as np
 import pytest
@@ -35,12 +37,38 @@ PNGS = ("fig2a.png", "fig2b.png", "fig3a.png", "fig3b.png", "fig4.png", "fig5.pn
         "stability_map.png")
 
 
+class Terminal(io.StringIO):
+    """A stderr that says it is a terminal, so the progress line is drawn."""
+
+    def isatty(self) -> bool:
+        return True
+
+
 @pytest.fixture(scope="module")
-def out(tmp_path_factory):
-    """One quick run of the command; every test reads its files."""
+def out(progress_run):
+    """The output directory of that run; every test reads its files."""
+    return progress_run[0]
+
+
+@pytest.fixture(scope="module")
+def progress_run(tmp_path_factory):
+    """One quick run of the command with stderr a terminal: (out dir, stdout, stderr)."""
     d = tmp_path_factory.mktemp("figures")
-    assert main(["figures", "--out", str(d), "--quick"]) == 0
-    return d
+    err, stdout = Terminal(), io.StringIO()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(sys, "stderr", err)
+        mp.setattr(sys, "stdout", stdout)
+        assert main(["figures", "--out", str(d), "--quick"]) == 0
+    return d, stdout.getvalue(), err.getvalue()
+
+
+def test_progress_on_stderr_and_stdout_clean(progress_run):
+    """Every stage is shown on the terminal's stderr; stdout holds only the summary."""
+    _, stdout, stderr = progress_run
+    stages = [d for d in stderr.split("\r") if d]
+    assert stages[0].startswith("figures: [1/10] Fig. 2(a)")
+    assert stages[-1].startswith("figures: [10/10] done") and stderr.endswith("\n")
+    assert stdout.startswith("wrote ") and "\r" not in stdout and "figures: [" not in stdout
 
 
 def rows(path):
