@@ -56,10 +56,12 @@ class Progress:
         self.start = time.monotonic()
         self._drawn = 0.0
         self._width = 0
+        self._last = ""
 
     def __call__(self, what: str) -> None:
         """Stage ``what`` starts."""
         self.count += 1
+        self._last = what
         now = time.monotonic()
         if self.total is not None and self.count >= self.total or now - self._drawn >= MIN_INTERVAL:
             self._draw(what, now)
@@ -79,10 +81,11 @@ class Progress:
         self._width, self._drawn = len(text), now
 
     def close(self, what: str = "done") -> None:
-        """Draw the last state and end the line (nothing if nothing was drawn)."""
+        """Draw the last stage with ``what`` and end the line (nothing if nothing was
+        drawn)."""
         if not self.enabled or not self._width:
             return
-        self._draw(what, time.monotonic())
+        self._draw(f"{self._last}, {what}" if self._last else what, time.monotonic())
         try:
             self.stream.write("\n")
             self.stream.flush()

@@ -67,7 +67,8 @@ def test_progress_on_stderr_and_stdout_clean(progress_run):
     _, stdout, stderr = progress_run
     stages = [d for d in stderr.split("\r") if d]
     assert stages[0].startswith("figures: [1/10] Fig. 2(a)")
-    assert stages[-1].startswith("figures: [10/10] done") and stderr.endswith("\n")
+    assert stages[-1].startswith("figures: [10/10] figures.json, done")
+    assert stderr.endswith("\n")
     assert stdout.startswith("wrote ") and "\r" not in stdout and "figures: [" not in stdout
 
 

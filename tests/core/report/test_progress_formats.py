@@ -27,7 +27,7 @@ def test_progress_draws_stages_on_a_terminal_only() -> None:
     assert text.startswith("\rdemo: [1/2] first (0 s)")
     assert "\rdemo: [2/2] second" in text and text.rstrip(" \n").endswith(" s)")
     assert text.endswith("\n")
-    assert "done" in text.rsplit("\r", 1)[-1]
+    assert text.rsplit("\r", 1)[-1].startswith("demo: [2/2] second, done")
     for stream, quiet in ((io.StringIO(), False), (Terminal(), True)):
         with Progress("demo", 2, stream=stream, quiet=quiet) as p:
             p("first")
@@ -65,3 +65,27 @@ def test_format_and_quiet_options(command: list[str]) -> None:
     args = build_parser().parse_args([*command, "--format", "svg, PDF,svg", "-q"])
     assert args.formats == ("svg", "pdf") and args.quiet
     assert build_parser().parse_args(command).formats == ("png",)
+
+
+def test_bag_export_and_recover_report_progress_on_stderr_only(tmp_path, monkeypatch,
+                                                                capsys) -> None:
+    from pathlib import Path
+
+    from seesaw_ros.cli import main
+
+    bag = str(Path(__file__).resolve().parents[3] / "bags" / "no-absorber")
+    err = Terminal()
+    monkeypatch.setattr("sys.stderr", err)
+    assert main(["bag", "export", bag, "--topic", "state", "--out",
+                 str(tmp_path / "s.csv")]) == 0
+    assert main(["bag", "recover", bag, str(tmp_path / "rec")]) == 0
+    out = capsys.readouterr().out
+    text = err.getvalue()
+    assert "bag export /seesaw_example/state: [" not in text  # no total: no [i/n]
+    assert "message 20/20, done" in text and "bag recover: scanning" in text
+    assert "\r" not in out and out.count("\n") == 2
+    err.seek(0)
+    err.truncate(0)
+    assert main(["bag", "export", bag, "--topic", "state", "--out",
+                 str(tmp_path / "q.csv"), "--quiet"]) == 0
+    assert err.getvalue() == ""
