@@ -63,7 +63,7 @@ from seesaw_ros.theory.linear import (
     stability_intervals,
 )
 from seesaw_ros.theory.optimum import (
-    Optimum, first_instability, grid_then_golden_max, optimal_tuning,
+    Optimum, first_instability, grid_then_bounded_max, optimal_tuning,
 )
 from seesaw_ros.theory.bifurcation_map import StabilityMap, stability_map
 from seesaw_ros.theory.continuation import BranchSet, limit_cycle_branches
@@ -317,7 +317,7 @@ def optimum_projection(p: ModelParameters, *, beta2_grid: np.ndarray,
     """
     rows = []
     for b in beta2_grid:
-        u_best, q_best = grid_then_golden_max(lambda q, b=b: _first_u(_tuned(p, q, b)), *q_range,
+        u_best, q_best = grid_then_bounded_max(lambda q, b=b: _first_u(_tuned(p, q, b)), *q_range,
                                      int(n_q), q_xtol)
         f = first_instability(_tuned(p, q_best, b))
         assert f is not None

@@ -54,7 +54,7 @@ from seesaw_ros.theory.continuation import BranchSet, check_u_range, limit_cycle
 from seesaw_ros.theory.optimum import (
     Optimum,
     first_instability,
-    grid_then_golden_max,
+    grid_then_bounded_max,
     optimal_tuning,
 )
 
@@ -409,7 +409,7 @@ def cliff_distance(p: ModelParameters, *, q_tol: float = Q_TOL, beta2_tol: float
     below the current first instability (a double root of Delta3 below it).
 
     ``n_dir`` directions in the band-scaled plane are searched out to ``s_max`` bands and
-    the nearest refined by golden section; the four axis directions are reported too.
+    the nearest refined by a bounded scalar search; the four axis directions are reported too.
 
     Raises:
         TheoryError: on invalid tolerances.
@@ -437,7 +437,7 @@ def cliff_distance(p: ModelParameters, *, q_tol: float = Q_TOL, beta2_tol: float
     theta = float(thetas[best])
     if math.isfinite(ds[best]):
         step = 2 * math.pi / n_dir
-        _, theta = grid_then_golden_max(lambda t: -min(dist(t), 1e300), theta - step,
+        _, theta = grid_then_bounded_max(lambda t: -min(dist(t), 1e300), theta - step,
                                         theta + step, 5, 1e-4)
     hit = ray(theta)
     for k, h in enumerate(axes):  # an axis direction may beat the refined one
@@ -550,7 +550,7 @@ def robust_tuning(p: ModelParameters, *, q_tol: float = Q_TOL, beta2_tol: float 
     """Tuning (Q, beta2) in the box that maximizes the worst-case first instability over
     its tolerance band (``n_band`` x ``n_band`` grid, corners included).
 
-    The search is the nested grid-then-golden search of
+    The search is the nested grid-then-bounded search of
     :func:`~seesaw_ros.theory.optimum.optimal_tuning` on the worst case instead of U_c.
 
     Raises:
@@ -564,9 +564,9 @@ def robust_tuning(p: ModelParameters, *, q_tol: float = Q_TOL, beta2_tol: float 
         return worst_case(_tuned(p, q, b), q_tol=q_tol, beta2_tol=beta2_tol, n=n_band).value
 
     def best_q(b: float) -> tuple[float, float]:
-        return grid_then_golden_max(lambda q: wc(q, b), *q_range, int(n_q), q_xtol)
+        return grid_then_bounded_max(lambda q: wc(q, b), *q_range, int(n_q), q_xtol)
 
-    _, beta2 = grid_then_golden_max(lambda b: best_q(b)[0], *beta2_range, int(n_beta2),
+    _, beta2 = grid_then_bounded_max(lambda b: best_q(b)[0], *beta2_range, int(n_beta2),
                                     beta2_xtol)
     _, q = best_q(beta2)
     tuned = _tuned(p, q, beta2)
@@ -878,7 +878,7 @@ def safe_wind_optimum(p: ModelParameters, *, q_range: tuple[float, float] = (0.9
     tried first: if its safe wind equals its U_c it is the answer. Otherwise the box grid
     is visited in descending U_c (a bound on the safe wind) and the search stops when the
     next U_c cannot beat the best safe wind found, or after ``max_evaluations``
-    continuations; the best point is then refined by golden section in Q. ``linear`` is the
+    continuations; the best point is then refined by a bounded scalar search in Q. ``linear`` is the
     linear optimum over the same box if already computed.
 
     Raises:
@@ -912,7 +912,7 @@ def safe_wind_optimum(p: ModelParameters, *, q_range: tuple[float, float] = (0.9
         best = max(best, (sw(q, b), q, b))
     _, q0, b0 = best
     step = (q_range[1] - q_range[0]) / (n_q - 1)
-    val, q = grid_then_golden_max(lambda q: sw(q, b0), max(q_range[0], q0 - step),
+    val, q = grid_then_bounded_max(lambda q: sw(q, b0), max(q_range[0], q0 - step),
                                   min(q_range[1], q0 + step), 5, 1e-6)
     if val < best[0]:
         val, q = best[0], q0

@@ -10,9 +10,10 @@ U_c is not smooth. Near its maximum, raising Q makes a small unstable interval (
 appear far below the current first instability, so U_c drops abruptly (for the paper's
 values from about 8.4 to about 5) across a curve in the (Q, beta2) plane; the maximum
 sits on that curve. Along Q (at fixed beta2) U_c still rises up to the drop and falls
-after it, so golden-section search, which only compares values, converges onto the drop. The search is nested:
-golden section in beta2 over the best inner value, golden section in Q inside, each
-started from a coarse grid. It is deterministic.
+after it, so a bounded scalar search (scipy's ``minimize_scalar``, Brent's method) that
+keeps the best point it evaluated converges onto the drop. The search is nested: in beta2
+over the best inner value, in Q inside, each started from a coarse grid. It is
+deterministic.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import brentq
+from scipy.optimize import brentq, minimize_scalar
 
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters
@@ -35,9 +36,6 @@ from seesaw_ros.theory.linear import (
     growth_rate,
     hurwitz_coefficients,
 )
-
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
-
 
 class Optimum(NamedTuple):
     """Best tuning found: first instability ``u`` at (``q``, ``beta2``), mode frequency there."""
@@ -93,35 +91,32 @@ def first_instability(p: ModelParameters, *, u_max: float = math.inf,
     return Boundary(u=float(root), omega=om, omega_sq=om * om, direction=DESTABILIZING)
 
 
-def _golden_max(f: Callable[[float], float], a: float, b: float, xtol: float
-                ) -> tuple[float, float]:
-    """Best (value, x) seen by golden-section search for a maximum of f on [a, b]."""
-    x1, x2 = b - _GOLDEN * (b - a), a + _GOLDEN * (b - a)
-    f1, f2 = f(x1), f(x2)
-    best = max((f1, x1), (f2, x2))
-    while b - a > xtol:
-        if f1 < f2:
-            a, x1, f1 = x1, x2, f2
-            x2 = a + _GOLDEN * (b - a)
-            f2 = f(x2)
-            best = max(best, (f2, x2))
-        else:
-            b, x2, f2 = x2, x1, f1
-            x1 = b - _GOLDEN * (b - a)
-            f1 = f(x1)
-            best = max(best, (f1, x1))
-    return best
+def _bounded_max(f: Callable[[float], float], a: float, b: float, xtol: float
+                 ) -> tuple[float, float]:
+    """Best (value, x) that scipy's bounded Brent search for a maximum of f on [a, b]
+    evaluated (the best seen, not its last iterate: at a drop the last iterate may sit
+    on the low side)."""
+    seen: list[tuple[float, float]] = []
+
+    def negated(x: float) -> float:
+        value = f(float(x))
+        seen.append((value, float(x)))
+        return -value
+
+    minimize_scalar(negated, bounds=(a, b), method="bounded", options={"xatol": xtol})
+    return max(seen)
 
 
-def grid_then_golden_max(f: Callable[[float], float], lo: float, hi: float, n: int,
-                         xtol: float) -> tuple[float, float]:
-    """Best (value, x) of an n-point grid on [lo, hi], refined by golden section around
-    its best cell; at a drop (a cliff) it converges onto the high side."""
+def grid_then_bounded_max(f: Callable[[float], float], lo: float, hi: float, n: int,
+                          xtol: float) -> tuple[float, float]:
+    """Best (value, x) of an n-point grid on [lo, hi], refined by a bounded Brent search
+    (:func:`scipy.optimize.minimize_scalar`) over the best point's two neighbouring cells;
+    at a drop (a cliff) the best point seen is on the high side."""
     xs = np.linspace(lo, hi, n)
     vals = [f(float(x)) for x in xs]
     i = int(np.argmax(vals))
     best = (vals[i], float(xs[i]))
-    refined = _golden_max(f, float(xs[max(i - 1, 0)]), float(xs[min(i + 1, n - 1)]), xtol)
+    refined = _bounded_max(f, float(xs[max(i - 1, 0)]), float(xs[min(i + 1, n - 1)]), xtol)
     return max(best, refined)
 
 
@@ -138,7 +133,7 @@ def optimal_tuning(p: ModelParameters, *, q_range: tuple[float, float] = (0.95, 
                    ) -> Optimum:
     """Tuning (Q, beta2) in the given box that maximizes the first instability U_c.
 
-    Coarse grids of ``n_q`` x ``n_beta2`` points pick the cell; nested golden-section
+    Coarse grids of ``n_q`` x ``n_beta2`` points pick the cell; nested bounded scalar
     searches refine it to ``q_xtol`` and ``beta2_xtol``. At a drop of U_c (see the module
     docstring) the returned point is the best one evaluated, on the high side of the drop
     and within ``q_xtol`` of it; ``u`` there is the supremum to about dU_c/dQ * q_xtol.
@@ -162,10 +157,10 @@ def optimal_tuning(p: ModelParameters, *, q_range: tuple[float, float] = (0.95, 
         return _hurwitz_first_root(dataclasses.replace(p, q=q, beta2=beta2))[0]
 
     def best_q(beta2: float) -> tuple[float, float]:
-        return grid_then_golden_max(lambda q: u_c(q, beta2), *q_range, int(n_q), q_xtol)
+        return grid_then_bounded_max(lambda q: u_c(q, beta2), *q_range, int(n_q), q_xtol)
 
-    _, beta2 = grid_then_golden_max(lambda b: best_q(b)[0], *beta2_range, int(n_beta2),
-                                 beta2_xtol)
+    _, beta2 = grid_then_bounded_max(lambda b: best_q(b)[0], *beta2_range, int(n_beta2),
+                                     beta2_xtol)
     _, q = best_q(beta2)
     tuned = dataclasses.replace(p, q=q, beta2=beta2)
     first = first_instability(tuned)
