@@ -23,6 +23,8 @@ use_fastdds_profile(os.environ)
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # noqa: E402
+from rclpy.clock import Clock as RclpyClock  # noqa: E402
+from rclpy.clock import ClockType  # noqa: E402
 from rclpy.exceptions import ParameterException  # noqa: E402
 from rclpy.executors import (  # noqa: E402
     Executor, ExternalShutdownException, SingleThreadedExecutor,
@@ -95,22 +97,32 @@ def json_message(payload: Any) -> String:
     return String(data=json.dumps(payload, separators=(",", ":"), allow_nan=False))
 
 
-def diagnostic(node: Node, *, level: int, message: str, values: dict[str, Any],
+def diagnostic(node: Node, *, level: bytes, message: str, values: dict[str, Any],
                name: str | None = None) -> DiagnosticArray:
-    """A one-status DiagnosticArray stamped with the node clock."""
+    """A one-status DiagnosticArray stamped with the system (wall) clock.
+
+    Every node stamps its ``/diagnostics`` with the same clock, whatever its
+    ``use_sim_time``: diagnostics are about the processes, and a monitor compares their
+    stamps with its own wall time (sim time jumps thousands of tau a second at
+    ``real_time_factor`` 0, or stands still while the simulator waits). The sim time is
+    in the ``t`` key-value where it matters. ``level`` is ``DiagnosticStatus.OK``,
+    ``WARN`` or ``ERROR``.
+    """
     status = DiagnosticStatus(
-        level=bytes([level]),
+        level=level,
         name=name or f"{node.get_namespace().rstrip('/')}/{node.get_name()}",
         message=message,
         hardware_id="seesaw_ros",
         values=[KeyValue(key=k, value=str(v)) for k, v in values.items()],
     )
     arr = DiagnosticArray(status=[status])
-    arr.header.stamp = node.get_clock().now().to_msg()
+    arr.header.stamp = RclpyClock(clock_type=ClockType.SYSTEM_TIME).now().to_msg()
     return arr
 
 
-OK_LEVEL, WARN_LEVEL, ERROR_LEVEL = 0, 1, 2
+#: The levels of a status (the message's own constants, one byte each).
+OK_LEVEL, WARN_LEVEL, ERROR_LEVEL = (DiagnosticStatus.OK, DiagnosticStatus.WARN,
+                                     DiagnosticStatus.ERROR)
 
 _REJECTED = object()
 

@@ -538,17 +538,23 @@ def test_diagnostics_key_values_are_documented(live: LiveRig) -> None:
               topics.ANALYSIS: section_keys(page, "Analysis key-values"),
               topics.WIND: section_keys(page, "Wind key-values"),
               topics.RECORDER: section_keys(page, "Recorder key-values")}
-    seen: set[str] = set()
+    seen: dict[str, set[str]] = {}
     for arr in live.received["/diagnostics"]:
         for status in arr.status:
             ns, _, node = status.name.rpartition("/")
             if (ns or "/") != live.ns or node not in tables:
                 continue  # another rig's, on the shared absolute topic
-            seen.add(node)
+            keys = seen.setdefault(node, set())
             sent = {f"sent/{t.name}" for t in topics.TOPICS if _publishes(t, node)}
             for kv in status.values:
                 assert kv.key in tables[node] or kv.key in sent, f"{node}: {kv.key!r}"
-    assert seen >= {topics.SIMULATOR, topics.ANALYSIS}
+                keys.add(kv.key)
+            # One clock for every node: the system clock, not sim time (a few thousand tau).
+            assert abs(arr.header.stamp.sec - time.time()) < 3600, (node, arr.header.stamp)
+    assert set(seen) >= {topics.SIMULATOR, topics.ANALYSIS}
+    for node, keys in seen.items():  # and no documented row is stale (but 'sent/<topic>')
+        documented = {k for k in tables[node] if "<" not in k}
+        assert documented <= keys, (node, documented - keys)
 
 
 def test_services_answer_as_documented(live: LiveRig) -> None:
