@@ -192,6 +192,8 @@ def export_state(
                 np.savez(
                     fh, **{c: np.ascontiguousarray(table[:, i]) for i, c in enumerate(columns)}
                 )
+    except BrokenPipeError:
+        raise  # a closed pipe (--out /dev/stdout | head): the CLI ends quietly
     except OSError as exc:
         msg = f"{out}: cannot write export: {exc.strerror}"
         raise BagError(msg) from None
@@ -274,6 +276,8 @@ def export_topic(
                 arrays[c] = np.asarray(values, dtype=dtype)
             with out.open("wb") as fh:
                 np.savez(fh, **arrays)
+    except BrokenPipeError:
+        raise  # a closed pipe (--out /dev/stdout | head): the CLI ends quietly
     except OSError as exc:
         msg = f"{out}: cannot write export: {exc.strerror}"
         raise BagError(msg) from None

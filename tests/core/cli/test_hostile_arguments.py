@@ -282,14 +282,17 @@ def test_hostile_arguments_in_real_processes(files, tmp_path):
         assert out == "", (words, out)
 
 
-def test_closed_stdout_ends_quietly():
-    """``seesaw-rig bag info BAG | head -1``: writing into a closed pipe is no traceback."""
+@pytest.mark.parametrize("words", [
+    ["bag", "info", str(EXAMPLE_BAG)],
+    ["bag", "export", str(EXAMPLE_BAG), "--topic", "state", "--out", "/dev/stdout"]])
+def test_closed_stdout_ends_quietly(words):
+    """``seesaw-rig bag info BAG | head -1``: writing into a closed pipe is no traceback,
+    also through a file path (``--out /dev/stdout``)."""
     read, write = os.pipe()
     os.close(read)
     try:
-        r = subprocess.run([sys.executable, "-m", "seesaw_ros.cli", "bag", "info",
-                            str(EXAMPLE_BAG)], stdout=write, stderr=subprocess.PIPE,
-                           text=True, timeout=120, check=False)
+        r = subprocess.run([sys.executable, "-m", "seesaw_ros.cli", *words], stdout=write,
+                           stderr=subprocess.PIPE, text=True, timeout=120, check=False)
     finally:
         os.close(write)
     assert r.returncode == 0, r.stderr
