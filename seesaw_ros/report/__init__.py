@@ -1,6 +1,9 @@
 """Reports: the paper's figures regenerated from the theory and the rig, and comparisons.
 
-- :mod:`~seesaw_ros.report.figures`: data and plots of the paper's Figures 2-5;
+- :mod:`~seesaw_ros.report.figures`: the paper's Figures 2-5 written at once
+  (:func:`~seesaw_ros.report.figures.write_figures`), from the data of
+  :mod:`~seesaw_ros.report.figure_data` and the plots of
+  :mod:`~seesaw_ros.report.figure_plots`, in the tables of :mod:`~seesaw_ros.report.tables`;
 - :mod:`~seesaw_ros.report.plotting`: the shared headless (Agg) plot style.
 """
 
