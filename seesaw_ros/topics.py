@@ -116,10 +116,11 @@ def recorded_topics(names: Sequence[str] | None = None, *, regex: str = "",
         raise ParameterError(msg) from None
     excluded = set(exclude)
     specs = []
-    for name in names:
+    for name in [*names, *sorted(excluded)]:  # an unknown excluded name is no silent no-op
         if name not in known:
             msg = f"topic {name!r} is not a rig topic (known: {', '.join(sorted(known))})"
             raise ParameterError(msg)
+    for name in names:
         if name in excluded or (pattern is not None and not pattern.search(name)):
             continue
         specs.append(known[name])

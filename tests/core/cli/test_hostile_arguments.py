@@ -151,6 +151,7 @@ CASES = [
     (["record", "x", "-x", "["], "exclude-regex"),
     (["record", "x", "-x", "."], "no topic left"),
     (["record", "x", "-b", "-1"], "max-bag-size"),
+    (["record", "x", "--exclude-topics", "no_such_topic"], "no_such_topic"),
     (["play", "BADCOUNT", "-r", "nan"], "rate"),
     # replay
     (["replay", "BADCOUNT", "--namespace", "bad ns"], "namespace"),
