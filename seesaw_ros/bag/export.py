@@ -21,6 +21,7 @@ import numpy as np
 
 from seesaw_ros.bag.reader import Bag, BagMessage, open_bag
 from seesaw_ros.errors import BagError
+from seesaw_ros.progress import Report, silent
 
 STATE_MSGTYPE = "std_msgs/msg/Float64MultiArray"
 STATE_COLUMNS = ("t", "psi", "dpsi", "w", "dw", "u")
@@ -102,6 +103,12 @@ def last_sample_time(cdr: bytes | bytearray | memoryview) -> float | None:
         The time of row n - 1 (column 0), or None for an empty block, one that is not
         little-endian CDR, or one whose layout or length does not fit its data.
     """
+    return sample_time(cdr, last=True)
+
+
+def sample_time(cdr: bytes | bytearray | memoryview, *, last: bool) -> float | None:
+    """t of the first (or ``last``) sample of a serialized state block; see
+    :func:`last_sample_time`."""
     buf = memoryview(cdr)
     if len(buf) < 8 or buf[0] != 0 or buf[1] != 1:  # CDR_LE encapsulation
         return None
@@ -126,10 +133,11 @@ def last_sample_time(cdr: bytes | bytearray | memoryview) -> float | None:
         n, k = (sizes[0], sizes[1]) if len(sizes) == 2 else (0, 0)
         if n == 0 or k == 0 or offset + n * k > count or pos + 8 * count > len(buf):
             return None
-        (t,) = struct.unpack_from("<d", buf, pos + 8 * (offset + (n - 1) * k))
+        row = n - 1 if last else 0
+        (t,) = struct.unpack_from("<d", buf, pos + 8 * (offset + row * k))
     except struct.error:
         return None
-    return t
+    return float(t)
 
 
 def _write_csv(out: Path, columns: tuple[str, ...], table: np.ndarray) -> None:
@@ -144,6 +152,7 @@ def export_state(
     *,
     out: Path | str,
     fmt: str = "csv",
+    progress: Report = silent,
 ) -> ExportResult:
     """Concatenate the state blocks of `topic` into named columns in a CSV or NPZ file.
 
@@ -162,7 +171,9 @@ def export_state(
     blocks: list[np.ndarray] = []
     columns: tuple[str, ...] | None = None
     with open_bag(path) as bag:
+        total = bag.topics[topic].message_count if topic in bag.topics else 0
         for index, message in enumerate(_topic_messages(bag, topic, STATE_MSGTYPE)):
+            progress(f"message {index + 1}/{total}")
             where = f"{bag.path}: {topic} message {index} at {message.timestamp_ns} ns"
             names, block = state_block(bag.deserialize(message), where=where)
             if columns is None:
@@ -181,6 +192,8 @@ def export_state(
                 np.savez(
                     fh, **{c: np.ascontiguousarray(table[:, i]) for i, c in enumerate(columns)}
                 )
+    except BrokenPipeError:
+        raise  # a closed pipe (--out /dev/stdout | head): the CLI ends quietly
     except OSError as exc:
         msg = f"{out}: cannot write export: {exc.strerror}"
         raise BagError(msg) from None
@@ -220,6 +233,7 @@ def export_topic(
     *,
     out: Path | str,
     fmt: str = "csv",
+    progress: Report = silent,
 ) -> ExportResult:
     """Write `topic` as ``timestamp_ns`` plus flattened fields, one row per message.
 
@@ -236,7 +250,9 @@ def export_topic(
     rows: list[dict[str, Any]] = []
     columns: dict[str, None] = {"timestamp_ns": None}
     with open_bag(path) as bag:
-        for message in _topic_messages(bag, topic, None):
+        total = bag.topics[topic].message_count if topic in bag.topics else 0
+        for index, message in enumerate(_topic_messages(bag, topic, None)):
+            progress(f"message {index + 1}/{total}")
             row = {"timestamp_ns": message.timestamp_ns, **flatten(bag.deserialize(message))}
             columns.update(dict.fromkeys(row))
             rows.append(row)
@@ -260,6 +276,8 @@ def export_topic(
                 arrays[c] = np.asarray(values, dtype=dtype)
             with out.open("wb") as fh:
                 np.savez(fh, **arrays)
+    except BrokenPipeError:
+        raise  # a closed pipe (--out /dev/stdout | head): the CLI ends quietly
     except OSError as exc:
         msg = f"{out}: cannot write export: {exc.strerror}"
         raise BagError(msg) from None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import shlex
 import shutil
 import sys
@@ -13,14 +14,22 @@ from typing import Any, NamedTuple
 
 from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
+from seesaw_ros.bag.recovery import RecoveryReport
 from seesaw_ros.cli.options import (
-    check_bag_output, non_empty, non_negative_float, number, ros_namespace, timeout_seconds,
+    RenamedOption,
+    add_quiet_argument,
+    check_bag_output,
+    non_empty,
+    non_negative_float,
+    number,
+    ros_namespace,
+    timeout_seconds,
     writable_location,
 )
-from seesaw_ros.bag.recovery import RecoveryReport
 from seesaw_ros.compare.load import recorded_setup
 from seesaw_ros.errors import BagError, ExperimentError, ParameterError
 from seesaw_ros.launcher import Rig, StopSignals, exit_text, supervise
+from seesaw_ros.progress import Progress, Report, silent
 from seesaw_ros.topics import parse_remaps, recorded_topics
 
 
@@ -54,37 +63,55 @@ CHILD_STOP_TIMEOUT = 30.0
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the sub-commands."""
-    rec = sub.add_parser("record", help="record the rig's topics to a bag (foreground)")
-    rec.add_argument("output", help="bag directory to create")
+    rec = sub.add_parser("record", help="record the rig's topics to a bag (foreground)",
+                         description="Record the rig's topics; the flags of ros2 bag record "
+                                     "work as well (-o, -s, -e, -x, -b, -d, "
+                                     "--compression-mode/--compression-format).")
+    rec.add_argument("output", nargs="?", help="bag directory to create (or -o)")
+    rec.add_argument("-o", "--output", dest="output_option", metavar="DIR",
+                     help="bag directory to create (default: rosbag2_YYYY_MM_DD-HH_MM_SS)")
     rec.add_argument("--namespace", default="/", type=ros_namespace,
                      help="namespace of the rig to record")
-    rec.add_argument("--storage", choices=("mcap", "sqlite3"), default="mcap")
-    rec.add_argument("--version", type=int, choices=(8, 9), default=9,
+    rec.add_argument("-s", "--storage", choices=("mcap", "sqlite3"), default="mcap",
+                     help="storage id (default: %(default)s)")
+    rec.add_argument("--bag-version", type=int, choices=(8, 9), default=9,
                      help="rosbag2 metadata version (default: %(default)s)")
-    rec.add_argument("--compression", choices=("", "zstd"), default="")
+    rec.add_argument("--version", action=RenamedOption, new="--bag-version", nargs="?",
+                     help=argparse.SUPPRESS)
+    rec.add_argument("--compression", choices=("", "zstd"), default="",
+                     help="zstd: MCAP chunk compression, or per message for sqlite3")
+    rec.add_argument("--compression-mode", choices=("none", "message", "file"),
+                     default="none", help="as ros2 bag: message (file is not supported)")
+    rec.add_argument("--compression-format", choices=("zstd",), help="as ros2 bag")
     rec.add_argument("--topics", nargs="+", help="rig topics to record (default: all)")
-    rec.add_argument("--regex", default="", help="record only topics matching this regex")
-    rec.add_argument("--exclude", nargs="+", default=[], help="rig topics not to record")
-    rec.add_argument("--split-max-bytes", type=number(low=0, high=2**62, integer=True),
-                     default=0, help="0: no split")
-    rec.add_argument("--split-max-duration", type=non_negative_float, default=0.0,
-                     help="tau of sim time per file; 0: no split")
+    rec.add_argument("-e", "--regex", default="", help="record only topics matching this regex")
+    rec.add_argument("--exclude", "--exclude-topics", dest="exclude", nargs="+", default=[],
+                     metavar="TOPIC", help="rig topics not to record")
+    rec.add_argument("-x", "--exclude-regex", default="", metavar="REGEX",
+                     help="do not record topics matching this regex")
+    rec.add_argument("-b", "--max-bag-size", "--split-max-bytes", dest="split_max_bytes",
+                     type=number(low=0, high=2**62, integer=True), default=0, metavar="BYTES",
+                     help="split the bag into files of this size; 0: no split")
+    rec.add_argument("-d", "--max-bag-duration", "--split-max-duration",
+                     dest="split_max_duration", type=non_negative_float, default=0.0,
+                     metavar="TAU", help="tau of sim time per file; 0: no split")
     rec.add_argument("--overwrite", action="store_true", help="replace an existing bag")
     rec.add_argument("--network", action="store_true",
                      help="allow DDS discovery beyond localhost")
     rec.set_defaults(func=cmd_record)
 
-    rep = sub.add_parser("replay", help="play a bag back onto the graph, with /clock")
+    rep = sub.add_parser("replay", aliases=["play"],
+                         help="play a bag back onto the graph, with /clock (alias: play)")
     rep.add_argument("bag", type=non_empty)
     rep.add_argument("--namespace", default="/", type=ros_namespace,
                      help="namespace to replay into")
-    rep.add_argument("--rate", type=non_negative_float, default=1.0,
+    rep.add_argument("-r", "--rate", type=non_negative_float, default=1.0,
                      help="speed factor; 0: as fast as possible")
     rep.add_argument("--topics", nargs="+", help="recorded topics to replay (default: all)")
-    rep.add_argument("--remap", nargs="+", default=[], metavar="OLD:=NEW")
+    rep.add_argument("-m", "--remap", nargs="+", default=[], metavar="OLD:=NEW")
     rep.add_argument("--start-offset", type=non_negative_float, default=0.0,
                      help="tau to skip at the start")
-    rep.add_argument("--loop", action="store_true")
+    rep.add_argument("-l", "--loop", action="store_true")
     rep.add_argument("--progress", type=number(low=0.0, high=86400.0), default=1.0,
                      metavar="SECONDS",
                      help="print tau, %% of the bag and messages sent every SECONDS of wall "
@@ -96,6 +123,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     kinds = bag.add_subparsers(dest="bag_command", required=True, metavar="ACTION")
     info = kinds.add_parser("info", help="topics, counts, time range, custom metadata")
     info.add_argument("bag", type=non_empty)
+    info.add_argument("-t", "--topic-name", action="store_true",
+                      help="print the topic names only, one a line")
+    info.add_argument("-v", "--verbose", action="store_true",
+                      help="also each topic's first and last stamp and its bytes")
     info.set_defaults(func=cmd_info)
     exp = kinds.add_parser("export", help="write one topic to CSV or NPZ")
     exp.add_argument("bag", type=non_empty)
@@ -103,11 +134,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                      help="topic, recorded name or relative to the recording namespace")
     exp.add_argument("--format", choices=("csv", "npz"), default="csv")
     exp.add_argument("--out", required=True)
+    add_quiet_argument(exp)
     exp.set_defaults(func=cmd_export)
     rcv = kinds.add_parser("recover", help="salvage a bag left by a killed recorder")
     rcv.add_argument("broken", type=non_empty)
     rcv.add_argument("out")
     rcv.add_argument("--overwrite", action="store_true")
+    add_quiet_argument(rcv)
     rcv.set_defaults(func=cmd_recover)
     mk = kinds.add_parser("make-examples",
                           help="record the example bags with the live rig (MCAP + zstd)")
@@ -116,6 +149,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                     help="record only these examples")
     mk.add_argument("--timeout", type=timeout_seconds, default=300.0,
                     help="wall seconds allowed per experiment (default: %(default)s)")
+    add_quiet_argument(mk)
     mk.set_defaults(func=cmd_make_examples)
 
 
@@ -141,30 +175,87 @@ def _run_node(name: str, params: dict[str, object], *, namespace: str, network: 
     return code
 
 
+def record_compression(args: argparse.Namespace) -> str:
+    """The recorder's ``compression`` ('' or 'zstd') from ``--compression`` or the ros2 bag
+    pair ``--compression-mode``/``--compression-format``."""
+    mode, fmt = args.compression_mode, args.compression_format
+    if mode == "none" and fmt:
+        msg = (f"--compression-format {fmt} needs a --compression-mode; "
+               "add --compression-mode message")
+        raise ParameterError(msg)
+    if mode == "file":
+        msg = ("--compression-mode file is not supported; use --compression-mode message "
+               "(zstd chunks in MCAP, per message in sqlite3)")
+        raise ParameterError(msg)
+    if mode == "message" and not fmt:
+        msg = "--compression-mode message needs --compression-format zstd"
+        raise ParameterError(msg)
+    if mode == "message" and args.compression == "":
+        return str(fmt)
+    return str(args.compression)
+
+
+def record_output(args: argparse.Namespace) -> str:
+    """The bag directory: the positional, or ``-o``, or ros2 bag's default name."""
+    if args.output is not None and args.output_option is not None:
+        msg = (f"give the bag directory once: {args.output!r} or -o {args.output_option!r}, "
+               "not both")
+        raise ParameterError(msg)
+    chosen = args.output if args.output is not None else args.output_option
+    return chosen if chosen is not None else time.strftime("rosbag2_%Y_%m_%d-%H_%M_%S")
+
+
 def cmd_record(args: argparse.Namespace) -> int:
     """Run the recorder node in the foreground until Ctrl-C."""
+    params = record_parameters(args)
+    return _run_node("recorder", params, namespace=args.namespace, network=args.network)
+
+
+def record_parameters(args: argparse.Namespace) -> dict[str, object]:
+    """The recorder's ROS parameters for the ``record`` arguments, every one checked."""
+    output = record_output(args)
+    compression = record_compression(args)
     try:
-        recorded_topics(args.topics, regex=args.regex, exclude=args.exclude)
+        exclude = list(args.exclude) + excluded_by_regex(args.exclude_regex)
+    except ParameterError as exc:
+        msg = f"--exclude-regex: {exc}"
+        raise ParameterError(msg) from None
+    try:
+        recorded_topics(args.topics, regex=args.regex, exclude=exclude)
     except ParameterError as exc:
         # Only a bad pattern is the regex's fault; "no topic left" names every selector.
         flag = "--regex" if str(exc).startswith("parameter 'regex'") else "--topics/--exclude"
         msg = f"{flag}: {exc}"
         raise ParameterError(msg) from None
-    check_bag_output(args.output, what="output", overwrite=args.overwrite)
+    check_bag_output(output, what="output", overwrite=args.overwrite)
     params: dict[str, object] = {
-        "output": args.output, "storage": args.storage, "version": args.version,
+        "output": output, "storage": args.storage, "version": args.bag_version,
         "split_max_bytes": args.split_max_bytes,
         "split_max_duration": float(args.split_max_duration), "overwrite": args.overwrite,
     }
-    if args.compression:
-        params["compression"] = args.compression
+    if compression:
+        params["compression"] = compression
     if args.regex:
         params["regex"] = args.regex
     if args.topics:
         params["topics"] = args.topics
-    if args.exclude:
-        params["exclude"] = args.exclude
-    return _run_node("recorder", params, namespace=args.namespace, network=args.network)
+    if exclude:
+        params["exclude"] = sorted(set(exclude))
+    return params
+
+
+def excluded_by_regex(regex: str) -> list[str]:
+    """The rig topics (names relative to the namespace) that ``regex`` matches anywhere."""
+    from seesaw_ros.topics import TOPICS
+
+    if not regex:
+        return []
+    try:
+        pattern = re.compile(regex)
+    except re.error as exc:
+        msg = f"{regex!r} is not a regular expression: {exc}"
+        raise ParameterError(msg) from None
+    return [t.name for t in TOPICS if pattern.search(t.name)]
 
 
 def replay_parameters(bag: str, *, rate: float = 1.0, topics: list[str] | None = None,
@@ -200,8 +291,13 @@ def cmd_replay(args: argparse.Namespace) -> int:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    """Print the bag summary, then the recorded experiment and analysis results."""
-    print(bag_info(args.bag).format())
+    """Print the bag summary, then the recorded experiment and analysis results
+    (``-t``: the topic names only)."""
+    info = bag_info(args.bag)
+    if args.topic_name:
+        print(info.topic_names())
+        return 0
+    print(info.format(verbose=args.verbose))
     print(experiment_summary(args.bag))
     return 0
 
@@ -295,10 +391,10 @@ def cmd_export(args: argparse.Namespace) -> int:
         raise BagError(msg)
     writable_location(args.out, what="--out", probe=True)
     name, msgtype = resolve_topic(args.bag, args.topic)
-    if name.rsplit("/", 1)[-1] == "state" and msgtype == "std_msgs/msg/Float64MultiArray":
-        result = export_state(args.bag, name, out=args.out, fmt=args.format)
-    else:
-        result = export_topic(args.bag, name, out=args.out, fmt=args.format)
+    export = (export_state if name.rsplit("/", 1)[-1] == "state"
+              and msgtype == "std_msgs/msg/Float64MultiArray" else export_topic)
+    with Progress(f"bag export {name}", quiet=args.quiet) as progress:
+        result = export(args.bag, name, out=args.out, fmt=args.format, progress=progress)
     print(f"{result.path}: {result.rows} rows x {len(result.columns)} columns "
           f"from {result.messages} messages of {name}")
     return 0
@@ -307,7 +403,9 @@ def cmd_export(args: argparse.Namespace) -> int:
 def cmd_recover(args: argparse.Namespace) -> int:
     """Recover a broken bag into a new one."""
     check_bag_output(args.out, what="out", overwrite=args.overwrite)
-    report = recover_bag(args.broken, args.out, overwrite=args.overwrite)
+    with Progress("bag recover", quiet=args.quiet) as progress:
+        progress(f"scanning {args.broken}")
+        report = recover_bag(args.broken, args.out, overwrite=args.overwrite)
     print(f"{report.out_path}: recovered {report.message_count} messages "
           f"({', '.join(f'{k}: {v}' for k, v in sorted(report.counts.items()))})",
           file=sys.stdout)
@@ -341,7 +439,8 @@ def recovery_notes(report: RecoveryReport) -> list[str]:
     return lines
 
 
-def record_example(example: ExampleBag, out: Path, *, command: str, timeout: float) -> Path:
+def record_example(example: ExampleBag, out: Path, *, command: str, timeout: float,
+                   progress: Report = silent) -> Path:
     """Run recorder, simulator, wind and analysis; record `example` into ``out/<name>``.
 
     Raises:
@@ -361,6 +460,7 @@ def record_example(example: ExampleBag, out: Path, *, command: str, timeout: flo
                                        "command_line": command},
                           "simulator": example.simulator},
               log_dir=log_dir)
+    progress(f"{example.name}: starting the rig")
     rig.start()
     try:
         with RigClient(EXAMPLE_NAMESPACE) as c:
@@ -372,8 +472,13 @@ def record_example(example: ExampleBag, out: Path, *, command: str, timeout: flo
             if not answer.get("accepted"):
                 msg = f"{example.name}: the wind node refused the experiment: {answer}"
                 raise ExperimentError(msg)
+            def level(ev: dict) -> None:
+                if ev.get("event") == "level":
+                    progress(f"{example.name}: level {ev['index'] + 1}/{ev['levels']}, "
+                             f"U = {ev['u']:g}")
+
             try:
-                c.wait_finished(timeout=timeout, command_id=answer["id"])
+                c.wait_finished(timeout=timeout, command_id=answer["id"], on_progress=level)
             except RigClientError as exc:
                 msg = f"{example.name}: {exc}"
                 raise ExperimentError(msg) from None
@@ -399,8 +504,9 @@ def cmd_make_examples(args: argparse.Namespace) -> int:
         if args.only and example.name not in args.only:
             continue
         t0 = time.monotonic()
-        bag = record_example(example, out, command=f"{command} (seesaw_ros {__version__})",
-                             timeout=args.timeout)
+        with Progress("bag make-examples", quiet=args.quiet) as progress:
+            bag = record_example(example, out, command=f"{command} (seesaw_ros {__version__})",
+                                 timeout=args.timeout, progress=progress)
         info = bag_info(bag)
         print(f"{bag}: {info.size_bytes / 1e6:.2f} MB, {info.message_count} messages, "
               f"{info.duration_ns / 1e9:g} tau, recorded in {time.monotonic() - t0:.1f} s")

@@ -143,6 +143,16 @@ CASES = [
     (["record", "x", "--topics", "no_such_topic"], "no_such_topic"),
     (["record", "x", "--namespace", "bad ns"], "namespace"),
     (["record", "x", "--storage", "zip"], "storage"),
+    (["record", "x", "--version", "8"], "--bag-version"),
+    (["record", "x", "--compression-mode", "file"], "not supported"),
+    (["record", "x", "--compression-format", "zstd"], "--compression-mode"),
+    (["record", "x", "--compression-mode", "message"], "--compression-format"),
+    (["record", "a", "-o", "b"], "once"),
+    (["record", "x", "-x", "["], "exclude-regex"),
+    (["record", "x", "-x", "."], "no topic left"),
+    (["record", "x", "-b", "-1"], "max-bag-size"),
+    (["record", "x", "--exclude-topics", "no_such_topic"], "no_such_topic"),
+    (["play", "BADCOUNT", "-r", "nan"], "rate"),
     # replay
     (["replay", "BADCOUNT", "--namespace", "bad ns"], "namespace"),
     *[(["replay", "BADCOUNT", "--rate", v], "rate") for v in NUMBERS],
@@ -190,6 +200,8 @@ CASES = [
     (["compare", "FIFO"], "not a bag"),
     (["compare", "BIN"], "not a storage file"),
     (["compare", "BADCOUNT", "--out", "UNDER_FILE"], "not a directory"),
+    (["compare", "BADCOUNT", "--format", "png,gif"], "gif"),
+    (["figures", "--out", "x", "--format", ""], "format"),
     (["demo", "--rig"], "--rig"),
 ]
 
@@ -271,14 +283,17 @@ def test_hostile_arguments_in_real_processes(files, tmp_path):
         assert out == "", (words, out)
 
 
-def test_closed_stdout_ends_quietly():
-    """``seesaw-rig bag info BAG | head -1``: writing into a closed pipe is no traceback."""
+@pytest.mark.parametrize("words", [
+    ["bag", "info", str(EXAMPLE_BAG)],
+    ["bag", "export", str(EXAMPLE_BAG), "--topic", "state", "--out", "/dev/stdout"]])
+def test_closed_stdout_ends_quietly(words):
+    """``seesaw-rig bag info BAG | head -1``: writing into a closed pipe is no traceback,
+    also through a file path (``--out /dev/stdout``)."""
     read, write = os.pipe()
     os.close(read)
     try:
-        r = subprocess.run([sys.executable, "-m", "seesaw_ros.cli", "bag", "info",
-                            str(EXAMPLE_BAG)], stdout=write, stderr=subprocess.PIPE,
-                           text=True, timeout=120, check=False)
+        r = subprocess.run([sys.executable, "-m", "seesaw_ros.cli", *words], stdout=write,
+                           stderr=subprocess.PIPE, text=True, timeout=120, check=False)
     finally:
         os.close(write)
     assert r.returncode == 0, r.stderr
