@@ -48,6 +48,8 @@ STATE_COLUMNS = ("t", "psi", "dpsi", "w", "dw", "u")
 STATE_LABELS = ("samples", ",".join(STATE_COLUMNS))
 #: Column order of an analysis estimate (std_msgs/Float64MultiArray, one row).
 ESTIMATE_COLUMNS = ("t", "u", "amplitude", "frequency", "growth_rate", "state")
+#: ``layout.dim[0].label`` of an estimate (bags before it have an empty layout).
+ESTIMATE_LABEL = ",".join(ESTIMATE_COLUMNS)
 
 SIMULATOR, WIND, ANALYSIS = "seesaw_simulator", "seesaw_wind", "seesaw_analysis"
 RECORDER = "seesaw_recorder"

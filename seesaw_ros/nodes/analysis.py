@@ -18,7 +18,7 @@ from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.nodes.common import (
-    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, json_message, run_node,
+    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, estimate_message, json_message, run_node,
     state_samples, topic_qos, use_sim_time,
 )
 
@@ -88,10 +88,8 @@ class AnalysisNode(Node):
         if not len(s):
             return
         lt = self.analyzer.latest
-        est = Float64MultiArray()
-        est.data = [float(s[-1, 0]), float(s[-1, 5]), lt.amplitude, lt.frequency,
-                    lt.growth_rate, float(STATE_CODES[lt.state])]
-        self.pub_est.publish(est)
+        self.pub_est.publish(estimate_message((s[-1, 0], s[-1, 5], lt.amplitude, lt.frequency,
+                                               lt.growth_rate, STATE_CODES[lt.state])))
         self.sent["analysis/estimate"] += 1
         if self.analyzer.state != self._last_state:
             self._last_state = self.analyzer.state

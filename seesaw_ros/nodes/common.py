@@ -37,7 +37,13 @@ from rclpy.qos import (  # noqa: E402
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String  # noqa: E402
 
 from seesaw_ros.errors import SeesawError  # noqa: E402
-from seesaw_ros.topics import STATE_LABELS, QosSpec, topic  # noqa: E402
+from seesaw_ros.topics import (  # noqa: E402
+    ESTIMATE_COLUMNS,
+    ESTIMATE_LABEL,
+    STATE_LABELS,
+    QosSpec,
+    topic,
+)
 from seesaw_ros.validate import clock_seconds, json_object, state_rows  # noqa: E402
 
 
@@ -69,6 +75,15 @@ def state_message(samples: np.ndarray) -> Float64MultiArray:
     data = array.array("d")
     data.frombytes(np.ascontiguousarray(samples, dtype=np.float64).tobytes())
     msg.data = data
+    return msg
+
+
+def estimate_message(values: Sequence[float]) -> Float64MultiArray:
+    """An analysis estimate: one row of ESTIMATE_COLUMNS, its columns named in the layout."""
+    m = len(ESTIMATE_COLUMNS)
+    msg = Float64MultiArray()
+    msg.layout.dim = [MultiArrayDimension(label=ESTIMATE_LABEL, size=m, stride=m)]
+    msg.data = [float(v) for v in values]
     return msg
 
 

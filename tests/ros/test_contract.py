@@ -507,7 +507,7 @@ def test_json_payloads_use_documented_keys(live: LiveRig) -> None:
 
 def test_numeric_payloads_have_the_documented_layout(live: LiveRig) -> None:
     """State blocks: labelled (samples, 6) layout, contiguous, an empty end marker; estimates
-    are 6-value rows; joint states name psi and w."""
+    are 6-value rows with their columns named; joint states name psi and w."""
     period = 1.0 / live.received["simulator/status"][-1]["sample_rate"]
     blocks = [m for m in live.received["state"] if m.layout.dim[0].size]
     assert len(blocks) > 1
@@ -524,6 +524,8 @@ def test_numeric_payloads_have_the_documented_layout(live: LiveRig) -> None:
     # One end-of-schedule marker per experiment that reached its end (both did).
     assert sum(m.layout.dim[0].size == 0 for m in live.received["state"]) == 2
     for m in live.received["analysis/estimate"]:
+        assert [(d.label, d.size, d.stride) for d in m.layout.dim] == [
+            (topics.ESTIMATE_LABEL, 6, 6)]
         assert len(m.data) == len(topics.ESTIMATE_COLUMNS)
         assert m.data[5] in range(6)
     for m in live.received["joint_states"]:
