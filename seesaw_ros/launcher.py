@@ -32,6 +32,7 @@ NODES = {
     "replay": "seesaw_ros.nodes.replay",
     "analysis": "seesaw_ros.nodes.analysis",
     "wind": "seesaw_ros.nodes.wind",
+    "live_view": "seesaw_ros.nodes.live_view",
     "simulator": "seesaw_ros.nodes.simulator",
 }
 DEFAULT_NODES = ("simulator", "wind", "analysis")
@@ -210,7 +211,8 @@ class Rig:
 
     def _consumers(self, order: Sequence[str]) -> dict[str, int]:
         """How many of the nodes started here subscribe to 'state' and 'wind/applied'."""
-        counts = {"state": int("analysis" in order) + self.extra_state_subscribers,
+        counts = {"state": int("analysis" in order) + int("live_view" in order)
+                  + self.extra_state_subscribers,
                   "wind/applied": int("wind" in order)}
         if "recorder" in order and "simulator" in order:
             rec = self.parameters.get("recorder") or {}

@@ -79,6 +79,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     up.add_argument("--network", action="store_true",
                     help="allow DDS discovery beyond localhost (default: localhost only)")
     up.add_argument("--log-dir", help="write node output to DIR/<node>.log")
+    up.add_argument("--foxglove", action="store_true",
+                    help="also stream the rig to the Foxglove app (live_view node; WebSocket "
+                         "on 127.0.0.1 unless --network)")
+    up.add_argument("--port", type=number(low=0, high=65535, integer=True), default=8765,
+                    help="port of the --foxglove WebSocket server (default: %(default)s)")
     up.set_defaults(func=cmd_up)
 
     wind = sub.add_parser("wind", help="send a wind experiment to a running rig")
@@ -212,6 +217,11 @@ def cmd_up(args: argparse.Namespace) -> int:
         check_bag_output(args.record, what="--record", overwrite=False)
         nodes.append("recorder")
         parameters["recorder"] = {"output": args.record}
+    if args.foxglove:
+        if "live_view" not in nodes:
+            nodes.append("live_view")
+        parameters["live_view"] = {"host": "0.0.0.0" if args.network else "127.0.0.1",
+                                   "port": args.port}
     if args.log_dir is not None:
         writable_location(args.log_dir, what="--log-dir", create=True, directory=True)
     if args.params_file:
@@ -228,6 +238,10 @@ def cmd_up(args: argparse.Namespace) -> int:
                   f"{env.get('ROS_DOMAIN_ID', '0')}, discovery "
                   f"{env['ROS_AUTOMATIC_DISCOVERY_RANGE']}): "
                   + ", ".join(f"{n}[{p.pid}]" for n, p in rig.procs.items()), flush=True)
+            if args.foxglove:
+                host = parameters["live_view"]["host"]
+                print(f"Foxglove: open ws://{host}:{args.port} in the Foxglove app "
+                      "(layout: seesaw_ros/foxglove_layout.json)", flush=True)
             dead = supervise(rig, stop, poll=0.2)
             if dead:
                 print("node(s) exited:\n  " + (rig.describe_exits(dead) or ", ".join(
