@@ -1,93 +1,119 @@
-"""MCAP files written chunk by chunk, and a sequential reader that survives truncation.
+"""MCAP storage files written with the ``mcap`` package, and a sequential reader that
+survives truncation and damage.
 
 Layout of a file written here (MCAP spec v0, ``ros2`` profile)::
 
     magic, Header, Metadata('seesaw_ros.recording'),
     Schema/Channel records (outside chunks, written when a topic is added),
     Chunk, MessageIndex..., Chunk, MessageIndex..., ...
-    Metadata('rosbag2'), DataEnd, summary (Schemas, Channels, ChunkIndexes,
-    MetadataIndexes, Statistics, SummaryOffsets), Footer, magic
+    Metadata('rosbag2'), DataEnd, summary (Schemas, Channels, Statistics, ChunkIndexes,
+    MetadataIndexes, SummaryOffsets), Footer, magic
 
-Each flush turns the pending messages into one complete Chunk record plus its
-MessageIndex records and hands them to the OS in one write. A process killed
-at any instant therefore leaves a file whose prefix is a run of complete records
-followed by at most one partial record; `McapScanner` walks that prefix and
-skips a record that is incomplete, fails its CRC, or is not MCAP, and goes on at the
-next sound one.
+`McapFileWriter` puts ``mcap.writer.Writer`` behind the bag writer's storage-file
+protocol. Chunks end on the bag writer's schedule, not the library's size rule: each
+flush turns the pending messages into one complete Chunk record plus its MessageIndex
+records and hands them to the OS. A process killed at any instant therefore leaves a
+file whose prefix is a run of complete records followed by at most one partial record.
+
+`McapScanner` reads that prefix record by record with ``mcap.stream_reader.StreamReader``
+(and the library's chunk decoder, CRC checked); a record that is incomplete, fails its
+CRC, or is not MCAP is skipped, and the scan resynchronizes at the next sound record
+(which no library here does).
 """
 
 from __future__ import annotations
 
+import io
 import mmap
 import os
 import re
 import struct
-import zlib
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import BinaryIO, NamedTuple
+from typing import Any, BinaryIO, NamedTuple
 
-from seesaw_ros.bag.codec import zstd_compressor, zstd_decompress
+from mcap.data_stream import RecordBuilder
+from mcap.exceptions import McapError, UnsupportedCompressionError
+from mcap.opcode import Opcode
+from mcap.records import Channel, Chunk, McapRecord, Message, Metadata, Schema
+from mcap.stream_reader import (
+    CRCValidationError,
+    StreamReader,
+    breakup_chunk,
+    get_chunk_data_stream,
+)
+from mcap.writer import MCAP0_MAGIC, CompressionType, IndexType, Writer
+
 from seesaw_ros.errors import BagError
 
-MAGIC = b"\x89MCAP0\r\n"
+MAGIC = MCAP0_MAGIC
 PROFILE = "ros2"
 LIBRARY = "seesaw_ros"
 RECORDING_METADATA = "seesaw_ros.recording"
 ROSBAG2_METADATA = "rosbag2"
 
-OP_HEADER = 0x01
-OP_FOOTER = 0x02
-OP_SCHEMA = 0x03
-OP_CHANNEL = 0x04
-OP_MESSAGE = 0x05
-OP_CHUNK = 0x06
-OP_MESSAGE_INDEX = 0x07
-OP_CHUNK_INDEX = 0x08
-OP_ATTACHMENT = 0x09
-OP_ATTACHMENT_INDEX = 0x0A
-OP_STATISTICS = 0x0B
-OP_METADATA = 0x0C
-OP_METADATA_INDEX = 0x0D
-OP_SUMMARY_OFFSET = 0x0E
-OP_DATA_END = 0x0F
-
-_SKIPPED = {
-    OP_MESSAGE_INDEX,
-    OP_CHUNK_INDEX,
-    OP_ATTACHMENT,
-    OP_ATTACHMENT_INDEX,
-    OP_STATISTICS,
-    OP_METADATA_INDEX,
-    OP_SUMMARY_OFFSET,
-}
+OP_HEADER = int(Opcode.HEADER)
+OP_FOOTER = int(Opcode.FOOTER)
+OP_SCHEMA = int(Opcode.SCHEMA)
+OP_CHANNEL = int(Opcode.CHANNEL)
+OP_MESSAGE = int(Opcode.MESSAGE)
+OP_CHUNK = int(Opcode.CHUNK)
+OP_MESSAGE_INDEX = int(Opcode.MESSAGE_INDEX)
+OP_METADATA = int(Opcode.METADATA)
+OP_DATA_END = int(Opcode.DATA_END)
 
 _REC = struct.Struct("<BQ")
-_MSG = struct.Struct("<BQHIQQ")
-_MSG_BODY = struct.Struct("<HIQQ")
-_U16 = struct.Struct("<H")
 _U32 = struct.Struct("<I")
-_U64 = struct.Struct("<Q")
 _CHUNK_HEAD = struct.Struct("<QQQI")
 _INDEX_ENTRY = struct.Struct("<QQ")
+#: Bytes of a Message record around its payload (opcode, length, channel, sequence, times).
+MESSAGE_OVERHEAD = 31
+_COMPRESSION = {"": CompressionType.NONE, "zstd": CompressionType.ZSTD}
+#: Larger than any chunk: chunks end only at `McapFileWriter.flush`.
+_NEVER = 2**62
 
 
-def _string(value: str) -> bytes:
-    data = value.encode()
-    return _U32.pack(len(data)) + data
+def _encoded(record: McapRecord) -> bytes:
+    """A record as the library serializes it."""
+    builder = RecordBuilder()
+    record.write(builder)
+    return builder.end()
 
 
-def _map(items: Mapping[str, str]) -> bytes:
-    body = b"".join(_string(k) + _string(v) for k, v in items.items())
-    return _U32.pack(len(body)) + body
+class _ChunkWriter(Writer):
+    """``mcap.writer.Writer`` with the two things its public API lacks, in one place (its
+    private members, so pin the package's major version): end the pending chunk now, and
+    write Schema and Channel records outside chunks, at once. Both go through the library's
+    own record builder, so offsets, indexes, statistics and the data-section CRC stay its
+    own. Outside chunks, a damaged chunk cannot take the channel definitions with it."""
 
+    def end_chunk(self) -> None:
+        """Write the pending chunk and its message indexes (nothing if it is empty)."""
+        self._Writer__finalize_chunk()  # type: ignore[attr-defined]
 
-def _record(opcode: int, body: bytes) -> bytes:
-    return _REC.pack(opcode, len(body)) + body
+    def _outside_chunks(self, register: Callable[..., int], *args: Any) -> int:
+        builder = self._Writer__chunk_builder  # type: ignore[attr-defined,has-type]
+        self._Writer__chunk_builder = None  # unchunked: the record goes to the stream
+        try:
+            return register(*args)
+        finally:
+            self._Writer__chunk_builder = builder
+            self._Writer__flush()  # type: ignore[attr-defined]
+
+    def register_schema(self, name: str, encoding: str, data: bytes) -> int:
+        """Register a schema and write its record now, outside chunks."""
+        return self._outside_chunks(super().register_schema, name, encoding, data)
+
+    def register_channel(self, topic: str, message_encoding: str, schema_id: int,
+                         metadata: dict[str, str] | None = None) -> int:
+        """Register a channel and write its record now, outside chunks."""
+        return self._outside_chunks(super().register_channel, topic, message_encoding,
+                                    schema_id, metadata or {})
 
 
 class McapFileWriter:
-    """One MCAP storage file; messages are buffered into a chunk until `flush`.
+    """One MCAP storage file written by ``mcap.writer.Writer``; messages are buffered into
+    one chunk until `flush`.
 
     Channel ids equal the bag's topic ids. Not thread-safe: the bag writer locks.
     """
@@ -102,10 +128,10 @@ class McapFileWriter:
         """Create `path` (which must not exist) and write header and recording metadata.
 
         Raises:
-            BagError: The file exists or cannot be created.
+            BagError: The compression is unknown, or the file exists or cannot be created.
 
         """
-        if compression not in {"", "zstd"}:
+        if compression not in _COMPRESSION:
             msg = f"MCAP chunk compression {compression!r} is not supported; use None or zstd"
             raise BagError(msg)
         try:
@@ -114,71 +140,40 @@ class McapFileWriter:
             msg = f"{path}: cannot create MCAP file: {exc.strerror}"
             raise BagError(msg) from None
         self.path = path
-        self._compression = compression
-        self._compress = zstd_compressor() if compression else None
-        self._pos = 0
-        self._crc = 0
+        self._writer = _ChunkWriter(self._fh, chunk_size=_NEVER,
+                                    compression=_COMPRESSION[compression],
+                                    index_types=IndexType.ALL, enable_data_crcs=True)
         self._schemas: dict[str, int] = {}
-        self._schema_records: list[bytes] = []
-        self._channel_records: list[bytes] = []
-        self._chunk_index_records: list[bytes] = []
-        self._metadata_index_records: list[bytes] = []
-        self._channel_counts: dict[int, int] = {}
         self._sequence: dict[int, int] = {}
-        self._start = 2**64 - 1
-        self._end = 0
-        self._metadata_count = 0
-        self._new_chunk()
-        self._emit(MAGIC + _record(OP_HEADER, _string(PROFILE) + _string(LIBRARY)))
-        self.add_metadata(RECORDING_METADATA, {"serialized_metadata": recording_info})
+        self._pending = 0
+        self._count = 0
+        self._writer.start(profile=PROFILE, library=LIBRARY)
+        self._writer.add_metadata(RECORDING_METADATA, {"serialized_metadata": recording_info})
         self._fh.flush()
 
     @property
     def pending_bytes(self) -> int:
-        """Uncompressed bytes of messages not yet flushed."""
-        return len(self._chunk)
+        """Uncompressed bytes of the Message records not yet flushed."""
+        return self._pending
 
     @property
     def size_bytes(self) -> int:
         """Bytes written so far plus the pending chunk (uncompressed)."""
-        return self._pos + len(self._chunk)
+        return self._fh.tell() + self._pending
 
     @property
     def message_count(self) -> int:
         """Messages written, flushed or not."""
-        return sum(self._channel_counts.values())
-
-    def _new_chunk(self) -> None:
-        self._chunk = bytearray()
-        self._chunk_index: dict[int, list[tuple[int, int]]] = {}
-        self._chunk_start = 2**64 - 1
-        self._chunk_end = 0
-
-    def _emit(self, *parts: bytes | bytearray) -> None:
-        # Parts are written one after the other, not joined: a chunk is megabytes.
-        for data in parts:
-            self._fh.write(data)
-            self._crc = zlib.crc32(data, self._crc)
-            self._pos += len(data)
+        return self._count
 
     def _sync(self, fsync: bool) -> None:
         self._fh.flush()
         if fsync:
             os.fsync(self._fh.fileno())
 
-    def add_metadata(self, name: str, items: Mapping[str, str]) -> None:
-        """Write a Metadata record (outside chunks) and remember it for the summary index."""
-        record = _record(OP_METADATA, _string(name) + _map(items))
-        offset = self._pos
-        self._emit(record)
-        self._metadata_count += 1
-        self._metadata_index_records.append(
-            _record(OP_METADATA_INDEX, _U64.pack(offset) + _U64.pack(len(record)) + _string(name))
-        )
-
     def update_recording_info(self, recording_info: str) -> None:
         """Write a newer recording Metadata record (recovery takes the last one) to the OS."""
-        self.add_metadata(RECORDING_METADATA, {"serialized_metadata": recording_info})
+        self._writer.add_metadata(RECORDING_METADATA, {"serialized_metadata": recording_info})
         self._fh.flush()
 
     def add_channel(
@@ -195,142 +190,38 @@ class McapFileWriter:
         """Write Schema (once per type) and Channel records and flush them to the OS."""
         schema_id = self._schemas.get(msgtype)
         if schema_id is None:
-            schema_id = len(self._schemas) + 1
+            schema_id = self._writer.register_schema(msgtype, schema_encoding,
+                                                     schema_text.encode())
             self._schemas[msgtype] = schema_id
-            data = schema_text.encode()
-            body = (
-                _U16.pack(schema_id)
-                + _string(msgtype)
-                + _string(schema_encoding)
-                + _U32.pack(len(data))
-                + data
-            )
-            record = _record(OP_SCHEMA, body)
-            self._schema_records.append(record)
-            self._emit(record)
-        body = (
-            _U16.pack(channel_id)
-            + _U16.pack(schema_id)
-            + _string(topic)
-            + _string("cdr")
-            + _map({"offered_qos_profiles": qos, "topic_type_hash": type_hash})
-        )
-        record = _record(OP_CHANNEL, body)
-        self._channel_records.append(record)
-        self._emit(record)
-        self._channel_counts[channel_id] = 0
+        metadata = {"offered_qos_profiles": qos, "topic_type_hash": type_hash}
+        got = self._writer.register_channel(topic, "cdr", schema_id, metadata)
+        if got != channel_id:
+            msg = f"{self.path}: channel of {topic!r} got id {got}, not the topic id {channel_id}"
+            raise BagError(msg)
         self._sequence[channel_id] = 0
         self._fh.flush()
 
     def write(self, channel_id: int, timestamp: int, data: bytes | bytearray | memoryview) -> None:
         """Append one Message record to the pending chunk."""
-        chunk = self._chunk
         seq = self._sequence[channel_id]
         self._sequence[channel_id] = (seq + 1) & 0xFFFFFFFF
-        self._channel_counts[channel_id] += 1
-        entries = self._chunk_index.get(channel_id)
-        if entries is None:
-            entries = self._chunk_index[channel_id] = []
-        entries.append((timestamp, len(chunk)))
-        chunk += _MSG.pack(OP_MESSAGE, 22 + len(data), channel_id, seq, timestamp, timestamp)
-        chunk += data
-        self._chunk_start = min(self._chunk_start, timestamp)
-        self._chunk_end = max(self._chunk_end, timestamp)
+        self._writer.add_message(channel_id, timestamp, data, timestamp, seq)  # type: ignore[arg-type]
+        self._pending += MESSAGE_OVERHEAD + len(data)
+        self._count += 1
 
     def flush(self, *, fsync: bool) -> None:
         """Write the pending chunk with its message indexes, hand it to the OS, maybe fsync."""
-        if not self._chunk:
-            if fsync:
-                self._sync(fsync)
-            return
-        raw = self._chunk  # _new_chunk() below starts a fresh buffer: no copy needed
-        data = self._compress(raw) if self._compress else raw
-        head = _CHUNK_HEAD.pack(self._chunk_start, self._chunk_end, len(raw), zlib.crc32(raw))
-        head += _string(self._compression) + _U64.pack(len(data))
-        record_head = _REC.pack(OP_CHUNK, len(head) + len(data))
-        chunk_size = len(record_head) + len(head) + len(data)
-        chunk_offset = self._pos
-        index_offset = chunk_offset + chunk_size
-        indexes = []
-        offsets = []
-        for channel_id in sorted(self._chunk_index):
-            entries = sorted(self._chunk_index[channel_id])
-            body = b"".join(_INDEX_ENTRY.pack(ts, off) for ts, off in entries)
-            record = _record(OP_MESSAGE_INDEX, _U16.pack(channel_id) + _U32.pack(len(body)) + body)
-            offsets.append(_U16.pack(channel_id) + _U64.pack(index_offset))
-            index_offset += len(record)
-            indexes.append(record)
-        index_blob = b"".join(indexes)
-        offsets_blob = b"".join(offsets)
-        self._chunk_index_records.append(
-            _record(
-                OP_CHUNK_INDEX,
-                _U64.pack(self._chunk_start)
-                + _U64.pack(self._chunk_end)
-                + _U64.pack(chunk_offset)
-                + _U64.pack(chunk_size)
-                + _U32.pack(len(offsets_blob))
-                + offsets_blob
-                + _U64.pack(len(index_blob))
-                + _string(self._compression)
-                + _U64.pack(len(data))
-                + _U64.pack(len(raw)),
-            )
-        )
-        self._start = min(self._start, self._chunk_start)
-        self._end = max(self._end, self._chunk_end)
-        self._new_chunk()
-        self._emit(record_head, head, data, index_blob)
+        if self._pending:
+            # The library ends a chunk only by size; the bag writer's schedule ends it here.
+            self._writer.end_chunk()
+            self._pending = 0
         self._sync(fsync)
 
     def close(self, serialized_metadata: str, *, fsync: bool) -> None:
         """Flush, write the rosbag2 metadata record, summary and footer, and close the file."""
         self.flush(fsync=False)
-        self.add_metadata(ROSBAG2_METADATA, {"serialized_metadata": serialized_metadata})
-        self._emit(_record(OP_DATA_END, _U32.pack(self._crc)))
-        summary_start = self._pos
-        self._crc = 0
-        offsets = []
-        groups = (
-            (OP_SCHEMA, self._schema_records),
-            (OP_CHANNEL, self._channel_records),
-            (OP_CHUNK_INDEX, self._chunk_index_records),
-            (OP_METADATA_INDEX, self._metadata_index_records),
-        )
-        for opcode, records in groups:
-            if records:
-                start = self._pos
-                self._emit(b"".join(records))
-                offsets.append((opcode, start, self._pos - start))
-        counts = b"".join(
-            _U16.pack(cid) + _U64.pack(n) for cid, n in sorted(self._channel_counts.items())
-        )
-        message_count = sum(self._channel_counts.values())
-        stats = struct.pack(
-            "<QHIIIIQQ",
-            message_count,
-            len(self._schema_records),
-            len(self._channel_records),
-            0,
-            self._metadata_count,
-            len(self._chunk_index_records),
-            self._start if message_count else 0,
-            self._end if message_count else 0,
-        )
-        start = self._pos
-        self._emit(_record(OP_STATISTICS, stats + _U32.pack(len(counts)) + counts))
-        offsets.append((OP_STATISTICS, start, self._pos - start))
-        summary_offset_start = self._pos
-        self._emit(
-            b"".join(
-                _record(OP_SUMMARY_OFFSET, bytes([op]) + _U64.pack(s) + _U64.pack(n))
-                for op, s, n in offsets
-            )
-        )
-        footer_head = _REC.pack(OP_FOOTER, 20) + _U64.pack(summary_start)
-        footer_head += _U64.pack(summary_offset_start)
-        self._emit(footer_head)
-        self._emit(_U32.pack(self._crc) + MAGIC)
+        self._writer.add_metadata(ROSBAG2_METADATA, {"serialized_metadata": serialized_metadata})
+        self._writer.finish()
         self._sync(fsync)
         self._fh.close()
 
@@ -380,84 +271,61 @@ McapItem = McapSchema | McapChannel | McapMetadata | McapMessage
 
 
 class _Corrupt(Exception):
-    """A record body does not parse."""
+    """A record does not parse."""
 
 
-class _Body:
-    """Cursor over one record body."""
-
-    __slots__ = ("data", "pos")
-
-    def __init__(self, data: bytes) -> None:
-        self.data = data
-        self.pos = 0
-
-    def take(self, n: int) -> bytes:
-        end = self.pos + n
-        if n < 0 or end > len(self.data):
-            raise _Corrupt
-        out = self.data[self.pos : end]
-        self.pos = end
-        return out
-
-    def u16(self) -> int:
-        return _U16.unpack(self.take(2))[0]
-
-    def u32(self) -> int:
-        return _U32.unpack(self.take(4))[0]
-
-    def u64(self) -> int:
-        return _U64.unpack(self.take(8))[0]
-
-    def string(self) -> str:
-        try:
-            return self.take(self.u32()).decode()
-        except UnicodeDecodeError:
-            raise _Corrupt from None
-
-    def mapping(self) -> dict[str, str]:
-        sub = _Body(self.take(self.u32()))
-        out = {}
-        while sub.pos < len(sub.data):
-            key = sub.string()
-            out[key] = sub.string()
-        return out
-
-
-def _parse(opcode: int, body: bytes) -> McapItem | None:
-    cur = _Body(body)
-    if opcode == OP_SCHEMA:
-        return McapSchema(cur.u16(), cur.string(), cur.string(), cur.take(cur.u32()))
-    if opcode == OP_CHANNEL:
-        return McapChannel(cur.u16(), cur.u16(), cur.string(), cur.string(), cur.mapping())
-    if opcode == OP_METADATA:
-        return McapMetadata(cur.string(), cur.mapping())
-    if opcode == OP_MESSAGE:
-        if len(body) < _MSG_BODY.size:
-            raise _Corrupt
-        cid, seq, log_time, pub_time = _MSG_BODY.unpack_from(body)
-        return McapMessage(cid, seq, log_time, pub_time, body[_MSG_BODY.size :])
+def _item(record: McapRecord) -> McapItem | None:
+    """The scanner's form of a library record (None for kinds recovery does not need)."""
+    if isinstance(record, Message):
+        return McapMessage(record.channel_id, record.sequence, record.log_time,
+                           record.publish_time, bytes(record.data))
+    if isinstance(record, Channel):
+        return McapChannel(record.id, record.schema_id, record.topic, record.message_encoding,
+                           dict(record.metadata))
+    if isinstance(record, Schema):
+        return McapSchema(record.id, record.name, record.encoding, bytes(record.data))
+    if isinstance(record, Metadata):
+        return McapMetadata(record.name, dict(record.metadata))
     return None
 
 
-def _decompress(compression: str, data: bytes, size: int, where: str) -> bytes:
-    if compression == "":
-        return data
-    if compression == "zstd":
-        return zstd_decompress(data, what=where)
-    if compression == "lz4":
-        try:
-            import lz4.frame
-        except ImportError:
-            msg = f"{where}: lz4 chunk compression needs the lz4 package"
-            raise BagError(msg) from None
-        try:
-            return lz4.frame.decompress(data)
-        except RuntimeError as exc:
-            msg = f"{where}: lz4 data is corrupt ({exc})"
-            raise BagError(msg) from None
-    msg = f"{where}: unknown chunk compression {compression!r} ({size} bytes)"
-    raise BagError(msg)
+def _read_record(data: bytes) -> McapRecord:
+    """The one record in `data` (opcode, length and body), parsed by the library's
+    StreamReader; _Corrupt if it does not parse or is not exactly that long."""
+    stream = io.BytesIO(data)
+    try:
+        record = next(iter(StreamReader(stream, skip_magic=True, emit_chunks=True,
+                                        record_size_limit=None).records), None)
+    except (McapError, struct.error, UnicodeDecodeError, ValueError, MemoryError):
+        raise _Corrupt from None
+    if record is None or stream.tell() != len(data):
+        raise _Corrupt
+    return record
+
+
+def _chunk_records(chunk: Chunk, where: str) -> list[McapRecord]:
+    """The records of a chunk, decompressed and CRC-checked by the library (BagError)."""
+    if chunk.compression not in _COMPRESSIONS:
+        msg = f"{where}: unknown chunk compression {chunk.compression!r}"
+        raise BagError(msg)
+    try:
+        if not chunk.uncompressed_crc:  # nothing to check the data against but its size
+            size = get_chunk_data_stream(chunk)[1]
+            if size != chunk.uncompressed_size:
+                msg = f"chunk decompresses to {size} bytes, not {chunk.uncompressed_size}"
+                raise BagError(msg)
+        return breakup_chunk(chunk, validate_crc=True)
+    except CRCValidationError:
+        msg = "chunk CRC mismatch"
+        raise BagError(msg) from None
+    except UnsupportedCompressionError:
+        msg = f"{where}: {chunk.compression} chunk compression needs the {chunk.compression} package"
+        raise BagError(msg) from None
+    except BagError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - zstd/lz4 errors, records cut short
+        msg = f"{where}: chunk data is corrupt ({type(exc).__name__}: {exc})"
+        raise BagError(msg) from None
 
 
 class SkippedRange(NamedTuple):
@@ -487,6 +355,8 @@ _RESYNC = re.compile(b"[%s]" % re.escape(bytes((OP_FOOTER, OP_SCHEMA, OP_CHANNEL
 Buffer = bytes | mmap.mmap
 _SCHEMA_ENCODINGS = {"ros2msg", "ros2idl", "omgidl", ""}
 _COMPRESSIONS = {"", "zstd", "lz4"}
+#: Record kinds the scan parses; the others (indexes, summary, attachments) it steps over.
+_READ = {OP_HEADER, OP_SCHEMA, OP_CHANNEL, OP_METADATA, OP_MESSAGE, OP_CHUNK}
 
 
 class McapScanner:
@@ -586,17 +456,17 @@ class McapScanner:
             raise _Corrupt(f"truncated record (opcode 0x{opcode:02x}, {length} bytes)")
         if opcode in {OP_FOOTER, OP_DATA_END}:
             return None
-        body = buf[pos + _REC.size : pos + _REC.size + length]
+        if opcode not in _READ:  # indexes, summary, attachments: not needed
+            return []
         try:
-            if opcode == OP_CHUNK:
-                return self._chunk(body, pos)
-            if opcode in _SKIPPED or opcode >= 0x80 or opcode == OP_HEADER:
-                return []
-            item = _parse(opcode, body)
+            record = _read_record(buf[pos : pos + _REC.size + length])
+            if isinstance(record, Chunk):
+                return self._chunk(record, pos)
         except _Corrupt:
             raise _Corrupt(f"corrupt record (opcode 0x{opcode:02x})") from None
         except BagError as exc:
             raise _Corrupt(f"corrupt chunk ({exc})") from None
+        item = _item(record)
         return [item] if item is not None else []
 
     def _fail(self, buf: Buffer, pos: int, reason: str, sound: bool) -> int | None:
@@ -632,33 +502,30 @@ class McapScanner:
             return False
         if opcode == OP_FOOTER:
             return length == 20 and end + len(MAGIC) == size and buf[end:] == MAGIC
-        body = buf[pos + _REC.size : end]
+        if opcode == OP_CHUNK:  # cheap header checks before the library decodes it
+            if length < _CHUNK_HEAD.size + 12:
+                return False
+            t0, t1, _, crc = _CHUNK_HEAD.unpack_from(buf, pos + _REC.size)
+            if t0 > t1 or crc == 0:
+                return False
+        data = buf[pos:end]
         try:
-            if opcode == OP_CHUNK:
-                if length < _CHUNK_HEAD.size + 12:
+            record = _read_record(data)
+            if isinstance(record, Chunk):
+                if record.compression not in _COMPRESSIONS:
                     return False
-                cur = _Body(body)
-                t0, t1, _, crc = _CHUNK_HEAD.unpack(cur.take(_CHUNK_HEAD.size))
-                compression = cur.string()
-                records = cur.u64()
-                if (t0 > t1 or crc == 0 or compression not in _COMPRESSIONS
-                        or cur.pos + records != length):
-                    return False
-                seen = set(self.chunk_compressions)
-                self._chunk(body, pos)
-                self.chunk_compressions = seen
+                _chunk_records(record, f"chunk at byte {pos}")
                 return True
-            item = _parse(opcode, body)
         except (_Corrupt, BagError):
             return False
-        if isinstance(item, McapSchema):
-            return item.id > 0 and bool(item.name) and item.encoding in _SCHEMA_ENCODINGS \
-                and _exact(body, item)
-        if isinstance(item, McapChannel):
-            return item.topic.startswith("/") and item.message_encoding == "cdr" \
-                and _exact(body, item)
-        if isinstance(item, McapMetadata):
-            return item.name in {RECORDING_METADATA, ROSBAG2_METADATA} and _exact(body, item)
+        if _encoded(record) != data:  # no byte of the record is stray
+            return False
+        if isinstance(record, Schema):
+            return record.id > 0 and bool(record.name) and record.encoding in _SCHEMA_ENCODINGS
+        if isinstance(record, Channel):
+            return record.topic.startswith("/") and record.message_encoding == "cdr"
+        if isinstance(record, Metadata):
+            return record.name in {RECORDING_METADATA, ROSBAG2_METADATA}
         return False
 
     def _indexed_messages(self, buf: Buffer, pos: int) -> int | None:
@@ -681,43 +548,7 @@ class McapScanner:
             at += _REC.size + n
         return count
 
-    def _chunk(self, body: bytes, offset: int) -> list[McapItem]:
-        cur = _Body(body)
-        _, _, size, crc = _CHUNK_HEAD.unpack(cur.take(_CHUNK_HEAD.size))
-        compression = cur.string()
-        data = cur.take(cur.u64())
-        raw = _decompress(compression, data, size, f"chunk at byte {offset}")
-        if len(raw) != size:
-            msg = f"chunk decompresses to {len(raw)} bytes, not {size}"
-            raise BagError(msg)
-        if crc and zlib.crc32(raw) != crc:
-            msg = "chunk CRC mismatch"
-            raise BagError(msg)
-        self.chunk_compressions.add(compression)
-        items: list[McapItem] = []
-        pos = 0
-        while pos < size:
-            if pos + _REC.size > size:
-                raise _Corrupt
-            opcode, length = _REC.unpack_from(raw, pos)
-            pos += _REC.size
-            if pos + length > size:
-                raise _Corrupt
-            item = _parse(opcode, raw[pos : pos + length])
-            if item is not None:
-                items.append(item)
-            pos += length
-        return items
-
-
-def _exact(body: bytes, item: McapSchema | McapChannel | McapMetadata) -> bool:
-    """Whether `item` re-encodes to exactly `body` (so no byte of the record is stray)."""
-    if isinstance(item, McapSchema):
-        again = (_U16.pack(item.id) + _string(item.name) + _string(item.encoding)
-                 + _U32.pack(len(item.data)) + item.data)
-    elif isinstance(item, McapChannel):
-        again = (_U16.pack(item.id) + _U16.pack(item.schema_id) + _string(item.topic)
-                 + _string(item.message_encoding) + _map(item.metadata))
-    else:
-        again = _string(item.name) + _map(item.metadata)
-    return again == body
+    def _chunk(self, chunk: Chunk, offset: int) -> list[McapItem]:
+        records = _chunk_records(chunk, f"chunk at byte {offset}")
+        self.chunk_compressions.add(chunk.compression)
+        return [item for r in records if (item := _item(r)) is not None]
