@@ -8,20 +8,20 @@ checked so that a missing, empty, truncated, unfinished or foreign file gives a
 from __future__ import annotations
 
 import re
-from collections.abc import Collection, Iterator
+from collections.abc import Callable, Collection, Iterator
 from pathlib import Path
 from types import TracebackType
-from typing import Any, NamedTuple
+from typing import Any, BinaryIO, NamedTuple
 
 from rosbags.highlevel import AnyReader
 
 from seesaw_ros.bag.mcap_stream import MAGIC, OP_FOOTER
 from seesaw_ros.bag.metadata import METADATA_FILE, read_metadata_yaml
 from seesaw_ros.bag.typestore import typestore
+from seesaw_ros.bag.writer import EXTENSIONS
 from seesaw_ros.errors import BagError
 
 SQLITE_MAGIC = b"SQLite format 3\x00"
-STORAGE_SUFFIXES = (".mcap", ".db3")
 _FOOTER_SIZE = 1 + 8 + 20 + len(MAGIC)
 _INDEX = re.compile(r"_(\d+)$")
 
@@ -55,6 +55,45 @@ def storage_files(directory: Path) -> list[Path]:
     )
 
 
+def _check_mcap(path: Path, fh: BinaryIO, size: int) -> None:
+    head = fh.read(len(MAGIC))
+    if not head.startswith(MAGIC):
+        msg = f"{path}: not an MCAP file (bad magic {head[:8]!r})"
+        raise BagError(msg)
+    tail = b""
+    if size >= len(MAGIC) + _FOOTER_SIZE:
+        fh.seek(size - _FOOTER_SIZE)
+        tail = fh.read(_FOOTER_SIZE)
+    if tail[-len(MAGIC) :] != MAGIC or tail[0] != OP_FOOTER:
+        msg = (
+            f"{path}: MCAP file is truncated or was not closed (no footer, {size} bytes); "
+            "recover it with seesaw-rig bag recover"
+        )
+        raise BagError(msg)
+
+
+def _check_sqlite3(path: Path, fh: BinaryIO, size: int) -> None:
+    head = fh.read(len(SQLITE_MAGIC))
+    if head != SQLITE_MAGIC:
+        msg = f"{path}: not an sqlite3 database (bad header {head!r})"
+        raise BagError(msg)
+    wal = path.with_name(path.name + "-wal")
+    if wal.exists() and wal.stat().st_size:
+        msg = (
+            f"{path}: sqlite3 recording was not closed ({wal.name} holds unmerged commits); "
+            "recover it with seesaw-rig bag recover"
+        )
+        raise BagError(msg)
+
+
+#: Storage file suffix -> the check that such a file is finished (raises BagError).
+FINISHED_CHECKS: dict[str, Callable[[Path, BinaryIO, int], None]] = {
+    EXTENSIONS["mcap"]: _check_mcap,
+    EXTENSIONS["sqlite3"]: _check_sqlite3,
+}
+STORAGE_SUFFIXES = tuple(FINISHED_CHECKS)
+
+
 def check_storage_file(path: Path) -> None:
     """Check that a storage file exists and is a finished MCAP or sqlite3 file.
 
@@ -65,45 +104,20 @@ def check_storage_file(path: Path) -> None:
     try:
         size = path.stat().st_size
         with path.open("rb") as fh:
-            head = fh.read(len(SQLITE_MAGIC))
-            if path.suffix == ".mcap" and size >= len(MAGIC) + _FOOTER_SIZE:
-                fh.seek(size - _FOOTER_SIZE)
-                tail = fh.read(_FOOTER_SIZE)
-            else:
-                tail = b""
+            if size == 0:
+                msg = f"{path}: storage file is empty (0 bytes)"
+                raise BagError(msg)
+            check = FINISHED_CHECKS.get(path.suffix)
+            if check is None:
+                msg = f"{path}: not a storage file (expected {' or '.join(FINISHED_CHECKS)})"
+                raise BagError(msg)
+            check(path, fh, size)
     except FileNotFoundError:
         msg = f"{path}: storage file is missing"
         raise BagError(msg) from None
     except OSError as exc:
         msg = f"{path}: cannot read: {exc.strerror}"
         raise BagError(msg) from None
-    if size == 0:
-        msg = f"{path}: storage file is empty (0 bytes)"
-        raise BagError(msg)
-    if path.suffix == ".mcap":
-        if not head.startswith(MAGIC):
-            msg = f"{path}: not an MCAP file (bad magic {head[:8]!r})"
-            raise BagError(msg)
-        if tail[-len(MAGIC) :] != MAGIC or tail[0] != OP_FOOTER:
-            msg = (
-                f"{path}: MCAP file is truncated or was not closed (no footer, {size} bytes); "
-                "recover it with seesaw-rig bag recover"
-            )
-            raise BagError(msg)
-    elif path.suffix == ".db3":
-        if head != SQLITE_MAGIC:
-            msg = f"{path}: not an sqlite3 database (bad header {head!r})"
-            raise BagError(msg)
-        wal = path.with_name(path.name + "-wal")
-        if wal.exists() and wal.stat().st_size:
-            msg = (
-                f"{path}: sqlite3 recording was not closed ({wal.name} holds unmerged commits); "
-                "recover it with seesaw-rig bag recover"
-            )
-            raise BagError(msg)
-    else:
-        msg = f"{path}: not a storage file (expected .mcap or .db3)"
-        raise BagError(msg)
 
 
 def _resolve(path: Path) -> tuple[list[Path], dict[str, Any] | None]:

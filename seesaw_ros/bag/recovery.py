@@ -21,7 +21,7 @@ is a new single-file bag.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -42,7 +42,7 @@ from seesaw_ros.bag.metadata import METADATA_FILE, VERSIONS, read_metadata_yaml
 from seesaw_ros.bag.reader import storage_files
 from seesaw_ros.bag.storage_sqlite3 import Sqlite3Snapshot
 from seesaw_ros.bag.typestore import ROS_DISTRO, MessageDefinition, typestore
-from seesaw_ros.bag.writer import DEFAULT_FSYNC_EVERY_S, BagWriter, TopicHandle
+from seesaw_ros.bag.writer import DEFAULT_FSYNC_EVERY_S, EXTENSIONS, BagWriter, TopicHandle
 from seesaw_ros.errors import BagError
 
 
@@ -229,6 +229,13 @@ class _Recovery:
             tuple(scanner.skipped),
         )
 
+    def sqlite3_file(self, path: Path) -> FileRecovery:
+        """`sqlite3`, with a database that cannot be read at all as a file with no messages."""
+        try:
+            return self.sqlite3(path)
+        except BagError as exc:
+            return FileRecovery(path.name, path.stat().st_size, None, 0, False, str(exc))
+
     def sqlite3(self, path: Path) -> FileRecovery:
         count = 0
         problem: str | None = None
@@ -280,6 +287,13 @@ class _Recovery:
         )
 
 
+#: Storage file suffix -> (storage id, how `_Recovery` reads such a file).
+_READERS: dict[str, tuple[str, Callable[[_Recovery, Path], FileRecovery]]] = {
+    EXTENSIONS["mcap"]: ("mcap", _Recovery.mcap),
+    EXTENSIONS["sqlite3"]: ("sqlite3", _Recovery.sqlite3_file),
+}
+
+
 def recover_bag(
     broken_path: Path | str,
     out_path: Path | str,
@@ -310,15 +324,15 @@ def recover_bag(
         msg = f"{out}: recovery output must not be the source bag or inside it"
         raise BagError(msg)
     files = storage_files(source) if source.is_dir() else [source]
-    if not files or files[0].suffix not in {".mcap", ".db3"}:
-        msg = f"{source}: no .mcap or .db3 storage files to recover"
+    if not files or files[0].suffix not in _READERS:
+        msg = f"{source}: no {' or '.join(_READERS)} storage files to recover"
         raise BagError(msg)
     suffixes = {f.suffix for f in files}
     if len(suffixes) > 1:
         msg = f"{source}: mixes storage files {sorted(suffixes)}; recover them separately"
         raise BagError(msg)
     job = _Recovery(source, out, overwrite=overwrite, fsync=fsync)
-    job.storage = "mcap" if files[0].suffix == ".mcap" else "sqlite3"
+    job.storage, read = _READERS[files[0].suffix]
     if source.is_dir() and (source / METADATA_FILE).exists():
         try:
             job.settings = _settings(read_metadata_yaml(source))
@@ -328,15 +342,7 @@ def recover_bag(
     results: list[FileRecovery] = []
     try:
         for file in files:
-            if job.storage == "mcap":
-                results.append(job.mcap(file))
-            else:
-                try:
-                    results.append(job.sqlite3(file))
-                except BagError as exc:
-                    results.append(
-                        FileRecovery(file.name, file.stat().st_size, None, 0, False, str(exc))
-                    )
+            results.append(read(job, file))
     except BaseException:
         if job.writer is not None:
             job.writer.close()

@@ -44,7 +44,7 @@ import operator
 import shutil
 import threading
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from types import TracebackType
 from typing import NamedTuple, Protocol
@@ -72,14 +72,10 @@ from seesaw_ros.bag.typestore import (
 )
 from seesaw_ros.errors import BagError
 
-STORAGES = ("mcap", "sqlite3")
-EXTENSIONS = {"mcap": ".mcap", "sqlite3": ".db3"}
 COMPRESSIONS = (None, "zstd")
 DEFAULT_FLUSH_EVERY_NS = 1_000_000_000
 DEFAULT_FLUSH_EVERY_BYTES = 4 * 2**20
 DEFAULT_FSYNC_EVERY_S = 1.0
-# rosbag2's own minimum split sizes (an empty sqlite3 bag is already 84 KiB)
-MIN_SPLIT_BYTES = {"mcap": 1024, "sqlite3": 86016}
 _BAG_FILE_SUFFIXES = (".mcap", ".db3", ".db3-wal", ".db3-shm", ".db3-journal")
 _MAX_TIME = 2**63 - 1
 
@@ -133,6 +129,48 @@ class _StorageFile(Protocol):
     def close(self, serialized_metadata: str, *, fsync: bool) -> None: ...
 
     def abort(self) -> None: ...
+
+
+class FileOptions(NamedTuple):
+    """What a storage file is opened with."""
+
+    compression: str | None
+    recording_info: str
+    version: int
+    ros_distro: str
+
+
+class StoragePlugin(NamedTuple):
+    """One storage format: how its files are named, opened and compressed."""
+
+    extension: str
+    #: rosbag2's own minimum split size (an empty sqlite3 bag is already 84 KiB).
+    min_split_bytes: int
+    #: ``compression_mode`` in metadata.yaml when compressed ('' when the format compresses
+    #: inside the file, as MCAP chunks do).
+    compression_mode: str
+    open: Callable[[Path, FileOptions], _StorageFile]
+
+
+def _open_mcap(path: Path, options: FileOptions) -> _StorageFile:
+    return McapFileWriter(path, compression=options.compression or "",
+                          recording_info=options.recording_info)
+
+
+def _open_sqlite3(path: Path, options: FileOptions) -> _StorageFile:
+    return Sqlite3FileWriter(path, compress=options.compression == "zstd",
+                             recording_info=options.recording_info, version=options.version,
+                             ros_distro=options.ros_distro)
+
+
+#: Storage id -> plug-in. A new storage format is one more entry here.
+STORAGE_PLUGINS: dict[str, StoragePlugin] = {
+    "mcap": StoragePlugin(".mcap", 1024, "", _open_mcap),
+    "sqlite3": StoragePlugin(".db3", 86016, "message", _open_sqlite3),
+}
+STORAGES = tuple(STORAGE_PLUGINS)
+EXTENSIONS = {name: p.extension for name, p in STORAGE_PLUGINS.items()}
+MIN_SPLIT_BYTES = {name: p.min_split_bytes for name, p in STORAGE_PLUGINS.items()}
 
 
 def _check_limit(name: str, value: int | None, *, optional: bool) -> int | None:
@@ -267,10 +305,9 @@ class BagWriter:
         self._message_count = 0
         self._flushed_count = 0
         self._closed = False
-        if storage == "sqlite3" and compression:
-            self._compression_format, self._compression_mode = "zstd", "message"
-        else:
-            self._compression_format, self._compression_mode = "", ""
+        self._plugin = STORAGE_PLUGINS[storage]
+        self._compression_mode = self._plugin.compression_mode if compression else ""
+        self._compression_format = (compression or "") if self._compression_mode else ""
         _prepare_directory(self.path, overwrite=overwrite)
         self._file = self._open_file()
 
@@ -323,24 +360,11 @@ class BagWriter:
         )
 
     def _open_file(self) -> _StorageFile:
-        name = f"{self.path.name}_{len(self._files)}{EXTENSIONS[self.storage]}"
-        recording = self._recording_info()
-        storage_file: _StorageFile
+        name = f"{self.path.name}_{len(self._files)}{self._plugin.extension}"
+        options = FileOptions(self.compression, self._recording_info(), self.version,
+                              self._ros_distro)
         try:
-            if self.storage == "mcap":
-                storage_file = McapFileWriter(
-                    self.path / name,
-                    compression=self.compression or "",
-                    recording_info=recording,
-                )
-            else:
-                storage_file = Sqlite3FileWriter(
-                    self.path / name,
-                    compress=self.compression == "zstd",
-                    recording_info=recording,
-                    version=self.version,
-                    ros_distro=self._ros_distro,
-                )
+            storage_file = self._plugin.open(self.path / name, options)
             for topic in self._topics:
                 self._add_channel(storage_file, topic)
         except OSError as exc:
