@@ -82,8 +82,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     up.add_argument("--foxglove", action="store_true",
                     help="also stream the rig to the Foxglove app (live_view node; WebSocket "
                          "on 127.0.0.1 unless --network)")
-    up.add_argument("--port", type=number(low=0, high=65535, integer=True), default=8765,
-                    help="port of the --foxglove WebSocket server (default: %(default)s)")
+    up.add_argument("--port", type=number(low=0, high=65535, integer=True), default=None,
+                    help="port of the --foxglove WebSocket server (default: 8765; 0: any free "
+                         "one, logged by the live_view node)")
     up.set_defaults(func=cmd_up)
 
     wind = sub.add_parser("wind", help="send a wind experiment to a running rig")
@@ -217,9 +218,13 @@ def cmd_up(args: argparse.Namespace) -> int:
         check_bag_output(args.record, what="--record", overwrite=False)
         nodes.append("recorder")
         parameters["recorder"] = {"output": args.record}
+    if args.port is not None and not args.foxglove:
+        msg = f"--port {args.port}: it is the port of the Foxglove server; give --foxglove too"
+        raise ParameterError(msg)
     if args.foxglove:
         if "live_view" not in nodes:
             nodes.append("live_view")
+        args.port = 8765 if args.port is None else args.port
         parameters["live_view"] = {"host": "0.0.0.0" if args.network else "127.0.0.1",
                                    "port": args.port}
     if args.log_dir is not None:

@@ -89,6 +89,12 @@ CASES = [
     *[(["up", "--namespace", v], "namespace")
       for v in ("bad ns", "#", "a:b", "{x}", "1rig", "a//b", "rïg", "~")],
     (["up", "--preset", "nope"], "preset"),
+    (["up", "--foxglove", "--port", "70000"], "port"),
+    (["up", "--port", "9000"], "--foxglove"),
+    (["watch", "--size", "10x5"], "--size"),
+    (["watch", "--size", "wide"], "--size"),
+    (["watch", "--frames", "0"], "frames"),
+    (["watch", "--window", "-1"], "window"),
     (["up", "--set", "beta_2:=0.5"], "beta_2"),
     (["up", "--set", "Q:=-1"], "'q'"),
     (["up", "--set", "q:=nan"], "'q'"),

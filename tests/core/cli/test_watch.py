@@ -5,10 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
 
 from seesaw_ros import live
-from seesaw_ros.cli import main
 from seesaw_ros.cli.watch import History, render, status_line
 
 
@@ -51,10 +49,3 @@ def test_status_before_any_estimate() -> None:
     assert status_line(h) == "tau = 0, U = ?, no analysis estimate yet"
     frame = render(h, size=(60, 24), color=False)
     assert frame.splitlines()[-1] == status_line(h)
-
-
-@pytest.mark.parametrize("argv", [["watch", "--size", "10x5"], ["watch", "--frames", "0"],
-                                  ["watch", "--size", "wide"]])
-def test_bad_options_are_usage_errors(argv: list[str], capsys: pytest.CaptureFixture) -> None:
-    assert main(argv) == 2
-    assert "seesaw-rig watch: error:" in capsys.readouterr().err
