@@ -1,6 +1,7 @@
 """Rebuild a valid bag from one whose recorder was killed (or whose files were cut short).
 
-MCAP files are walked record by record (`McapScanner`); every message inside a
+MCAP files are walked record by record (`McapScanner`: the ``mcap`` package's StreamReader
+parses each record and decodes each chunk, CRC checked); every message inside a
 complete chunk that passes its CRC is kept, in file order. A corrupt or
 incomplete record is skipped and the scan goes on at the next sound chunk, so
 one bad byte loses one chunk, not the rest of the file; every skipped byte
