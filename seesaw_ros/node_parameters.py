@@ -19,6 +19,7 @@ import math
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any, NamedTuple
 
+from seesaw_ros import live
 from seesaw_ros.analysis.settings import AnalysisSettings
 from seesaw_ros.errors import ParameterError, close_matches
 from seesaw_ros.model.equations import VARIANTS
@@ -249,10 +250,22 @@ REPLAY: tuple[ParamSpec, ...] = (
               "(0 = none)", low=0.0, high=_INF, read_only=True),
 )
 
+LIVE_VIEW: tuple[ParamSpec, ...] = (
+    ParamSpec("host", "string", "127.0.0.1",
+              "address the WebSocket server binds to (0.0.0.0: every interface)",
+              read_only=True),
+    ParamSpec("port", "integer", 8765, "TCP port of the WebSocket server; 0 picks a free one",
+              low=0, high=65535, read_only=True),
+    ParamSpec("display_rate", "double", live.DEFAULT_DISPLAY_RATE,
+              "state rows shown per tau of sim time", low=1e-3, high=64.0, read_only=True),
+    ParamSpec("max_rate", "double", live.DEFAULT_MAX_RATE,
+              "most state rows per wall-clock second", low=1.0, high=1e5, read_only=True),
+)
+
 #: Every node's parameters, by the node's short name (as in ``launcher.NODES``).
 NODE_PARAMETERS: dict[str, tuple[ParamSpec, ...]] = {
     "simulator": SIMULATOR, "wind": WIND, "analysis": ANALYSIS, "recorder": RECORDER,
-    "replay": REPLAY,
+    "replay": REPLAY, "live_view": LIVE_VIEW,
 }
 #: The ROS node name of each short name.
 NODE_NAMES = {short: f"seesaw_{short}" for short in NODE_PARAMETERS}
