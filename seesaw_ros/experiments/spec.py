@@ -300,10 +300,10 @@ def _profile(label: str, value: Any
         msg = (f"{label}: wind.profile has type {profile.kind!r}, which never ends; an "
                "experiment needs a finite profile (staircase, sweep, ramp or csv)")
         raise ExperimentError(msg)
-    if profile.kick == 0.0:
+    if profile.kick == 0.0 and profile.turbulence is None:
         msg = (f"{label}: wind.profile.kick must be non-zero: a state of exactly zero never "
-               "gallops, so each plateau needs a seed kick (seeded turbulence is not "
-               "supported)")
+               "gallops, so each plateau needs a seed kick, or give wind.profile.turbulence "
+               "(seeded gusts perturb it)")
         raise ExperimentError(msg)
     return profile, initial
 

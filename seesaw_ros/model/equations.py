@@ -74,14 +74,24 @@ def aero_load(u, psi, dpsi, beta1, cn, u_min):  # pragma: no cover - compiled
 
 
 @njit(cache=True, fastmath=False)
-def accelerations(variant, psi, dpsi, w, dw, u, p, cn):  # pragma: no cover - compiled
-    """(psi'', w'') of the chosen variant at state (psi, psi', w, w') and wind u."""
+def forced_accelerations(variant, psi, dpsi, w, dw, u, cb, p, cn):  # pragma: no cover
+    """(psi'', w'') at state (psi, psi', w, w') and wind u, with a buffeting load.
+
+    ``cb`` is a fluctuating normal-force coefficient: it adds eps mu^2 cb to the moment
+    (zero below ``u_min``, like the rest of the aerodynamic load); 0 gives
+    :func:`accelerations` bit for bit.
+    """
     eps = p[P_EPS]
     beta1 = p[P_BETA1]
     q2 = p[P_Q] * p[P_Q]
     beta2 = p[P_BETA2]
+    buff = 0.0
+    if cb != 0.0 and u >= p[P_U_MIN]:
+        mu = beta1 * u / cn[0]
+        buff = mu * mu * cb
     if variant == NO_ABSORBER:
-        return -psi + eps * (-beta1 * dpsi + aero_load(u, psi, dpsi, beta1, cn, p[P_U_MIN])), 0.0
+        return -psi + eps * (-beta1 * dpsi + aero_load(u, psi, dpsi, beta1, cn, p[P_U_MIN])
+                             + buff), 0.0
     eta1 = p[P_ETA1]
     eta2 = p[P_ETA1 + 1]
     eta3 = p[P_ETA1 + 2]
@@ -92,13 +102,13 @@ def accelerations(variant, psi, dpsi, w, dw, u, p, cn):  # pragma: no cover - co
         else:
             f = (beta1 * beta1 * u * u / cn[0]) * psi + beta1 * u * dpsi
         m11 = 1.0
-        r1 = -psi + eps * (-beta1 * dpsi + f)
+        r1 = -psi + eps * (-beta1 * dpsi + f + buff)
         r2 = -q2 * w - beta2 * dw
     else:
         m11 = 1.0 + eps * (eta1 * w * w - eta2 * w)
         r1 = -psi + eps * (
             -2.0 * eta1 * w * dw * dpsi + eta2 * dw * dpsi + eta4 * w * psi
-            - beta1 * dpsi + aero_load(u, psi, dpsi, beta1, cn, p[P_U_MIN])
+            - beta1 * dpsi + aero_load(u, psi, dpsi, beta1, cn, p[P_U_MIN]) + buff
         )
         r2 = -q2 * w - beta2 * dw
         if variant == FULL:
@@ -109,6 +119,12 @@ def accelerations(variant, psi, dpsi, w, dw, u, p, cn):  # pragma: no cover - co
     det = m11 - m12
     ddpsi = (r1 - m12 * r2) / det
     return ddpsi, r2 - ddpsi
+
+
+@njit(cache=True, fastmath=False)
+def accelerations(variant, psi, dpsi, w, dw, u, p, cn):  # pragma: no cover - compiled
+    """(psi'', w'') of the chosen variant at state (psi, psi', w, w') and wind u."""
+    return forced_accelerations(variant, psi, dpsi, w, dw, u, 0.0, p, cn)
 
 
 def rhs(variant: str, p: ModelParameters, u: float, y: np.ndarray) -> np.ndarray:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from seesaw_ros.model.equations import accelerations
+from seesaw_ros.model.equations import forced_accelerations
 
 #: Columns of a sample row.
 COLUMNS = ("t", "psi", "dpsi", "w", "dw", "u")
@@ -39,10 +39,15 @@ def wind_at(t, tb, ub, seg):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out):  # pragma: no cover
+def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out, gu, gb
+              ):  # pragma: no cover
     """Advance ``y`` in place by ``n_samples`` samples of ``k`` RK4 steps of size ``h``.
 
-    Sample i is written to ``out[i] = (t, psi, psi', w, w', U)`` at step ``step0 + (i+1) k``.
+    Sample i is written to ``out[i] = (t, psi, psi', w, w', U)`` at step ``step0 + (i+1) k``;
+    U is the schedule's (mean) wind. ``gu`` and ``gb`` are empty (smooth wind) or hold the
+    gust factor I_u xi and the buffeting coefficient I_b b at the half-steps of the run
+    (index 0 at step ``step0``): the stage at time t + c h of local step s uses index
+    2 s + 2 c, so the wind at every stage is U(t) (1 + gu) and its load gets gb.
     Returns ``(samples_written, status)``; on divergence (non-finite state or
     ``|psi| > psi_max``) integration stops before writing the bad sample and ``y`` keeps
     the last good state.
@@ -55,19 +60,32 @@ def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out): 
     seg = 0
     half = 0.5 * h
     sixth = h / 6.0
+    gusty = gu.shape[0] > 0
+    c0 = cm = c1 = 0.0
+    j = 0
     for i in range(n_samples):
         for _ in range(k):
             t = step * h
             u0, seg = wind_at(t, tb, ub, seg)
             um, seg = wind_at(t + half, tb, ub, seg)
             u1, seg = wind_at((step + 1) * h, tb, ub, seg)
-            a1, b1 = accelerations(variant, y0, y1, y2, y3, u0, p, cn)
-            a2, b2 = accelerations(variant, y0 + half * y1, y1 + half * a1,
-                                   y2 + half * y3, y3 + half * b1, um, p, cn)
-            a3, b3 = accelerations(variant, y0 + half * (y1 + half * a1), y1 + half * a2,
-                                   y2 + half * (y3 + half * b1), y3 + half * b2, um, p, cn)
-            a4, b4 = accelerations(variant, y0 + h * (y1 + half * a2), y1 + h * a3,
-                                   y2 + h * (y3 + half * b2), y3 + h * b3, u1, p, cn)
+            if gusty:
+                u0 = u0 * (1.0 + gu[j])
+                um = um * (1.0 + gu[j + 1])
+                u1 = u1 * (1.0 + gu[j + 2])
+                c0 = gb[j]
+                cm = gb[j + 1]
+                c1 = gb[j + 2]
+                j += 2
+            a1, b1 = forced_accelerations(variant, y0, y1, y2, y3, u0, c0, p, cn)
+            a2, b2 = forced_accelerations(variant, y0 + half * y1, y1 + half * a1,
+                                          y2 + half * y3, y3 + half * b1, um, cm, p, cn)
+            a3, b3 = forced_accelerations(variant, y0 + half * (y1 + half * a1),
+                                          y1 + half * a2, y2 + half * (y3 + half * b1),
+                                          y3 + half * b2, um, cm, p, cn)
+            a4, b4 = forced_accelerations(variant, y0 + h * (y1 + half * a2), y1 + h * a3,
+                                          y2 + h * (y3 + half * b2), y3 + h * b3, u1, c1, p,
+                                          cn)
             n0 = y0 + sixth * (y1 + 2.0 * (y1 + half * a1) + 2.0 * (y1 + half * a2)
                                + (y1 + h * a3))
             n1 = y1 + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)

@@ -10,12 +10,14 @@ import numpy as np
 
 from seesaw_ros.errors import ParameterError, SimulationError
 from seesaw_ros.model.equations import pack, variant_code
+from seesaw_ros.model.gust import GustGenerator
 from seesaw_ros.model.integrator import COLUMNS, DIVERGED, integrate
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.wind.schedule import WindSchedule
 from seesaw_ros.wind.settle import is_settled
 
 STATE_KEYS = ("psi", "dpsi", "w", "dw")
+_SMOOTH = (np.empty(0), np.empty(0))
 
 
 @dataclass(frozen=True)
@@ -108,6 +110,10 @@ class Simulator:
     check point, and advances no further than the check point until the schedule ends
     that plateau there (or no longer holds it): the decision is taken in sim time from
     the trajectory alone, and the run is the one a schedule with that end would give.
+
+    Turbulence (the schedule's ``gusts``) is generated here, from its seed, as a function
+    of the half-step index counted from the experiment's start (:mod:`seesaw_ros.model.gust`):
+    the run stays a pure function of parameters, initial state and schedule.
     """
 
     def __init__(self, params: ModelParameters, *, variant: str = "full",
@@ -120,6 +126,7 @@ class Simulator:
         self.params = params
         self._initial = parse_state(None) if initial is None else np.array(initial, float)
         self._schedule: WindSchedule | None = None
+        self._gusts = GustGenerator(0.5 * self.options.step)
         self.reset(self._initial)
         if schedule is not None:
             self.set_schedule(schedule)
@@ -263,9 +270,12 @@ class Simulator:
                     todo = min(todo, max(1, math.ceil(t_next * rate - 1e-9) - self._sample))
             if self._checks:
                 todo = min(todo, max(1, self._checks[0][0] - self._sample))
+            gu, gb = _SMOOTH
+            if self._schedule.gusts:
+                gu, gb = self._gusts.block(self._schedule.gusts, 2 * self._step, 2 * k * todo)
             written, status = integrate(self._y, self._step, h, k, todo, self._variant,
                                         self._p, self._cn, self._tb, self._ub,
-                                        self.options.psi_max, out[done:done + todo])
+                                        self.options.psi_max, out[done:done + todo], gu, gb)
             self._remember(out[done:done + written])
             done += written
             self._sample += written

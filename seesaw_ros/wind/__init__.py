@@ -1,4 +1,4 @@
-"""Wind: piecewise-linear schedules, experiment profiles and the command schema."""
+"""Wind: piecewise-linear schedules, experiment profiles, turbulence and the command schema."""
 
 from seesaw_ros.wind.commands import (
     WindCommand,
@@ -19,13 +19,17 @@ from seesaw_ros.wind.profiles import (
     Step,
     Sweep,
     profile_from_dict,
+    register,
 )
-from seesaw_ros.wind.schedule import Kick, Plateau, WindSchedule
+from seesaw_ros.wind.schedule import GustSegment, Kick, Plateau, WindSchedule
+from seesaw_ros.wind.turbulence import Buffeting, Turbulence, turbulence_from_dict
 
 __all__ = [
     "PROFILE_TYPES",
+    "Buffeting",
     "Constant",
     "CsvProfile",
+    "GustSegment",
     "Kick",
     "Plateau",
     "Profile",
@@ -33,6 +37,7 @@ __all__ = [
     "Staircase",
     "Step",
     "Sweep",
+    "Turbulence",
     "WindCommand",
     "WindSchedule",
     "command_from_dict",
@@ -42,4 +47,6 @@ __all__ = [
     "describe",
     "parse_command",
     "profile_from_dict",
+    "register",
+    "turbulence_from_dict",
 ]

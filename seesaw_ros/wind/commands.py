@@ -18,16 +18,9 @@ from pathlib import Path
 from typing import Any
 
 from seesaw_ros.errors import WindSpecError
-from seesaw_ros.wind.profiles import (
-    PROFILE_TYPES,
-    Profile,
-    _assemble,
-    _FieldError,
-    _interval,
-    _show,
-    _wind,
-    profile_from_dict,
-)
+from seesaw_ros.wind.assemble import assemble
+from seesaw_ros.wind.fields import FieldError, check_interval, check_wind, show
+from seesaw_ros.wind.profiles import PROFILE_TYPES, Profile, profile_from_dict
 from seesaw_ros.wind.schedule import StateSet, WindSchedule
 
 #: Version of the command schema; a command may state it as ``"version": 1``.
@@ -82,16 +75,16 @@ class WindCommand:
 
     def __post_init__(self) -> None:
         if self.action not in ACTIONS:
-            msg = f"{_WHERE}: action must be one of 'start', 'stop', got {_show(self.action)}"
+            msg = f"{_WHERE}: action must be one of 'start', 'stop', got {show(self.action)}"
             raise WindSpecError(msg)
         _check_name(self.name)
         _check_id(self.id)
         if not isinstance(self.replace, bool):
-            msg = f"{_WHERE}: replace must be true or false, got {_show(self.replace)}"
+            msg = f"{_WHERE}: replace must be true or false, got {show(self.replace)}"
             raise WindSpecError(msg)
         if self.action == "start":
             if not isinstance(self.profile, tuple(PROFILE_TYPES.values())):
-                msg = f"{_WHERE}: a 'start' needs a profile, got {_show(self.profile)}"
+                msg = f"{_WHERE}: a 'start' needs a profile, got {show(self.profile)}"
                 raise WindSpecError(msg)
             if self.u is not None or self.ramp_in != 0.0:
                 msg = f"{_WHERE}: u and ramp_in belong to 'stop', not 'start'"
@@ -110,9 +103,9 @@ class WindCommand:
             raise WindSpecError(msg)
         try:
             if self.u is not None:
-                object.__setattr__(self, "u", _wind("stop", "u", self.u))
-            ramp = _interval("stop", "ramp_in", self.ramp_in, zero_ok=True)
-        except _FieldError as exc:
+                object.__setattr__(self, "u", check_wind("stop", "u", self.u))
+            ramp = check_interval("stop", "ramp_in", self.ramp_in, zero_ok=True)
+        except FieldError as exc:
             msg = f"{_WHERE}: {exc.key} {exc.problem}"
             raise WindSpecError(msg) from None
         if ramp != 0.0 and self.u is None:
@@ -135,7 +128,7 @@ def parse_initial(value: Any, *, where: str = f"{_WHERE}: initial"
         value = dict(zip(STATE_KEYS, value, strict=True))
     if not isinstance(value, Mapping) or not value:
         msg = (f"{where} must be a mapping of {', '.join(STATE_KEYS)} (for example "
-               f"{{psi: 0.4}}), got {_show(value)}")
+               f"{{psi: 0.4}}), got {show(value)}")
         raise WindSpecError(msg)
     state = [0.0, 0.0, 0.0, 0.0]
     for key, v in value.items():
@@ -145,7 +138,7 @@ def parse_initial(value: Any, *, where: str = f"{_WHERE}: initial"
         ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
         if not ok or abs(v) > INITIAL_MAX[key]:
             msg = (f"{where}.{key} must be a finite number with |{key}| <= "
-                   f"INITIAL_MAX[{key!r}] = {INITIAL_MAX[key]:g}, got {_show(v)}")
+                   f"INITIAL_MAX[{key!r}] = {INITIAL_MAX[key]:g}, got {show(v)}")
             raise WindSpecError(msg)
         state[STATE_KEYS.index(key)] = float(v)
     return (state[0], state[1], state[2], state[3])
@@ -153,24 +146,24 @@ def parse_initial(value: Any, *, where: str = f"{_WHERE}: initial"
 
 def _check_name(name: Any) -> None:
     if not isinstance(name, str):
-        msg = f"{_WHERE}: name must be a string, got {_show(name)}"
+        msg = f"{_WHERE}: name must be a string, got {show(name)}"
         raise WindSpecError(msg)
     if len(name) > MAX_NAME_CHARS:
         msg = (f"{_WHERE}: name is {len(name)} characters, more than MAX_NAME_CHARS = "
-               f"{MAX_NAME_CHARS}: {_show(name)}")
+               f"{MAX_NAME_CHARS}: {show(name)}")
         raise WindSpecError(msg)
     if not name.isprintable():
-        msg = f"{_WHERE}: name must not hold control characters, got {_show(name)}"
+        msg = f"{_WHERE}: name must not hold control characters, got {show(name)}"
         raise WindSpecError(msg)
 
 
 def _check_id(cid: Any) -> None:
     if not isinstance(cid, str):
-        msg = f"{_WHERE}: id must be a string, got {_show(cid)}"
+        msg = f"{_WHERE}: id must be a string, got {show(cid)}"
         raise WindSpecError(msg)
     if len(cid) > MAX_ID_CHARS or not cid.isprintable() or '"' in cid or "\\" in cid:
         msg = (f"{_WHERE}: id must be at most MAX_ID_CHARS = {MAX_ID_CHARS} printable "
-               f"characters without quotes or backslashes, got {_show(cid)}")
+               f"characters without quotes or backslashes, got {show(cid)}")
         raise WindSpecError(msg)
 
 
@@ -269,14 +262,14 @@ def command_from_dict(d: Any, *, base_dir: str | Path | None = None,
     """
     if not isinstance(d, Mapping):
         kind = "array" if isinstance(d, list) else type(d).__name__
-        msg = f"{_WHERE} must be a JSON object, got {kind}: {_show(d)}"
+        msg = f"{_WHERE} must be a JSON object, got {kind}: {show(d)}"
         raise WindSpecError(msg)
     if "action" not in d:
         msg = f"{_WHERE}: action is required ('start' or 'stop')"
         raise WindSpecError(msg)
     action = d["action"]
     if not isinstance(action, str) or action not in ACTIONS:
-        msg = f"{_WHERE}: action must be one of 'start', 'stop', got {_show(action)}"
+        msg = f"{_WHERE}: action must be one of 'start', 'stop', got {show(action)}"
         raise WindSpecError(msg)
     allowed = _KEYS[action]
     for key in d:
@@ -287,7 +280,7 @@ def command_from_dict(d: Any, *, base_dir: str | Path | None = None,
     if "version" in d:
         v = d["version"]
         if isinstance(v, bool) or v != SCHEMA_VERSION:
-            msg = f"{_WHERE}: version must be {SCHEMA_VERSION}, got {_show(v)}"
+            msg = f"{_WHERE}: version must be {SCHEMA_VERSION}, got {show(v)}"
             raise WindSpecError(msg)
     name = d.get("name", "")
     cid = d.get("id", "")
@@ -315,7 +308,7 @@ def command_to_dict(cmd: WindCommand) -> dict[str, Any]:
     if cmd.name:
         d["name"] = cmd.name
     if cmd.action == "start":
-        assert cmd.profile is not None  # noqa: S101 - guaranteed by WindCommand
+        assert cmd.profile is not None
         d["profile"] = cmd.profile.to_dict()
         d["replace"] = cmd.replace
         if cmd.initial is not None:
@@ -336,7 +329,7 @@ def describe(cmd: WindCommand) -> str:
     """One-line human summary, e.g. for a log line or a status message."""
     who = f" {cmd.name!r}" if cmd.name else ""
     if cmd.action == "start":
-        assert cmd.profile is not None  # noqa: S101 - guaranteed by WindCommand
+        assert cmd.profile is not None
         how = "replaces a running experiment" if cmd.replace else "refused while one runs"
         init = ("" if cmd.initial is None else ", from state " + ", ".join(
             f"{k}={v:.6g}" for k, v in zip(STATE_KEYS, cmd.initial, strict=True) if v))
@@ -362,7 +355,7 @@ def command_schedule(cmd: WindCommand, *, t0: float, u_now: float,
         WindSpecError: a 'start' with replace=false while an experiment runs, or bad t0/u_now.
     """
     if cmd.action == "start":
-        assert cmd.profile is not None  # noqa: S101 - guaranteed by WindCommand
+        assert cmd.profile is not None
         if running is not None and not cmd.replace:
             label = repr(running) if running else "(unnamed)"
             who = f" {cmd.name!r}" if cmd.name else ""
@@ -373,4 +366,4 @@ def command_schedule(cmd: WindCommand, *, t0: float, u_now: float,
             schedule = dataclasses.replace(schedule, states=(StateSet(t0, cmd.initial),))
         return schedule
     points = [] if cmd.u is None else [(cmd.ramp_in, cmd.u)]
-    return _assemble(t0, u_now, ramp_in=0.0, points=points, plateaus=[], kick=0.0)
+    return assemble(t0, u_now, ramp_in=0.0, points=points, plateaus=[], kick=0.0)

@@ -10,6 +10,7 @@ import numpy as np
 
 from seesaw_ros.errors import WindSpecError
 from seesaw_ros.wind.settle import SettleRule, settle_from_dict
+from seesaw_ros.wind.turbulence import Turbulence, turbulence_from_dict
 
 
 @dataclass(frozen=True)
@@ -26,6 +27,31 @@ class StateSet:
 
     t: float
     state: tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class GustSegment:
+    """From time ``t`` on, the turbulence ``spec`` (None: smooth wind) at time scale T_L.
+
+    ``origin`` is the start of the experiment the gusts belong to: the series is counted
+    from there (:mod:`seesaw_ros.model.gust`), so segments with the same spec and origin
+    continue one series (a length_scale experiment changes T_L at each plateau).
+    """
+
+    t: float
+    spec: Turbulence | None
+    origin: float
+    time_scale: float = 0.0
+
+    def to_list(self) -> list:
+        """JSON-ready form: [t, spec or null, origin, time_scale]."""
+        return [self.t, None if self.spec is None else self.spec.to_dict(), self.origin,
+                self.time_scale]
+
+
+def _gust(t: float, spec: dict | None, origin: float, time_scale: float) -> GustSegment:
+    rule = None if spec is None else turbulence_from_dict(spec, where="gust turbulence")
+    return GustSegment(float(t), rule, float(origin), float(time_scale))
 
 
 @dataclass(frozen=True)
@@ -58,6 +84,7 @@ class WindSchedule:
         values: wind U at each breakpoint, finite and >= 0.
         kicks: velocity impulses, sorted by time.
         states: state settings (an experiment's initial state), sorted by time.
+        gusts: turbulence segments, sorted by time; none = smooth wind throughout.
         plateaus: constant-wind intervals, as declared by the profile that built this.
         horizon: how far the schedule is known.
         final: whether the run ends at ``horizon`` (True) or more schedule will follow
@@ -71,6 +98,7 @@ class WindSchedule:
     horizon: float = math.inf
     final: bool = True
     states: tuple[StateSet, ...] = ()
+    gusts: tuple[GustSegment, ...] = ()
     _t: np.ndarray = field(init=False, repr=False, compare=False)
     _u: np.ndarray = field(init=False, repr=False, compare=False)
 
@@ -102,6 +130,13 @@ class WindSchedule:
                 msg = f"a state setting needs a finite time and 4 finite values, got {st!r}"
                 raise WindSpecError(msg)
         object.__setattr__(self, "states", tuple(sorted(self.states, key=lambda k: k.t)))
+        for g in self.gusts:
+            if not (math.isfinite(g.t) and math.isfinite(g.origin) and g.origin <= g.t
+                    and math.isfinite(g.time_scale) and g.time_scale >= 0.0):
+                msg = (f"a gust segment needs finite t >= origin and time_scale >= 0, "
+                       f"got {g!r}")
+                raise WindSpecError(msg)
+        object.__setattr__(self, "gusts", tuple(sorted(self.gusts, key=lambda g: g.t)))
         t.flags.writeable = False
         u.flags.writeable = False
         object.__setattr__(self, "_t", t)
@@ -149,6 +184,7 @@ class WindSchedule:
                           *([p.settle.to_dict()] if p.settle else [])]
                          for p in self.plateaus],
             **({"states": [[s.t, *s.state] for s in self.states]} if self.states else {}),
+            **({"gusts": [g.to_list() for g in self.gusts]} if self.gusts else {}),
             "horizon": None if math.isinf(self.horizon) else self.horizon,
             "final": self.final,
         }
@@ -164,6 +200,7 @@ class WindSchedule:
                 plateaus=tuple(_plateau(*row) for row in d.get("plateaus", ())),
                 states=tuple(StateSet(float(row[0]), tuple(float(x) for x in row[1:5]))
                              for row in d.get("states", ())),
+                gusts=tuple(_gust(*row) for row in d.get("gusts", ())),
                 horizon=math.inf if horizon is None else float(horizon),
                 final=bool(d.get("final", True)),
             )
@@ -189,7 +226,16 @@ class WindSchedule:
             horizon=new.horizon,
             final=new.final,
             states=tuple(s for s in self.states if s.t < at) + new.states,
+            gusts=self._gusts_until(at) + new.gusts if new.gusts and new.gusts[0].t == at
+            else self._gusts_until(at, off=True) + new.gusts,
         )
+
+    def _gusts_until(self, at: float, *, off: bool = False) -> tuple[GustSegment, ...]:
+        """Gust segments before ``at``; with ``off``, smooth wind from ``at`` if they gust."""
+        keep = tuple(g for g in self.gusts if g.t < at)
+        if off and keep and keep[-1].spec is not None:
+            keep += (GustSegment(at, None, at),)
+        return keep
 
     def settle_plateau(self, t0: float) -> int | None:
         """Index of the settling plateau that starts at ``t0``, None if there is none."""
@@ -210,12 +256,19 @@ class WindSchedule:
             raise WindSpecError(msg)
         cut = self.splice(rest, at)
         plats = (*self.plateaus[:index], dataclasses.replace(p, t1=at), *rest.plateaus)
-        return dataclasses.replace(cut, plateaus=plats)
+        # The experiment goes on: its gust series continues from its own origin.
+        keep = self._gusts_until(at)
+        gusts = keep + tuple(
+            dataclasses.replace(g, origin=keep[-1].origin)
+            if keep and g.spec is not None and g.spec == keep[-1].spec else g
+            for g in rest.gusts)
+        return dataclasses.replace(cut, plateaus=plats, gusts=gusts)
 
     def with_horizon(self, horizon: float, *, final: bool = True) -> WindSchedule:
         """The same schedule known up to ``horizon``."""
         return WindSchedule(self.times, self.values, kicks=self.kicks, plateaus=self.plateaus,
-                            horizon=horizon, final=final, states=self.states)
+                            horizon=horizon, final=final, states=self.states,
+                            gusts=self.gusts)
 
 
 def _plateau(t0: float, t1: float | None, u: float, leg: str, settle: dict | None = None
