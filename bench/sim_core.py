@@ -56,6 +56,28 @@ def compile_times() -> dict:
     return {"jit_first_run_s": first, "jit_cached_s": cached}
 
 
+def turbulent_rate() -> dict:
+    """The same run with 5 % von Karman gusts (T_L = 10 tau) and buffeting, if supported."""
+    try:
+        from seesaw_ros.wind.profiles import profile_from_dict
+    except ImportError:
+        return {}
+    try:
+        prof = profile_from_dict({"type": "constant", "u": U, "turbulence": {
+            "intensity": 0.05, "time_scale": 10.0, "seed": 1, "buffeting": {"intensity": 0.05}}})
+    except Exception:  # noqa: BLE001 - a tree without turbulence
+        return {}
+    sim = Simulator(P, schedule=prof.schedule(0.0, U), initial=Y0)
+    sim.advance(1)
+    best = np.inf
+    for _ in range(3):
+        sim.reset()
+        t0 = time.perf_counter()
+        sim.run(T)
+        best = min(best, time.perf_counter() - t0)
+    return {"turbulent_tau_per_s": T / best, "turbulent_wall_s": best}
+
+
 def main() -> None:
     """Run and print the figures."""
     out = compile_times()
@@ -68,6 +90,7 @@ def main() -> None:
         chunk = sim.run(T)
         best = min(best, time.perf_counter() - t0)
     tail = chunk.samples[-4000:]
+    out.update(turbulent_rate())
     amp_core, _ = steady_oscillation(tail[:, 0], tail[:, 1])
     t0 = time.perf_counter()
     ref = solve_ivp(plain_rhs, (0.0, T), Y0, method="DOP853", rtol=1e-10, atol=1e-12,

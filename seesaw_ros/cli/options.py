@@ -163,3 +163,49 @@ def _override_text(text: str) -> str:
 def model_parameters(args: argparse.Namespace) -> ModelParameters:
     """The parameters the model arguments select."""
     return resolve(preset_name=args.preset, params_file=args.params, overrides=args.overrides)
+
+
+def turbulence_option(text: str) -> dict:
+    """An argparse type: a turbulence as JSON or ``key=value,...`` (``buffeting.intensity=``).
+
+    Checked as in a wind command, so a bad value is refused before anything is sent.
+    """
+    import json
+
+    from seesaw_ros.errors import WindSpecError
+    from seesaw_ros.wind.turbulence import turbulence_from_dict
+
+    data: object
+    if text.lstrip().startswith("{"):
+        try:
+            data = json.loads(text)
+        except ValueError as exc:
+            msg = f"{text!r} is not a JSON object: {exc}"
+            raise argparse.ArgumentTypeError(msg) from None
+    else:
+        data = {}
+        for part in filter(None, (p.strip() for p in text.split(","))):
+            key, eq, value = part.partition("=")
+            if not eq:
+                msg = (f"{part!r} is not key=value; give e.g. "
+                       "intensity=0.05,time_scale=10,seed=1")
+                raise argparse.ArgumentTypeError(msg)
+            target = data
+            *outer, leaf = key.strip().split(".")
+            for name in outer:
+                target = target.setdefault(name, {})
+            target[leaf] = _scalar(value.strip())
+    try:
+        return turbulence_from_dict(data, where="turbulence").to_dict()
+    except WindSpecError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _scalar(text: str) -> object:
+    """``text`` as an int, a float or a string, in that order of preference."""
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text

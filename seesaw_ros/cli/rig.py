@@ -11,7 +11,7 @@ from collections.abc import Callable
 
 from seesaw_ros.cli.options import (
     check_bag_output, finite_float, non_negative_float, number, positive_float, ros_namespace,
-    timeout_seconds, writable_location,
+    timeout_seconds, turbulence_option, writable_location,
 )
 from seesaw_ros.errors import ParameterError, SeesawError, WindSpecError
 from seesaw_ros.launcher import (
@@ -89,6 +89,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     wind.add_argument("--name", default="", help="experiment name")
     wind.add_argument("--kick", type=finite_float, default=0.0,
                       help="psi' kick at each level start")
+    wind.add_argument("--turbulence", type=turbulence_option, metavar="SPEC",
+                      help="seeded gusts: intensity=0.05,time_scale=10,seed=1 (or "
+                           "length_scale=, model=white, buffeting.intensity=; or JSON)")
     kinds = wind.add_subparsers(dest="profile", required=True, metavar="PROFILE")
     c = kinds.add_parser("constant", help="hold U")
     c.add_argument("u", type=finite_float)
@@ -260,6 +263,8 @@ def wind_command(args: argparse.Namespace) -> dict:
                        transition=args.transition)
     if args.kick:
         profile["kick"] = args.kick
+    if args.turbulence is not None:
+        profile["turbulence"] = args.turbulence
     return {"action": "start", "name": args.name, "profile": profile}
 
 

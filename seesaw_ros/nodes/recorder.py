@@ -40,6 +40,7 @@ from seesaw_ros.nodes.common import (
 )
 from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec, recorded_topics
 from seesaw_ros.validate import json_object
+from seesaw_ros.wind.turbulence import turbulence_record
 
 #: Topics whose payload also goes into the bag's custom metadata.
 METADATA_TOPICS = ("simulator/status", "wind/schedule")
@@ -222,6 +223,11 @@ class RecorderNode(Node):
                                                     durable=True)
         else:
             self.writer.set_custom_metadata("seesaw/wind_schedule", json.dumps(payload))
+            # Seeds and spectra: durable, so the gusts can be regenerated from any bag.
+            record = turbulence_record(payload.get("gusts") or [])
+            if record is not None:
+                self.writer.set_custom_metadata("seesaw/turbulence", json.dumps(record),
+                                                durable=True)
 
     def status(self) -> dict[str, Any]:
         """Received messages per topic, the bag path, messages written and flushed.

@@ -238,3 +238,31 @@ def fit_psd(omega_tl: np.ndarray) -> np.ndarray:
     for z in VK_ZEROS:
         out *= 1.0 + s2 / z**2
     return out
+
+
+#: What the recorder stores beside the seeds (``seesaw/turbulence``).
+SPECTRUM = ("von_karman: one-sided S(f) = 4 T_L / (1 + 70.8 (f T_L)^2)^(5/6) per cycle/tau, "
+            "unit variance; white: unit variance per half-step")
+SYNTHESIS = ("rational filter (9 poles, 8 zeros fitted to the von Karman spectrum, matched "
+             "z-transform) driven by splitmix64 + Box-Muller normals on the RK4 half-step grid, "
+             "counted from each experiment's origin; buffeting: one-pole low-pass")
+
+
+def turbulence_record(gusts: list[Any]) -> dict[str, Any] | None:
+    """The bag metadata of a schedule's gust segments (their JSON rows), or None if none gust.
+
+    One entry per experiment (spec, origin and the T_L of each segment), with the
+    spectrum and the synthesis named, so the gusts can be regenerated from the bag.
+    """
+    runs: dict[tuple[str, float], dict[str, Any]] = {}
+    rows = gusts if isinstance(gusts, list) else []
+    for row in rows:
+        if not (isinstance(row, list) and len(row) == 4 and isinstance(row[1], dict)):
+            continue  # smooth segments, and rows the simulator would refuse
+        t, spec, origin, time_scale = row
+        key = (repr(sorted(spec.items())), float(origin))
+        run = runs.setdefault(key, {"origin": origin, "spec": spec, "time_scales": []})
+        run["time_scales"].append([t, time_scale])
+    if not runs:
+        return None
+    return {"experiments": list(runs.values()), "spectrum": SPECTRUM, "synthesis": SYNTHESIS}

@@ -146,3 +146,23 @@ def test_an_experiment_may_rely_on_turbulence_instead_of_a_kick(tmp_path) -> Non
     data["wind"]["profile"] = stair(turbulence=TURB)
     spec = spec_from_dict(data, name="x", source=tmp_path / "x.yaml")
     assert spec.command()["profile"]["turbulence"] == Turbulence(**TURB).to_dict()
+
+
+def test_the_wind_cli_option_takes_key_values_or_json_and_checks_them() -> None:
+    """``seesaw-rig wind --turbulence`` builds the profile key; bad values fail as argparse types."""
+    import argparse
+
+    from seesaw_ros.cli.options import turbulence_option
+    from seesaw_ros.cli.rig import wind_command
+
+    spec = turbulence_option("intensity=0.05,time_scale=10,seed=7,buffeting.intensity=0.1")
+    assert spec == {**TURB, "model": "von_karman",
+                    "buffeting": {"intensity": 0.1, "bandwidth": 10.0}}
+    assert turbulence_option(json.dumps(TURB)) == Turbulence(**TURB).to_dict()
+    args = argparse.Namespace(profile="constant", u=4.0, kick=0.0, name="", turbulence=spec)
+    parse_command(json.dumps(wind_command(args)))
+    for bad, match in (("intensity=0.05,seed=7", "needs exactly one of time_scale"),
+                       ("intensity=2,time_scale=10,seed=7", r"turbulence\.intensity must be"),
+                       ("intensity", "is not key=value"), ("{bad", "not a JSON object")):
+        with pytest.raises(argparse.ArgumentTypeError, match=match):
+            turbulence_option(bad)
