@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 # Localhost-only DDS discovery for everything make starts (README, "Network").
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
-.PHONY: demo test bench bags install clean
+.PHONY: demo test bench bags install clean schema
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -22,6 +22,10 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest tests
+
+# The wind command's JSON Schema and key tables in msgs_docs, from the key declarations.
+schema: $(STAMP)
+	$(BIN)/python -m seesaw_ros.wind.schema --write
 
 bench: $(STAMP)
 	$(BIN)/python bench/sim_core.py

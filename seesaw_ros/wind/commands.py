@@ -19,7 +19,15 @@ from typing import Any
 
 from seesaw_ros.errors import WindSpecError
 from seesaw_ros.wind.assemble import assemble
-from seesaw_ros.wind.fields import FieldError, check_interval, check_wind, show
+from seesaw_ros.wind.fields import (
+    INTERVAL_OR_ZERO_SCHEMA,
+    WIND_SCHEMA,
+    FieldError,
+    Key,
+    check_interval,
+    check_wind,
+    show,
+)
 from seesaw_ros.wind.profiles import PROFILE_TYPES, Profile, profile_from_dict
 from seesaw_ros.wind.schedule import StateSet, WindSchedule
 
@@ -39,10 +47,36 @@ STATE_KEYS = ("psi", "dpsi", "w", "dw")
 #: reach |w| ~ 17 |psi| near resonance).
 INITIAL_MAX = {"psi": 1.0, "dpsi": 1.0, "w": 20.0, "dw": 20.0}
 
-_KEYS = {
-    "start": ("version", "id", "action", "name", "profile", "replace", "initial"),
-    "stop": ("version", "id", "action", "name", "u", "ramp_in"),
+_VERSION = Key("version", {"const": SCHEMA_VERSION}, "schema version; only 1 is accepted",
+               default=SCHEMA_VERSION)
+_ID = Key("id", {"type": "string", "maxLength": MAX_ID_CHARS,
+                 "pattern": r'^[^"\\\x00-\x1f\x7f]*$'},
+          "the sender's id of this command, echoed in its answer and in every progress event "
+          "of the experiment it starts (default: one made by the node)")
+_NAME = Key("name", {"type": "string", "maxLength": MAX_NAME_CHARS,
+                     "pattern": r"^[^\x00-\x1f\x7f]*$"},
+            "experiment id, no control characters; '' = unnamed", default="")
+#: The keys of each action, declared (the schema document is generated from them).
+COMMAND_KEYS: dict[str, tuple[Key, ...]] = {
+    "start": (
+        _VERSION, _ID, Key("action", {"const": "start"}, "start an experiment", required=True),
+        _NAME, Key("profile", {"$ref": "#/$defs/profile"}, "the wind profile", required=True),
+        Key("replace", {"type": "boolean"}, "true: replace a running experiment; false: be "
+            "refused while one runs", default=True),
+        Key("initial", {"type": "object", "minProperties": 1, "additionalProperties": False,
+                        "properties": {k: {"type": "number", "minimum": -m, "maximum": m}
+                                       for k, m in INITIAL_MAX.items()}},
+            "state set when the experiment starts, before its first kick: any of psi, dpsi, "
+            "w, dw (the rest 0), |psi|, |dpsi| <= 1, |w|, |dw| <= 20 (INITIAL_MAX); absent = "
+            "keep the state")),
+    "stop": (
+        _VERSION, _ID, Key("action", {"const": "stop"}, "end the experiment", required=True),
+        _NAME, Key("u", {"anyOf": [WIND_SCHEMA, {"type": "null"}]},
+                   "wind to go to; null = hold the current wind"),
+        Key("ramp_in", INTERVAL_OR_ZERO_SCHEMA, "with u: ramp time to u, tau; 0 = a step",
+            default=0.0)),
 }
+_KEYS = {action: tuple(k.name for k in keys) for action, keys in COMMAND_KEYS.items()}
 _WHERE = "wind command"
 
 

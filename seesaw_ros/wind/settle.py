@@ -29,10 +29,24 @@ import numpy as np
 from seesaw_ros.analysis.extrema import ExtremumDetector
 from seesaw_ros.analysis.growth import fit_growth_rate
 from seesaw_ros.errors import WindSpecError
+from seesaw_ros.wind.fields import Key
 
 #: Fewest cycles in a window (a slope over fewer is noise).
 MIN_WINDOW_CYCLES = 10
-_KEYS = ("tol", "window", "every", "min_dwell", "rest")
+#: The keys of a rule, declared (the schema document is generated from them).
+SETTLE_KEYS = (
+    Key("tol", {"type": "number", "exclusiveMinimum": 0}, "largest |sigma| of ln(cycle "
+        "amplitude) over the window of a settled level, 1/tau", required=True),
+    Key("window", {"type": "number", "minimum": MIN_WINDOW_CYCLES * 2.0 * math.pi},
+        "trailing time the slope is fitted over, tau (at least 10 periods)", default=600.0),
+    Key("every", {"type": "number", "exclusiveMinimum": 0}, "spacing of the check points, tau",
+        default=200.0),
+    Key("min_dwell", {"type": "number", "exclusiveMinimum": 0}, "time from the level start to "
+        "the first check point, tau; at least window", default=1000.0),
+    Key("rest", {"type": "number", "minimum": 0}, "a window whose cycles are all below this "
+        "amplitude is settled too (at rest); 0 = off", default=0.0),
+)
+_KEYS = tuple(k.name for k in SETTLE_KEYS)
 
 
 @dataclass(frozen=True)

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from seesaw_ros.errors import WindSpecError
+from seesaw_ros.wind.fields import Key
 
 MODELS = ("von_karman", "white")
 #: Largest gust intensity I_u (wind-tunnel flows have a few percent, the field 10-20 %).
@@ -44,8 +45,32 @@ VK_POLES = (7.81007e-01, 1.76669e+00, 5.64179e+00, 1.88896e+01, 6.35578e+01, 2.1
 VK_ZEROS = (1.48116e+00, 4.62152e+00, 1.54342e+01, 5.19179e+01, 1.74782e+02, 5.89037e+02,
             2.00601e+03, 7.66245e+03)
 
-_KEYS = ("intensity", "time_scale", "length_scale", "seed", "model", "buffeting")
-_BUFFETING_KEYS = ("intensity", "bandwidth")
+#: The keys of a turbulence and of its buffeting, declared (the schema is generated from them).
+TURBULENCE_KEYS = (
+    Key("intensity", {"type": "number", "minimum": 0, "maximum": INTENSITY_MAX},
+        "I_u, the gust rms relative to the mean wind (a wind tunnel has a few percent)",
+        required=True),
+    Key("time_scale", {"type": "number", "minimum": TIME_SCALE_MIN, "maximum": TIME_SCALE_MAX},
+        "T_L, integral time scale, tau (von_karman: this or length_scale)"),
+    Key("length_scale", {"type": "number", "exclusiveMinimum": 0,
+                         "maximum": TIME_SCALE_MAX * 50.0},
+        "L in U*tau (the distance the mean wind travels); T_L = L / U of each plateau "
+        "(Taylor's frozen turbulence), at most 1e4 tau"),
+    Key("seed", {"type": "integer", "minimum": 0, "maximum": SEED_MAX},
+        "the random seed: the same seed gives bit-identical gusts", required=True),
+    Key("model", {"enum": list(MODELS)}, "von_karman, or white (independent normals per "
+        "RK4 half-step, no time scale; for tests)", default="von_karman"),
+    Key("buffeting", {"$ref": "#/$defs/buffeting"},
+        "an independent band-limited load eps mu^2 I_b b(t) on the seesaw; absent = none"),
+)
+BUFFETING_KEYS = (
+    Key("intensity", {"type": "number", "minimum": 0, "maximum": BUFFETING_MAX},
+        "I_b, rms of the fluctuating normal-force coefficient", required=True),
+    Key("bandwidth", {"type": "number", "exclusiveMinimum": 0, "maximum": BANDWIDTH_MAX},
+        "corner of its one-pole low-pass, rad/tau", default=10.0),
+)
+_KEYS = tuple(k.name for k in TURBULENCE_KEYS)
+_BUFFETING_KEYS = tuple(k.name for k in BUFFETING_KEYS)
 
 
 def _show(value: Any) -> str:
