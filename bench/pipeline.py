@@ -3,6 +3,7 @@
 Q = 1.022, beta2 = 0.028, sweep 3 -> 10 -> 3 step 0.25, dwell 2000 tau, kick 0.001.
 Reports wall time, simulated tau per wall second end to end, delivered state samples
 per second, and the ratio against the simulation core alone on the same schedule.
+``--turbulence`` runs the same sweep in 5 % von Karman gusts (T_L = 10 tau, seed 1).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from seesaw_ros.wind.commands import command_schedule, parse_command  # noqa: E4
 
 PROFILE = {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
            "kick": 0.001}
+TURBULENCE = {"intensity": 0.05, "time_scale": 10.0, "seed": 1}
 
 
 def core_alone() -> tuple[float, float]:
@@ -82,12 +84,17 @@ def pipeline() -> dict:
 
 def main() -> None:
     """Print the figures."""
+    import sys
+
+    if "--turbulence" in sys.argv[1:]:
+        PROFILE["turbulence"] = TURBULENCE
     tau_core, wall_core = core_alone()
     out = pipeline()
     out["core_tau_per_s"] = tau_core / wall_core
     out["pipeline_tau_per_s"] = out["tau"] / out["experiment_wall_s"]
     out["delivered_samples_per_s"] = out["samples_received"] / out["experiment_wall_s"]
     out["ratio_pipeline_vs_core"] = out["pipeline_tau_per_s"] / out["core_tau_per_s"]
+    out["turbulence"] = json.dumps(PROFILE.get("turbulence"))
     for k, v in out.items():
         print(f"{k:<26} {v:.6g}" if isinstance(v, float) else f"{k:<26} {v}")
     print(json.dumps(out))
