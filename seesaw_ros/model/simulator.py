@@ -127,6 +127,7 @@ class Simulator:
         self._initial = parse_state(None) if initial is None else np.array(initial, float)
         self._schedule: WindSchedule | None = None
         self._gusts = GustGenerator(0.5 * self.options.step)
+        self._hist: np.ndarray = np.full((0, 2), np.nan)
         self.reset(self._initial)
         if schedule is not None:
             self.set_schedule(schedule)

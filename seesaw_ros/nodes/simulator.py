@@ -17,6 +17,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from seesaw_ros import __version__
 from seesaw_ros.errors import ParameterError, SeesawError
+from seesaw_ros.model.gust import unit_series
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
 from seesaw_ros.nodes.common import (
     ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, json_message, run_node,
@@ -25,6 +26,7 @@ from seesaw_ros.nodes.common import (
 from seesaw_ros.validate import wind_schedule
 from seesaw_ros.nodes.parameters import declare_model_parameters, model_changes
 from seesaw_ros.wind.schedule import WindSchedule
+from seesaw_ros.wind.turbulence import Buffeting, Turbulence
 
 _NUMERIC = ("sample_rate", "max_step", "psi_max")
 
@@ -66,6 +68,9 @@ class SimulatorNode(Node):
         # Load the compiled kernel now (about 1 s from numba's cache), not on the first batch.
         Simulator(self.params, variant=variant, options=self.sim.options,
                   schedule=WindSchedule.constant(0.0)).advance(1)
+        # And the gust kernel, so a first turbulent experiment does not wait for it either.
+        unit_series(Turbulence(0.01, 0, time_scale=1.0, buffeting=Buffeting(0.01)), 2,
+                    half_step=0.5 * self.sim.options.step)
         self.paused = False
         self.sent = {"state": 0, "/clock": 0, "joint_states": 0, "wind/applied": 0,
                      "simulator/status": 0, "/diagnostics": 0}

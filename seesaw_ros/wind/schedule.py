@@ -49,6 +49,10 @@ class GustSegment:
                 self.time_scale]
 
 
+def _state(t: float, psi: float, dpsi: float, w: float, dw: float) -> StateSet:
+    return StateSet(float(t), (float(psi), float(dpsi), float(w), float(dw)))
+
+
 def _gust(t: float, spec: dict | None, origin: float, time_scale: float) -> GustSegment:
     rule = None if spec is None else turbulence_from_dict(spec, where="gust turbulence")
     return GustSegment(float(t), rule, float(origin), float(time_scale))
@@ -198,8 +202,7 @@ class WindSchedule:
                 tuple(d["times"]), tuple(d["values"]),
                 kicks=tuple(Kick(float(t), float(v)) for t, v in d.get("kicks", ())),
                 plateaus=tuple(_plateau(*row) for row in d.get("plateaus", ())),
-                states=tuple(StateSet(float(row[0]), tuple(float(x) for x in row[1:5]))
-                             for row in d.get("states", ())),
+                states=tuple(_state(*row) for row in d.get("states", ())),
                 gusts=tuple(_gust(*row) for row in d.get("gusts", ())),
                 horizon=math.inf if horizon is None else float(horizon),
                 final=bool(d.get("final", True)),
