@@ -23,8 +23,8 @@ from seesaw_ros.analysis.settings import AnalysisSettings
 from seesaw_ros.errors import ParameterError, close_matches
 from seesaw_ros.model.equations import VARIANTS
 from seesaw_ros.model.parameters import (
-    ALIASES, BOUNDS, KEYS, PRESETS, SCALAR_KEYS, ModelParameters, alias_text, canonical_name,
-    load_parameters,
+    ALIASES, BOUNDS, KEYS, PRESETS, SCALAR_KEYS, Bound, ModelParameters, alias_text,
+    canonical_name, load_parameters,
 )
 from seesaw_ros.model.simulator import SimulatorOptions, parse_state
 
@@ -401,9 +401,7 @@ def _checked(spec: ParamSpec, x: float, what: str) -> float:
     if not math.isfinite(x):
         msg = f"parameter {what!r} must be finite, got {x!r}"
         raise ParameterError(msg)
-    above = spec.low is None or x > spec.low or (x == spec.low and not spec.low_open)
-    below = spec.high is None or x < spec.high or (x == spec.high and not spec.high_open)
-    if not (above and below):
+    if not Bound(spec.low, spec.high, spec.low_open, spec.high_open, "").contains(x):
         msg = f"parameter {what!r} = {x!r} is out of range (allowed: {spec.allowed()})"
         raise ParameterError(msg)
     return x

@@ -211,7 +211,7 @@ def parameter_echo(rig: Rig) -> str:
     lines = []
     for name in rig.procs:
         given = rig.node_parameters.get(name) or {}
-        text = ", ".join(f"{k}={_short(v)}" for k, v in given.items()) or "defaults"
+        text = " ".join(f"{k}={_short(v)}" for k, v in given.items()) or "defaults"
         lines.append(f"  {name}: {text}")
     extra = f" (and --params-file {rig.params_file})" if rig.params_file else ""
     return "parameters" + extra + ":\n" + "\n".join(lines)
