@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import IO
 
 from seesaw_ros.errors import SeesawError
+from seesaw_ros.network import NetworkOptions, apply_network
 from seesaw_ros.topics import recorded_topics
 
 #: Node short names and their modules, in start order. Stopping goes in reverse.
@@ -64,21 +65,46 @@ class LaunchError(SeesawError):
     """A node could not be started or did not stop."""
 
 
-def rig_environment(*, network: bool = False, domain_id: int | None = None,
+def rig_environment(*, network: bool | NetworkOptions = False, domain_id: int | None = None,
                     base: Mapping[str, str] | None = None) -> dict[str, str]:
     """Environment for rig processes: localhost-only discovery unless ``network``, and the
-    rig's Fast DDS profile unless the user has one."""
+    rig's Fast DDS profile unless the user has one.
+
+    ``network`` may be :class:`NetworkOptions` (an interface allowlist, static peers, a
+    Discovery Server); ``True`` is plain SUBNET discovery on every interface. Without
+    ``network`` the peer and server variables are removed, so nothing leaves the host.
+    """
     env = dict(os.environ if base is None else base)
     if network:
-        if env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") == "LOCALHOST":
-            env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
+        options = network if isinstance(network, NetworkOptions) else NetworkOptions()
+        own = {str(FASTDDS_PROFILE), str(FASTDDS_NETWORK_PROFILE)}
+        if options.interfaces and env.get(_PROFILES_VAR, str(FASTDDS_PROFILE)) not in own:
+            msg = (f"--interface needs the rig's Fast DDS profile, but {_PROFILES_VAR}="
+                   f"{env[_PROFILES_VAR]} is set (its transports decide the interfaces); "
+                   f"unset it or put an interfaceWhiteList in that file")
+            raise LaunchError(msg)
+        if options.interfaces:
+            env.pop(_PROFILES_VAR, None)
+        apply_network(env, options, network_profile=FASTDDS_NETWORK_PROFILE,
+                      profiles_var=_PROFILES_VAR)
     else:
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        for var in ("ROS_STATIC_PEERS", "ROS_DISCOVERY_SERVER", "ROS_SUPER_CLIENT"):
+            env.pop(var, None)
     if domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("PYTHONUNBUFFERED", "1")
     use_fastdds_profile(env)
     return env
+
+
+def use_rig_environment(*, network: bool | NetworkOptions = False) -> None:
+    """Make this process's environment :func:`rig_environment`'s (for an in-process client:
+    rclpy reads it when the client starts)."""
+    env = rig_environment(network=network)
+    for key in set(os.environ) - set(env):
+        del os.environ[key]
+    os.environ.update(env)
 
 
 def normalize_namespace(ns: str) -> str:
@@ -162,22 +188,27 @@ class Rig:
     Attributes:
         nodes: short names of the nodes to start (see :data:`NODES`).
         namespace: ROS namespace of every node; ``/clock`` is remapped into it.
-        network: allow DDS discovery beyond localhost (explicit opt-in).
+        network: allow DDS discovery beyond localhost (explicit opt-in); True, or
+            :class:`NetworkOptions` (interface allowlist, static peers, Discovery Server).
         params_file: a ROS ``--params-file`` passed to every node.
         parameters: per-node ROS parameters, ``{'simulator': {'q': 1.022}}``.
         log_dir: write each node's output to ``<log_dir>/<node>.log`` instead of inheriting.
         extra_state_subscribers: state subscribers outside the rig (a test, a tool) the
             simulator must see matched before it starts.
+        prefixes: per node, a command that runs the node's command line with this
+            environment on another host, e.g. ``{'simulator': ['ip', 'netns', 'exec',
+            'hostA']}``. The prefix must exec the node (signals go to its process).
     """
 
     nodes: Sequence[str] = DEFAULT_NODES
     namespace: str = "/"
-    network: bool = False
+    network: bool | NetworkOptions = False
     params_file: str | None = None
     parameters: Mapping[str, Mapping[str, object]] = field(default_factory=dict)
     log_dir: str | Path | None = None
     domain_id: int | None = None
     extra_state_subscribers: int = 0
+    prefixes: Mapping[str, Sequence[str]] = field(default_factory=dict)
     procs: dict[str, subprocess.Popen] = field(default_factory=dict, init=False)
     _logs: list[IO] = field(default_factory=list, init=False)
 
@@ -189,6 +220,11 @@ class Rig:
         if unknown:
             msg = f"unknown node(s) {', '.join(sorted(unknown))} (known: {', '.join(NODES)})"
             raise LaunchError(msg)
+        stray = set(self.prefixes) - set(order)
+        if stray:
+            msg = (f"a prefix is given for node(s) {', '.join(sorted(stray))} that this rig "
+                   f"does not start (it starts: {', '.join(order)})")
+            raise LaunchError(msg)
         # The simulator holds its first sample until every consumer started here (and any
         # state subscriber the caller announces) is matched.
         gate = self._consumers(order)
@@ -197,8 +233,9 @@ class Rig:
             if name == "simulator":
                 params.setdefault("min_state_subscribers", gate["state"])
                 params.setdefault("min_applied_subscribers", gate["wind/applied"])
-            cmd = node_command(name, namespace=self.namespace, params_file=self.params_file,
-                               parameters=params)
+            cmd = [*self.prefixes.get(name, ()),
+                   *node_command(name, namespace=self.namespace,
+                                 params_file=self.params_file, parameters=params)]
             out: IO | None = None
             if self.log_dir is not None:
                 Path(self.log_dir).mkdir(parents=True, exist_ok=True)
@@ -271,6 +308,85 @@ class Rig:
         return codes
 
     def __enter__(self) -> Rig:
+        self.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+
+def _own_session_dying_with_parent() -> None:  # pragma: no cover - runs in the child
+    os.setsid()
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+def discovery_server_command() -> tuple[list[str], dict[str, str]]:
+    """``fast-discovery-server``'s path (in this environment's bin) and the environment it
+    needs: the wheel keeps its libraries in ``lib`` and ``ros_fastdds.libs``."""
+    import sysconfig
+
+    exe = Path(sys.prefix) / "bin" / "fast-discovery-server"
+    if not exe.exists():
+        msg = (f"fast-discovery-server is not in {exe.parent} (it comes with the ros-fastdds "
+               f"wheel: pip install ros-fastdds, or seesaw_ros[ros])")
+        raise LaunchError(msg)
+    libs = [str(Path(sys.prefix) / "lib"),
+            str(Path(sysconfig.get_paths()["purelib"]) / "ros_fastdds.libs")]
+    env = dict(os.environ)
+    env["LD_LIBRARY_PATH"] = os.pathsep.join(
+        [*libs, *filter(None, env.get("LD_LIBRARY_PATH", "").split(os.pathsep))])
+    return [str(exe), "42"], env
+
+
+@dataclass
+class DiscoveryServer:
+    """A Fast DDS Discovery Server process (``fast-discovery-server``), listening on
+    ``listen``:``port`` (UDPv4). Use as a context manager; leaving it stops the server."""
+
+    listen: str = "127.0.0.1"
+    port: int = 11811
+    log: str | Path | None = None
+    proc: subprocess.Popen | None = field(default=None, init=False)
+    _out: IO | None = field(default=None, init=False)
+
+    def start(self) -> None:
+        """Start the server (it is up once its port is bound: a few tens of ms)."""
+        cmd, env = discovery_server_command()
+        if self.log is not None:
+            self._out = open(self.log, "wb")  # noqa: SIM115
+        self.proc = subprocess.Popen(
+            [*cmd, "-l", self.listen, "-p", str(self.port)], env=env, stdin=subprocess.DEVNULL,
+            stdout=self._out, stderr=subprocess.STDOUT if self._out else None,
+            preexec_fn=_own_session_dying_with_parent)
+
+    @property
+    def pid(self) -> int | None:
+        """The server's process id (None before start)."""
+        return self.proc.pid if self.proc else None
+
+    def poll(self) -> int | None:
+        """Its exit code once it has exited, else None."""
+        return self.proc.poll() if self.proc else None
+
+    def stop(self, timeout: float = 5.0) -> int:
+        """SIGINT, then SIGKILL after ``timeout``; returns the exit code."""
+        if self.proc is None:
+            return 0
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            if not _wait(self.proc, timeout):
+                self.proc.kill()
+        code = self.proc.wait()
+        if self._out is not None:
+            self._out.close()
+            self._out = None
+        return code
+
+    def __enter__(self) -> DiscoveryServer:
         self.start()
         return self
 

@@ -8,6 +8,7 @@ import shlex
 import sys
 from typing import IO, Any
 
+from seesaw_ros.cli.discovery import add_network_options, network_options, prefix_item, prefixes
 from seesaw_ros.cli.options import timeout_seconds, writable_location
 from seesaw_ros.errors import SeesawError
 
@@ -32,6 +33,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="replace the bag and comparison of a previous run in DIR")
     p.add_argument("--timeout", type=timeout_seconds, default=600.0,
                    help="wall seconds the experiment may take (default: %(default)s)")
+    p.add_argument("--no-compare", dest="compare", action="store_false",
+                   help="record only: no comparison with theory (JSON status 'recorded')")
+    p.add_argument("--on", dest="placement", action="append", default=[], type=prefix_item,
+                   metavar="NODE[,NODE]=COMMAND",
+                   help="start these nodes through COMMAND, which runs them on another host "
+                        "with this environment, e.g. 'simulator,wind=ip netns exec hostA' "
+                        "(with --network or its options)")
+    add_network_options(p)
     p.set_defaults(func=run)
 
 
@@ -49,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
         msg = "--out DIR is required to run an experiment"
         raise SeesawError(msg)
     writable_location(args.out, what="--out", create=True, directory=True)
+    placement, network = prefixes(args.placement), network_options(args)
     from seesaw_ros.experiments.runner import (
         ExperimentInterrupted, RunDirectoryInUse, run_experiment,
     )
@@ -68,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
             result = run_experiment(
                 spec, out_dir=args.out, on_progress=_Progress(stream), timeout=args.timeout,
                 overwrite=args.overwrite, command=command,
-                interrupted=lambda: stop.received.name if stop.received else None)
+                interrupted=lambda: stop.received.name if stop.received else None,
+                network=network, prefixes=placement, compare=args.compare)
         except RunDirectoryInUse:
             raise  # a usage error: exit 2
         except ExperimentInterrupted as exc:
@@ -81,6 +92,12 @@ def run(args: argparse.Namespace) -> int:
             return 1
     if args.json:
         print(json.dumps(result, allow_nan=False))
+    elif result["status"] == "recorded":
+        t = result["timings"]
+        print(f"recorded {len(result['live']['plateaus'])} plateaus, "
+              f"{len(result['live']['events'])} events in {result['wall_seconds']:.1f} s "
+              f"(experiment {t.get('experiment', 0.0):.1f} s); bag: {result['bag']}",
+              file=stream)
     else:
         _summary(result, stream)
     return 0

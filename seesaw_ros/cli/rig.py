@@ -4,24 +4,25 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
 from collections.abc import Callable
 
+from seesaw_ros.cli.discovery import add_network_options, network_options
 from seesaw_ros.cli.options import (
     check_bag_output, finite_float, non_negative_float, number, positive_float, ros_namespace,
     timeout_seconds, writable_location,
 )
 from seesaw_ros.errors import ParameterError, SeesawError, WindSpecError
 from seesaw_ros.launcher import (
-    DEFAULT_NODES, NODES, Rig, StopSignals, rig_environment, supervise,
+    DEFAULT_NODES, NODES, Rig, StopSignals, rig_environment, supervise, use_rig_environment,
 )
 from seesaw_ros.model.equations import VARIANTS
 from seesaw_ros.model.parameters import (
     PRESETS, canonical_name, from_mapping, load_parameters, parse_overrides, preset,
 )
 from seesaw_ros.model.simulator import SimulatorOptions, parse_state
+from seesaw_ros.network import NetworkOptions
 from seesaw_ros.textfile import read_text_file
 
 
@@ -76,8 +77,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                          f"(names: {', '.join(SIMULATOR_PARAMETERS)}, and the model's)")
     up.add_argument("--experiment", metavar="JSON", help="wind command to start with")
     up.add_argument("--record", metavar="DIR", help="also record every rig topic to a bag")
-    up.add_argument("--network", action="store_true",
-                    help="allow DDS discovery beyond localhost (default: localhost only)")
+    add_network_options(up)
     up.add_argument("--log-dir", help="write node output to DIR/<node>.log")
     up.set_defaults(func=cmd_up)
 
@@ -89,6 +89,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     wind.add_argument("--name", default="", help="experiment name")
     wind.add_argument("--kick", type=finite_float, default=0.0,
                       help="psi' kick at each level start")
+    add_network_options(wind)
     kinds = wind.add_subparsers(dest="profile", required=True, metavar="PROFILE")
     c = kinds.add_parser("constant", help="hold U")
     c.add_argument("u", type=finite_float)
@@ -112,6 +113,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     st.add_argument("--namespace", default="/", type=ros_namespace)
     st.add_argument("--timeout", type=timeout_seconds, default=3.0)
     st.add_argument("--json", action="store_true")
+    add_network_options(st)
     st.set_defaults(func=cmd_status)
 
 
@@ -216,9 +218,11 @@ def cmd_up(args: argparse.Namespace) -> int:
         writable_location(args.log_dir, what="--log-dir", create=True, directory=True)
     if args.params_file:
         check_ros_params_file(args.params_file)
-    rig = Rig(nodes=nodes, namespace=args.namespace, network=args.network,
+    network = network_options(args)
+    rig = Rig(nodes=nodes, namespace=args.namespace, network=network,
               params_file=args.params_file, parameters=parameters, log_dir=args.log_dir)
-    env = rig_environment(network=args.network)
+    env = rig_environment(network=network)
+    how = network.describe() if isinstance(network, NetworkOptions) else "LOCALHOST"
     code = 0
     dead: dict[str, int] = {}
     with StopSignals() as stop:
@@ -226,7 +230,7 @@ def cmd_up(args: argparse.Namespace) -> int:
             rig.start()
             print(f"rig up in namespace {rig.namespace} (ROS_DOMAIN_ID="
                   f"{env.get('ROS_DOMAIN_ID', '0')}, discovery "
-                  f"{env['ROS_AUTOMATIC_DISCOVERY_RANGE']}): "
+                  f"{how}): "
                   + ", ".join(f"{n}[{p.pid}]" for n, p in rig.procs.items()), flush=True)
             dead = supervise(rig, stop, poll=0.2)
             if dead:
@@ -265,7 +269,7 @@ def wind_command(args: argparse.Namespace) -> dict:
 
 def cmd_wind(args: argparse.Namespace) -> int:
     """Send a wind command; with --wait follow it to the end."""
-    os.environ.update(rig_environment())
+    use_rig_environment(network=network_options(args))
     from seesaw_ros.nodes.client import RigClient
 
     with RigClient(args.namespace) as client:
@@ -288,7 +292,7 @@ def cmd_wind(args: argparse.Namespace) -> int:
 
 def cmd_status(args: argparse.Namespace) -> int:
     """Print the running rig's nodes, wind, amplitude and state."""
-    os.environ.update(rig_environment())
+    use_rig_environment(network=network_options(args))
     from seesaw_ros.nodes.client import RigClient
 
     with RigClient(args.namespace, name="seesaw_rig_status") as client:

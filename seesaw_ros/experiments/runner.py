@@ -28,7 +28,8 @@ from typing import Any
 
 from seesaw_ros.errors import ExperimentError
 from seesaw_ros.experiments.spec import ExperimentSpec
-from seesaw_ros.launcher import Rig
+from seesaw_ros.launcher import Rig, use_rig_environment
+from seesaw_ros.network import NetworkOptions
 
 RIG_NODES = ("recorder", "simulator", "wind", "analysis")
 #: Topics the runner follows: matched before the experiment starts (and its clock).
@@ -42,6 +43,9 @@ LOCK_FILE = "experiment.lock"
 #: catch up, each.
 STARTUP_TIMEOUT = 30.0
 SETTLE_TIMEOUT = 30.0
+#: Wall seconds without a ``recorder/status`` (sent every second) after which the recorder
+#: counts as lost: its host cut off (a split rig) or the node hung.
+RECORDER_SILENCE = 10.0
 
 
 class ExperimentInterrupted(ExperimentError):
@@ -121,7 +125,10 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
                    on_progress: Callable[[dict], None] | None = None,
                    timeout: float = 600.0, overwrite: bool = False,
                    command: str = "",
-                   interrupted: Callable[[], str | None] | None = None) -> dict[str, Any]:
+                   interrupted: Callable[[], str | None] | None = None,
+                   network: bool | NetworkOptions = False,
+                   prefixes: dict[str, list[str]] | None = None,
+                   compare: bool = True) -> dict[str, Any]:
     """Run ``spec`` on the live rig, record it to ``out_dir/bag``, compare it with theory.
 
     Args:
@@ -135,6 +142,12 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
         command: provenance stored in the bag (``seesaw/command``).
         interrupted: polled while the rig runs; a non-empty answer (e.g. 'SIGINT') stops
             the run, which raises :class:`ExperimentInterrupted`.
+        network: discover beyond localhost (True, or :class:`NetworkOptions`); the rig's
+            nodes and this process's client alike. Default: localhost only.
+        prefixes: per node, a command that starts it on another host (see
+            :class:`~seesaw_ros.launcher.Rig`): a rig split across hosts.
+        compare: compare the bag with theory; without it the result has status
+            'recorded' and no comparison keys (onsets, plateaus, verdict, ...).
 
     Returns:
         JSON-ready result: ``bag``, ``onsets``, ``plateaus``, ``theory``, ``verdict``,
@@ -160,12 +173,15 @@ def run_experiment(spec: ExperimentSpec, *, out_dir: str | Path,
         raise ExperimentError(msg) from None
     with locked_run_directory(out):
         return _run_locked(spec, out, on_progress=on_progress, timeout=timeout,
-                           overwrite=overwrite, command=command, interrupted=interrupted)
+                           overwrite=overwrite, command=command, interrupted=interrupted,
+                           network=network, prefixes=prefixes or {}, compare=compare)
 
 
 def _run_locked(spec: ExperimentSpec, out: Path, *,
                 on_progress: Callable[[dict], None] | None, timeout: float, overwrite: bool,
-                command: str, interrupted: Callable[[], str | None] | None) -> dict[str, Any]:
+                command: str, interrupted: Callable[[], str | None] | None,
+                network: bool | NetworkOptions,
+                prefixes: dict[str, list[str]], compare: bool) -> dict[str, Any]:
     from seesaw_ros.compare import compare_bags
 
     bag = out / BAG_DIR
@@ -180,8 +196,8 @@ def _run_locked(spec: ExperimentSpec, out: Path, *,
     namespace = fresh_namespace(spec.name)
 
     t_start = time.perf_counter()
-    rig = Rig(nodes=RIG_NODES, namespace=namespace, log_dir=log_dir,
-              parameters=rig_parameters(spec, bag=bag, command=command))
+    rig = Rig(nodes=RIG_NODES, namespace=namespace, log_dir=log_dir, network=network,
+              prefixes=prefixes, parameters=rig_parameters(spec, bag=bag, command=command))
     live: dict[str, Any] = {}
     partial: dict[str, Any] = {}
     timings: dict[str, float] = {}
@@ -191,7 +207,8 @@ def _run_locked(spec: ExperimentSpec, out: Path, *,
             rig.start()
             live = _drive(spec, rig, namespace, on_progress=on_progress, timeout=timeout,
                           timings=timings, t_start=t_start, log_dir=log_dir,
-                          interrupted=interrupted, partial=partial, bag=bag)
+                          interrupted=interrupted, partial=partial, bag=bag,
+                          network=network)
         finally:
             t_stop = time.perf_counter()
             codes = rig.stop()
@@ -208,6 +225,12 @@ def _run_locked(spec: ExperimentSpec, out: Path, *,
                        wall=time.perf_counter() - t_start)
         raise
 
+    if not compare:
+        result = {"status": "recorded", **_recorded(spec, live=live, bag=bag, namespace=namespace,
+                                                    codes=codes, timings=timings,
+                                                    wall=time.perf_counter() - t_start)}
+        _write_result(out / RESULT_FILE, result)
+        return result
     t_cmp = time.perf_counter()
     doc = compare_bags([bag], out_dir=compare_dir, settings=spec.analysis)
     timings["compare"] = time.perf_counter() - t_cmp
@@ -215,9 +238,12 @@ def _run_locked(spec: ExperimentSpec, out: Path, *,
     result = {"status": "completed",
               **_result(spec, doc, live=live, bag=bag, namespace=namespace, codes=codes,
                         timings=timings, wall=wall)}
-    (out / RESULT_FILE).write_text(json.dumps(result, indent=1, allow_nan=False) + "\n",
-                                   encoding="utf-8")
+    _write_result(out / RESULT_FILE, result)
     return result
+
+
+def _write_result(path: Path, result: dict[str, Any]) -> None:
+    path.write_text(json.dumps(result, indent=1, allow_nan=False) + "\n", encoding="utf-8")
 
 
 def _check_interrupted(spec: ExperimentSpec, interrupted: Callable[[], str | None] | None,
@@ -254,14 +280,16 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
            on_progress: Callable[[dict], None] | None, timeout: float,
            timings: dict[str, float], t_start: float, log_dir: Path,
            interrupted: Callable[[], str | None] | None, partial: dict[str, Any],
-           bag: Path) -> dict[str, Any]:
+           bag: Path, network: bool | NetworkOptions) -> dict[str, Any]:
     """Send the experiment, follow it to its end; returns what the client received.
 
     ``partial['client']`` is the client, whose events, plateaus, progress and simulator
     status are written should the run end early."""
-    # The in-process client discovers localhost-only, like the node processes.
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    # The in-process client discovers as the node processes do (localhost-only by default).
+    use_rig_environment(network=network)
     from seesaw_ros.nodes.client import END_EVENTS, RigClient, RigClientError
+
+    heard = {"count": 0, "at": time.monotonic()}
 
     def alive() -> None:
         _check_interrupted(spec, interrupted, bag)
@@ -269,6 +297,17 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         if failed:
             exits = rig.describe_exits(failed, sep="; ")
             msg = f"{spec.name}: rig node(s) exited early: {exits}; logs in {log_dir}"
+            raise ExperimentError(msg)
+        now = time.monotonic()
+        if len(recorder) != heard["count"]:
+            heard.update(count=len(recorder), at=now)
+        elif recorder and now - heard["at"] > RECORDER_SILENCE:
+            got = recorder[-1].get("received", {})
+            msg = (f"{spec.name}: no recorder/status for {RECORDER_SILENCE:g} s (the "
+                   f"recorder sends one every second): the recorder's host is unreachable "
+                   f"or the node hangs; the bag holds what it received until then "
+                   f"(state blocks: {got.get('state', 0)}, plateaus: "
+                   f"{got.get('analysis/plateaus', 0)}); logs in {log_dir}")
             raise ExperimentError(msg)
 
     with RigClient(namespace, name="seesaw_experiment") as c:
@@ -374,10 +413,10 @@ def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], 
         return {k: v for k, v in row.items() if k != "bag"}
 
     bag_doc = doc["bags"][0]
+    recorded = _recorded(spec, live=live, bag=bag, namespace=namespace, codes=codes,
+                         timings=timings, wall=wall)
     return {
-        "experiment": spec.to_dict(),
-        "namespace": namespace,
-        "bag": str(bag),
+        **{k: recorded[k] for k in ("experiment", "namespace", "bag")},
         "onsets": [strip(r) for r in doc["onsets"]],
         "plateaus": [strip(r) for r in doc["plateaus"]],
         "transitions": [strip(r) for r in doc["transitions"]],
@@ -390,11 +429,24 @@ def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], 
         "cross_check": bag_doc["cross_check"],
         "report": doc["report"],
         "plots": doc["plots"],
+        **{k: v for k, v in recorded.items() if k not in ("experiment", "namespace", "bag")},
+    }
+
+
+def _recorded(spec: ExperimentSpec, *, live: dict[str, Any], bag: Path, namespace: str,
+              codes: dict[str, int], timings: dict[str, float], wall: float) -> dict[str, Any]:
+    """The result's keys that need no comparison: what ran and what the client received."""
+    return {
+        "experiment": spec.to_dict(),
+        "namespace": namespace,
+        "bag": str(bag),
         "live": {"events": live["events"], "plateaus": live["plateaus"]},
         "levels": live["levels"],
         "tau": live["end"],
         "tau_run": live["sim_status"]["t"] if live.get("sim_status") else None,
         "ended_by": live["ended_by"],
+        "sent": (live.get("sim_status") or {}).get("sent", {}),
+        "received": live["recorder"].get("received", {}),
         "exit_codes": codes,
         "wall_seconds": wall,
         "timings": timings,
