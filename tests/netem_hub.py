@@ -4,7 +4,8 @@ This kernel has no ``sch_netem`` (``tc qdisc add ... netem``: "Specified qdisc k
 unknown") and no tc action that drops at random; a hub in the switch namespace does the
 same on layer 2: every frame received on one port is, unless dropped (probability
 ``--loss``), sent out of every other port ``--delay-ms`` +- ``--jitter-ms`` (uniform)
-later. Frames may overtake each other, as with netem's jitter. Run as root in the switch
+later. Frames may overtake each other, as with netem's jitter. IPv4 UDP checksums are
+set to 0 ("none") on the way. Run as root in the switch
 namespace: ``netem_hub.py [--delay-ms D] [--jitter-ms J] [--loss P] [--seed S]
 [--stats FILE] PORT...``. Prints ``ready`` once listening; SIGTERM ends it, writing the
 counts (forwarded, dropped frames) to ``--stats``.
@@ -23,6 +24,20 @@ import time
 
 ETH_P_ALL = 0x0003
 PACKET_OUTGOING = 4
+
+
+def without_udp_checksum(frame: bytes) -> bytes:
+    """``frame`` with an IPv4 UDP checksum of 0 ('none', which IPv4 allows).
+
+    A veth hands a captured frame over with its checksum still to be filled in (offload);
+    sent on as is, the receiver dropped every UDP datagram as corrupt.
+    """
+    if len(frame) < 42 or frame[12:14] != b"\x08\x00" or frame[23] != 17:
+        return frame
+    if int.from_bytes(frame[20:22], "big") & 0x1FFF:  # a later fragment: no UDP header
+        return frame
+    at = 14 + (frame[14] & 0x0F) * 4 + 6
+    return frame[:at] + b"\x00\x00" + frame[at + 2:]
 
 
 def main() -> int:
@@ -82,7 +97,7 @@ def main() -> int:
                                          if args.jitter_ms else 0.0)
                 seq += 1
                 heapq.heappush(queue, (time.monotonic() + max(0.0, delay) / 1000.0, seq, fd,
-                                       frame))
+                                       without_udp_checksum(frame)))
     if args.stats:
         with open(args.stats, "w", encoding="utf-8") as f:
             json.dump(counts, f)

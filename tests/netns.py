@@ -217,6 +217,17 @@ class Lab:
         _ip("link", "set", self.ports[(host, subnet)], "up" if up else "down",
             ns=self.switches[subnet])
 
+    def multicast(self, on: bool) -> None:
+        """Give every host a multicast route (on) or none (off: multicast cannot be sent,
+        so only unicast discovery, static peers or a Discovery Server, works)."""
+        for h in self.hosts.values():
+            iface = next(iter(h.interfaces.values()))
+            have = any(r.startswith("224.0.0.0/4") for r in self.routes(h.name))
+            if on and not have:
+                _ip("route", "add", "224.0.0.0/4", "dev", iface, ns=h.ns)
+            elif not on and have:
+                _ip("route", "del", "224.0.0.0/4", "dev", iface, ns=h.ns)
+
     def counters(self, host: str) -> dict[str, dict[str, int]]:
         """Per interface of ``host``: rx/tx bytes and packets (from its /proc/net/dev)."""
         text = subprocess.run(["ip", "netns", "exec", self.hosts[host].ns, "cat",
