@@ -78,14 +78,15 @@ def rig_environment(*, network: bool | NetworkOptions = False, domain_id: int | 
     if network:
         options = network if isinstance(network, NetworkOptions) else NetworkOptions()
         own = {str(FASTDDS_PROFILE), str(FASTDDS_NETWORK_PROFILE)}
-        if options.interfaces and env.get(_PROFILES_VAR, str(FASTDDS_PROFILE)) not in own:
-            msg = (f"--interface needs the rig's Fast DDS profile, but {_PROFILES_VAR}="
-                   f"{env[_PROFILES_VAR]} is set (its transports decide the interfaces); "
-                   f"unset it or put an interfaceWhiteList in that file")
+        generated = options.interfaces or options.max_message_size
+        if generated and env.get(_PROFILES_VAR, str(FASTDDS_PROFILE)) not in own:
+            msg = (f"--interface and --max-message-size need the rig's Fast DDS profile, but "
+                   f"{_PROFILES_VAR}={env[_PROFILES_VAR]} is set (its transports decide); "
+                   f"unset it or put an interfaceWhiteList or maxMessageSize in that file")
             raise LaunchError(msg)
-        if options.interfaces:
+        if generated:
             env.pop(_PROFILES_VAR, None)
-        apply_network(env, options, network_profile=FASTDDS_NETWORK_PROFILE,
+        apply_network(env, options, base_profile=FASTDDS_NETWORK_PROFILE,
                       profiles_var=_PROFILES_VAR)
     else:
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"

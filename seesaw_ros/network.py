@@ -44,11 +44,16 @@ class NetworkOptions:
             discovery, for networks without multicast.
         discovery_server: ``HOST:PORT`` of a Fast DDS Discovery Server
             (``ROS_DISCOVERY_SERVER``); the participants then discover through it only.
+        max_message_size: largest UDP datagram, bytes (Fast DDS: 65500). On a lossy link
+            1400 keeps each datagram in one Ethernet frame: a lost frame then costs one
+            DDS fragment, repaired alone, instead of a whole 64 KB datagram of ~45 IP
+            fragments (with 1 % frame loss, a third of those datagrams were lost).
     """
 
     interfaces: tuple[str, ...] = ()
     peers: tuple[str, ...] = ()
     discovery_server: str | None = None
+    max_message_size: int | None = None
 
     def __post_init__(self) -> None:
         for name in self.interfaces:
@@ -57,6 +62,8 @@ class NetworkOptions:
             check_host(peer, what="--peers")
         if self.discovery_server is not None:
             parse_server(self.discovery_server)
+        if self.max_message_size is not None:
+            check_message_size(self.max_message_size)
         if self.discovery_server and self.peers:
             msg = ("--discovery-server and --peers exclude each other: with a Discovery "
                    "Server every participant finds the others through it; give one")
@@ -70,7 +77,23 @@ class NetworkOptions:
             parts.append("on " + ",".join(self.interfaces) + " only")
         if self.peers:
             parts.append("static peers " + ",".join(self.peers))
+        if self.max_message_size:
+            parts.append(f"datagrams <= {self.max_message_size} B")
         return ", ".join(parts)
+
+
+#: Bounds of ``--max-message-size``: IPv4's minimum datagram, Fast DDS's UDP maximum.
+MESSAGE_SIZE_RANGE = (576, 65500)
+
+
+def check_message_size(size: int) -> int:
+    """A UDP datagram size Fast DDS accepts, bytes."""
+    lo, hi = MESSAGE_SIZE_RANGE
+    if not lo <= size <= hi:
+        msg = (f"--max-message-size {size}: give {lo}..{hi} bytes (1400 fits one Ethernet "
+               f"frame)")
+        raise NetworkError(msg)
+    return size
 
 
 def check_interface(name: str) -> str:
@@ -116,11 +139,14 @@ def comma_list(text: str) -> tuple[str, ...]:
     return tuple(x.strip() for x in text.split(",") if x.strip())
 
 
-def allowlist_profile(base: Path, interfaces: Sequence[str]) -> str:
-    """The XML of ``base`` (a rig profile) with one UDPv4 transport on ``interfaces`` only.
+def network_profile(base: Path, interfaces: Sequence[str] = (),
+                    max_message_size: int | None = None) -> str:
+    """The XML of ``base`` (a rig profile) with ``interfaces`` and ``max_message_size``.
 
-    Fast DDS's builtin transports (shared memory, UDPv4 on every interface) are replaced:
-    a participant then neither listens nor sends on any other interface.
+    With interfaces, Fast DDS's builtin transports (shared memory, UDPv4 on every
+    interface) are replaced by one UDPv4 transport on those interfaces only: a participant
+    then neither listens nor sends on any other. Without, the builtin transports stay
+    (``max_msg_size`` set on them).
     """
     ET.register_namespace("", _NS)
     tree = ET.parse(base)
@@ -141,10 +167,18 @@ def allowlist_profile(base: Path, interfaces: Sequence[str]) -> str:
             parent.insert(index, el)
         return el
 
+    if not interfaces:
+        if max_message_size is not None:
+            builtin = sub(rtps, "builtinTransports", "DEFAULT", index=0)
+            builtin.set("max_msg_size", str(max_message_size))
+        ET.indent(tree)
+        return ET.tostring(tree.getroot(), encoding="unicode", xml_declaration=True) + "\n"
     descriptors = sub(profiles, "transport_descriptors", index=0)
     desc = sub(descriptors, "transport_descriptor")
     sub(desc, "transport_id", "seesaw_ros_udp_allowlist")
     sub(desc, "type", "UDPv4")
+    if max_message_size is not None:
+        sub(desc, "maxMessageSize", str(max_message_size))
     allow = sub(desc, "interfaceWhiteList")
     for name in interfaces:
         sub(allow, "interface", name)
@@ -168,13 +202,14 @@ def write_profile(text: str, *, directory: str | Path | None = None) -> Path:
 
 
 def apply_network(env: MutableMapping[str, str], options: NetworkOptions, *,
-                  network_profile: Path, profiles_var: str) -> None:
+                  base_profile: Path, profiles_var: str) -> None:
     """Set ``env`` for a networked rig process as ``options`` ask.
 
     Discovery range SUBNET unless the user set another non-LOCALHOST one;
     ``ROS_STATIC_PEERS`` for peers (semicolon list); ``ROS_DISCOVERY_SERVER`` and
     ``ROS_SUPER_CLIENT`` (so the graph lists every node) for a Discovery Server; a
-    generated profile (the network profile with an interface allowlist) for interfaces.
+    generated profile (the network profile with an interface allowlist, a datagram size)
+    for interfaces or a maximum message size.
     """
     if env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") == "LOCALHOST":
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
@@ -184,6 +219,6 @@ def apply_network(env: MutableMapping[str, str], options: NetworkOptions, *,
         host, port = parse_server(options.discovery_server)
         env["ROS_DISCOVERY_SERVER"] = f"{host}:{port}"
         env["ROS_SUPER_CLIENT"] = "TRUE"
-    if options.interfaces:
-        text = allowlist_profile(network_profile, options.interfaces)
+    if options.interfaces or options.max_message_size:
+        text = network_profile(base_profile, options.interfaces, options.max_message_size)
         env[profiles_var] = str(write_profile(text))

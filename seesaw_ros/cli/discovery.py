@@ -12,7 +12,7 @@ from collections.abc import Callable
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.network import (
     DISCOVERY_SERVER_PORT, NetworkError, NetworkOptions, check_host, check_interface,
-    comma_list,
+    check_message_size, comma_list,
 )
 
 
@@ -39,6 +39,14 @@ def _server(text: str) -> str:
     return text
 
 
+def _message_size(text: str) -> int:
+    try:
+        return check_message_size(int(text))
+    except (ValueError, NetworkError) as exc:
+        msg = str(exc) if isinstance(exc, NetworkError) else f"{text!r} is not an integer"
+        raise argparse.ArgumentTypeError(msg) from None
+
+
 def add_network_options(parser: argparse.ArgumentParser) -> None:
     """``--network`` and the options that shape it (each implies ``--network``)."""
     g = parser.add_argument_group("network (default: localhost only)")
@@ -54,14 +62,19 @@ def add_network_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--discovery-server", type=_server, metavar="HOST[:PORT]",
                    help="discover through a Fast DDS Discovery Server (ROS_DISCOVERY_SERVER;"
                         f" port {DISCOVERY_SERVER_PORT} by default)")
+    g.add_argument("--max-message-size", type=_message_size, metavar="BYTES",
+                   help="largest UDP datagram (Fast DDS: 65500); 1400 for lossy links, so "
+                        "a lost frame costs one fragment, not a 64 KB datagram")
 
 
 def network_options(args: argparse.Namespace) -> bool | NetworkOptions:
     """False (localhost), or the :class:`NetworkOptions` the arguments ask for."""
-    if not (args.network or args.interface or args.peers or args.discovery_server):
+    if not (args.network or args.interface or args.peers or args.discovery_server
+            or args.max_message_size):
         return False
     return NetworkOptions(interfaces=tuple(args.interface), peers=tuple(args.peers),
-                          discovery_server=args.discovery_server)
+                          discovery_server=args.discovery_server,
+                          max_message_size=args.max_message_size)
 
 
 def prefix_item(text: str) -> tuple[tuple[str, ...], list[str]]:

@@ -1,7 +1,7 @@
 """The rig split across hosts (network namespaces): the same results as on one host.
 
 Hosts a (simulator, wind), b (analysis, recorder) and c (the experiment's client) are
-namespaces on 10.213.1.0/24 (tests/netns.py); a shortened re-stabilization sweep (Q =
+namespaces on 10.213.1.0/24 (seesaw_ros/testing/netns.py); a shortened re-stabilization sweep (Q =
 1.022, beta2 = 0.028, U = 3.5 .. 6.5 .. 3.5, across the onset at 4.05 and the
 re-stabilization at 5.95) runs once on one host (localhost) as the reference.
 """
@@ -22,7 +22,7 @@ from seesaw_ros.bag.export import state_block
 from seesaw_ros.experiments import load_experiment
 from seesaw_ros.experiments.runner import run_experiment
 
-from ..netns import lab as make_lab
+from seesaw_ros.testing.netns import lab as make_lab
 
 pytestmark = pytest.mark.ros
 

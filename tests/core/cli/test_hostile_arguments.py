@@ -84,6 +84,14 @@ CASES = [
     (["figures", "--out", "x", "--set", "beta_2=1"], "beta_2"),
     # up
     (["up", "--nodes", ""], "nodes"),
+    (["up", "--interface", "bad name!"], "bad name!"),
+    (["up", "--max-message-size", "100"], "576..65500"),
+    (["status", "--peers", ","], "--peers"),
+    (["wind", "--discovery-server", "10.0.0.1:0", "stop"], "1..65535"),
+    (["experiment", "restabilization", "--out", "x", "--on", "simulator"], "NODE[,NODE]"),
+    (["experiment", "restabilization", "--out", "x", "--on", "simulatr=ssh a"], "simulatr"),
+    (["discovery-server", "--port", "0"], "--port"),
+    (["discovery-server", "--listen", "a b"], "a b"),
     (["up", "--nodes", ","], "nodes"),
     (["up", "--nodes", "simulator,windy"], "windy"),
     *[(["up", "--namespace", v], "namespace")

@@ -1,8 +1,8 @@
 """Hosts for tests: Linux network namespaces joined by veth pairs on private subnets.
 
 ``Lab`` makes one namespace per host and one "switch" namespace per subnet
-(10.213.<k>.0/24): a kernel bridge, or a user-space hub (``tests/netem_hub.py``) that
-delays, jitters and drops frames where the kernel has no netem. Every host gets its own
+(10.213.<k>.0/24): a kernel bridge, or a user-space hub (``netem_hub.py`` beside this
+module) that delays, jitters and drops frames where the kernel has no netem. Every host gets its own
 ``/etc/machine-id`` (bind-mounted in the process's mount namespace), so Fast DDS takes
 the hosts for different machines and uses the network between them, not shared memory.
 The hosts have loopback and their subnet interfaces only, no default route: traffic
@@ -49,16 +49,16 @@ def lab_unavailable() -> str | None:
     if shutil.which("ip") is None:
         return "no 'ip' command (iproute2)"
     name = f"{PREFIX}{os.getpid()}-probe{uuid.uuid4().hex[:4]}-x"
-    made = subprocess.run(["ip", "netns", "add", name], capture_output=True, text=True)
+    made = subprocess.run(["ip", "netns", "add", name], capture_output=True, text=True, check=False)
     if made.returncode != 0:
         return f"'ip netns add' failed: {made.stderr.strip()}"
-    subprocess.run(["ip", "netns", "del", name], capture_output=True)
+    subprocess.run(["ip", "netns", "del", name], capture_output=True, check=False)
     return None
 
 
 def _ip(*args: str, ns: str | None = None) -> str:
     cmd = ["ip", *(["-n", ns] if ns else []), *args]
-    done = subprocess.run(cmd, capture_output=True, text=True)
+    done = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if done.returncode != 0:
         msg = f"{shlex.join(cmd)} failed: {done.stderr.strip()}"
         raise RuntimeError(msg)
@@ -69,7 +69,7 @@ def _kill_namespace(ns: str) -> None:
     """SIGKILL every process in ``ns``, then delete it (its links go with it)."""
     for _ in range(50):
         pids = subprocess.run(["ip", "netns", "pids", ns], capture_output=True,
-                              text=True).stdout.split()
+                              text=True, check=False).stdout.split()
         if not pids:
             break
         for pid in pids:
@@ -78,12 +78,13 @@ def _kill_namespace(ns: str) -> None:
             except (ProcessLookupError, ValueError):
                 pass
         time.sleep(0.05)
-    subprocess.run(["ip", "netns", "del", ns], capture_output=True)
+    subprocess.run(["ip", "netns", "del", ns], capture_output=True, check=False)
 
 
 def sweep_stale() -> list[str]:
     """Delete the namespaces of test runs whose process is gone; returns their names."""
-    listing = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
+    listing = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True,
+                             check=False).stdout
     stale = []
     for line in listing.splitlines():
         name = line.split()[0] if line.split() else ""
@@ -196,7 +197,8 @@ class Lab:
                    "--stats", str(stats), *[f"--{key.replace('_', '-')}={v}"
                                             for key, v in settings.items()], *ports]
             self.hubs[k] = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
-            ready = self.hubs[k].stdout.readline() if self.hubs[k].stdout else ""
+            out = self.hubs[k].stdout
+            ready = out.readline() if out is not None else ""
             if "ready" not in ready:
                 msg = f"the netem hub of subnet {k} did not start: {ready!r}"
                 raise RuntimeError(msg)
@@ -204,13 +206,16 @@ class Lab:
     # -- using ----------------------------------------------------------------------------
     def popen(self, host: str, cmd: Sequence[str], **kwargs: object) -> subprocess.Popen:
         """Start ``cmd`` on ``host``; the lab kills it when it closes (if still running)."""
-        p = subprocess.Popen([*self.hosts[host].prefix(), *cmd], **kwargs)  # type: ignore[call-overload]
+        p = subprocess.Popen([*self.hosts[host].prefix(), *cmd],  # type: ignore[call-overload]
+                             **kwargs)
         self.procs.append(p)
         return p
 
     def run(self, host: str, cmd: Sequence[str], **kwargs: object) -> subprocess.CompletedProcess:
         """Run ``cmd`` on ``host`` to its end."""
-        return subprocess.run([*self.hosts[host].prefix(), *cmd], **kwargs)  # type: ignore[call-overload]
+        kwargs.setdefault("check", False)
+        return subprocess.run([*self.hosts[host].prefix(), *cmd],  # type: ignore[call-overload]
+                              **kwargs)
 
     def link(self, host: str, subnet: int, up: bool) -> None:
         """Plug ``host``'s cable on ``subnet`` in or out (its switch port goes up/down)."""
@@ -271,7 +276,8 @@ class Lab:
                 p.wait()
         for ns in [h.ns for h in self.hosts.values()] + list(self.switches.values()):
             _kill_namespace(ns)
-        listing = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True)
+        listing = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True,
+                                 check=False)
         for line in listing.stdout.splitlines():
             if line.startswith(self.tag):
                 _kill_namespace(line.split()[0])
@@ -282,7 +288,7 @@ class Lab:
 def lab(hosts: Mapping[str, Sequence[int]],
         netem: Mapping[int, Mapping[str, float]] | None = None) -> Iterator[Lab]:
     """A :class:`Lab`, skipping the test (pytest) where namespaces cannot be made."""
-    import pytest
+    import pytest  # only this helper needs pytest
 
     why = lab_unavailable()
     if why:

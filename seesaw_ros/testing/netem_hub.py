@@ -4,8 +4,9 @@ This kernel has no ``sch_netem`` (``tc qdisc add ... netem``: "Specified qdisc k
 unknown") and no tc action that drops at random; a hub in the switch namespace does the
 same on layer 2: every frame received on one port is, unless dropped (probability
 ``--loss``), sent out of every other port ``--delay-ms`` +- ``--jitter-ms`` (uniform)
-later. Frames may overtake each other, as with netem's jitter. IPv4 UDP checksums are
-set to 0 ("none") on the way. Run as root in the switch
+later, in the order received (as netem with a rate: jitter delays, never reorders;
+``--reorder`` lets frames overtake each other, as plain netem jitter does). IPv4 UDP
+checksums are set to 0 ("none") on the way. Run as root in the switch
 namespace: ``netem_hub.py [--delay-ms D] [--jitter-ms J] [--loss P] [--seed S]
 [--stats FILE] PORT...``. Prints ``ready`` once listening; SIGTERM ends it, writing the
 counts (forwarded, dropped frames) to ``--stats``.
@@ -48,6 +49,7 @@ def main() -> int:
     ap.add_argument("--jitter-ms", type=float, default=0.0)
     ap.add_argument("--loss", type=float, default=0.0)
     ap.add_argument("--seed", type=int, default=12)
+    ap.add_argument("--reorder", action="store_true")
     ap.add_argument("--stats")
     args = ap.parse_args()
     rng = random.Random(args.seed)
@@ -63,6 +65,7 @@ def main() -> int:
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))
     queue: list[tuple[float, int, int, bytes]] = []
     seq = 0
+    last = 0.0
     counts = {"forwarded": 0, "dropped": 0, "send_errors": 0}
     print("ready", flush=True)
     while not stop:
@@ -96,8 +99,10 @@ def main() -> int:
                 delay = args.delay_ms + (rng.uniform(-args.jitter_ms, args.jitter_ms)
                                          if args.jitter_ms else 0.0)
                 seq += 1
-                heapq.heappush(queue, (time.monotonic() + max(0.0, delay) / 1000.0, seq, fd,
-                                       without_udp_checksum(frame)))
+                due = time.monotonic() + max(0.0, delay) / 1000.0
+                if not args.reorder:
+                    due = last = max(due, last)
+                heapq.heappush(queue, (due, seq, fd, without_udp_checksum(frame)))
     if args.stats:
         with open(args.stats, "w", encoding="utf-8") as f:
             json.dump(counts, f)
