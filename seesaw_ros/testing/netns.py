@@ -95,6 +95,18 @@ def sweep_stale() -> list[str]:
     return stale
 
 
+def _hub_options(settings: Mapping[str, float | bool]) -> list[str]:
+    """``{"delay_ms": 20, "reorder": True}`` -> ``['--delay-ms=20', '--reorder']``."""
+    out = []
+    for key, value in settings.items():
+        flag = "--" + key.replace("_", "-")
+        if isinstance(value, bool):
+            out += [flag] if value else []
+        else:
+            out.append(f"{flag}={value}")
+    return out
+
+
 @dataclass
 class Host:
     """One namespaced host: its namespace and its address on each subnet."""
@@ -121,12 +133,13 @@ class Lab:
 
     Args:
         hosts: per host, the subnets it is on (numbers 1..254).
-        netem: per subnet, hub settings ``{"delay_ms": 20, "jitter_ms": 5, "loss": 0.01}``:
-            that subnet's switch is the user-space hub instead of a kernel bridge.
+        netem: per subnet, hub settings ``{"delay_ms": 20, "jitter_ms": 5, "loss": 0.01}``
+            (and ``"reorder": True``): that subnet's switch is the user-space hub instead
+            of a kernel bridge.
     """
 
     def __init__(self, hosts: Mapping[str, Sequence[int]],
-                 netem: Mapping[int, Mapping[str, float]] | None = None) -> None:
+                 netem: Mapping[int, Mapping[str, float | bool]] | None = None) -> None:
         self.spec = {h: list(s) for h, s in hosts.items()}
         self.netem = dict(netem or {})
         self.tag = f"{PREFIX}{os.getpid()}-{uuid.uuid4().hex[:6]}-"
@@ -194,8 +207,7 @@ class Lab:
             ports = [p for (_h, s), p in self.ports.items() if s == k]
             stats = self._tmp / f"hub{k}.json"
             cmd = ["ip", "netns", "exec", self.switches[k], sys.executable, str(HUB),
-                   "--stats", str(stats), *[f"--{key.replace('_', '-')}={v}"
-                                            for key, v in settings.items()], *ports]
+                   "--stats", str(stats), *_hub_options(settings), *ports]
             self.hubs[k] = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
             out = self.hubs[k].stdout
             ready = out.readline() if out is not None else ""
@@ -286,7 +298,7 @@ class Lab:
 
 @contextmanager
 def lab(hosts: Mapping[str, Sequence[int]],
-        netem: Mapping[int, Mapping[str, float]] | None = None) -> Iterator[Lab]:
+        netem: Mapping[int, Mapping[str, float | bool]] | None = None) -> Iterator[Lab]:
     """A :class:`Lab`, skipping the test (pytest) where namespaces cannot be made."""
     import pytest  # only this helper needs pytest
 

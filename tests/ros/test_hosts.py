@@ -180,6 +180,22 @@ def test_cut_off_analysis_host_is_reported(lab, spec_file, tmp_path):
           + err.strip().splitlines()[-1][:400])
 
 
+def test_netem_delay_jitter_loss_loses_nothing(spec_file, reference, tmp_path):
+    """20 ms +- 5 ms (frames reordered, as netem's jitter does) and 1 % frame loss on the
+    subnet: with datagrams of one frame each, reliable topics lose nothing."""
+    netem = {1: {"delay_ms": 20, "jitter_ms": 5, "loss": 0.01, "reorder": True}}
+    with make_lab({"a": [1], "b": [1], "c": [1]}, netem=netem) as slow:
+        done = run_split(slow, spec_file, tmp_path / "run",
+                         ["--network", "--max-message-size", "1400"], timeout=180)
+        slow.stop_hubs()
+        stats = slow.hub_stats(1)
+    r = check_same_as_one_host(done, reference)
+    assert stats["dropped"] > 0 and stats["forwarded"] > 50 * stats["dropped"], stats
+    print(f"\nnetem 20+-5 ms, 1 % loss: {stats}; experiment {r['timings']['experiment']:.2f} s"
+          f" (one host {reference['timings']['experiment']:.2f} s), startup "
+          f"{r['timings']['startup']:.1f} s, settle {r['timings']['settle']:.1f} s")
+
+
 def test_interface_allowlist_keeps_other_subnets_out(tmp_path):
     """a is on 10.213.1.0/24 (eth0) and 10.213.2.0/24 (eth1); d only on the second. A rig
     on a restricted to eth0 is neither seen nor driven from d; one on every interface
