@@ -167,16 +167,24 @@ def network_profile(base: Path, interfaces: Sequence[str] = (),
             parent.insert(index, el)
         return el
 
+    builtin = rtps.find(f"{{{_NS}}}builtinTransports")
+    sockets = builtin.get("sockets_size") if builtin is not None else None
     if not interfaces:
         if max_message_size is not None:
-            builtin = sub(rtps, "builtinTransports", "DEFAULT", index=0)
+            if builtin is None:
+                builtin = sub(rtps, "builtinTransports", "DEFAULT", index=0)
             builtin.set("max_msg_size", str(max_message_size))
         ET.indent(tree)
         return ET.tostring(tree.getroot(), encoding="unicode", xml_declaration=True) + "\n"
+    if builtin is not None:
+        rtps.remove(builtin)
     descriptors = sub(profiles, "transport_descriptors", index=0)
     desc = sub(descriptors, "transport_descriptor")
     sub(desc, "transport_id", "seesaw_ros_udp_allowlist")
     sub(desc, "type", "UDPv4")
+    if sockets is not None:  # the builtin transports' socket buffers, on this one
+        sub(desc, "sendBufferSize", sockets)
+        sub(desc, "receiveBufferSize", sockets)
     if max_message_size is not None:
         sub(desc, "maxMessageSize", str(max_message_size))
     allow = sub(desc, "interfaceWhiteList")

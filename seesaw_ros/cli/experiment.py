@@ -19,7 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "experiment", help="list the named experiments, or run one end to end",
         description="'experiment list' shows the shipped experiments. 'experiment NAME|FILE "
                     "--out DIR' starts the rig (recorder, simulator, wind, analysis as "
-                    "separate processes, localhost only), records DIR/bag, drives the wind "
+                    "separate processes, localhost only unless a network option is given; "
+                    "--on puts nodes on other hosts), records DIR/bag, drives the wind "
                     "through the command topic, stops every node, then compares the bag with "
                     "theory into DIR/compare (report.md, compare.json, PNGs).")
     p.add_argument("target", metavar="list|NAME|FILE",

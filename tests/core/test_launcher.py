@@ -84,7 +84,10 @@ def test_rig_processes_get_the_fastdds_profile_unless_the_user_has_one():
         tags = [c.tag.split("}")[1] for c in rtps]
         descriptors = root.findall("d:profiles/d:transport_descriptors/d:transport_descriptor", ns)
         if profile == FASTDDS_NETWORK_PROFILE:
-            assert tags == ["builtin"] and not descriptors
+            # Fast DDS's own transports, with 4 MB socket buffers.
+            assert tags == ["builtinTransports", "builtin"] and not descriptors
+            builtin = rtps.find("d:builtinTransports", ns)
+            assert (builtin.text, builtin.attrib) == ("DEFAULT", {"sockets_size": "4194304"})
             continue
         assert tags == ["userTransports", "useBuiltinTransports", "builtin"]
         assert rtps.findtext("d:useBuiltinTransports", namespaces=ns) == "false"

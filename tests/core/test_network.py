@@ -51,6 +51,9 @@ def test_interface_profile_keeps_the_timings_and_only_those_interfaces():
     assert desc.findtext("d:type", namespaces=NS) == "UDPv4"
     assert [i.text for i in desc.findall("d:interfaceWhiteList/d:interface", NS)] == [
         "eth0", "eth2"]
+    assert rtps.find("d:builtinTransports", NS) is None
+    assert [desc.findtext(f"d:{k}BufferSize", namespaces=NS) for k in ("send", "receive")] == [
+        "4194304", "4194304"]
     assert rtps.findtext("d:userTransports/d:transport_id", namespaces=NS) == \
         desc.findtext("d:transport_id", namespaces=NS)
     # A user's own profile decides transports: an allowlist cannot be added to it.
@@ -64,7 +67,8 @@ def test_message_size_goes_on_the_transports():
     root = ET.parse(env["FASTDDS_DEFAULT_PROFILES_FILE"]).getroot()
     rtps = root.find("d:profiles/d:participant/d:rtps", NS)
     builtin = rtps.find("d:builtinTransports", NS)
-    assert (builtin.text, builtin.get("max_msg_size")) == ("DEFAULT", "1400")
+    assert (builtin.text, builtin.attrib) == ("DEFAULT", {"sockets_size": "4194304",
+                                                          "max_msg_size": "1400"})
     both = ET.fromstring(network_profile(FASTDDS_NETWORK_PROFILE, ("eth0",), 1400).split(
         "?>", 1)[1])
     desc = both.find("d:profiles/d:transport_descriptors/d:transport_descriptor", NS)

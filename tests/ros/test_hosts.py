@@ -116,6 +116,21 @@ def test_hosts_reach_only_their_subnet(lab):
         assert probe.returncode != 0 and "unreachable" in probe.stderr, probe
 
 
+def test_a_killed_runs_namespaces_are_swept(lab):
+    from seesaw_ros.testing.netns import PREFIX, sweep_stale
+
+    stale = f"{PREFIX}4194305-abcdef-a"  # above any pid_max: that run is gone
+    subprocess.run(["ip", "netns", "add", stale], check=True)
+    listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True,
+                            check=True).stdout
+    assert stale in listed
+    assert sweep_stale() == [stale]
+    listed = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True,
+                            check=True).stdout
+    assert stale not in listed
+    assert all(h.ns in listed for h in lab.hosts.values())  # a live run's stay
+
+
 @pytest.mark.parametrize("mode", ["multicast", "peers", "discovery-server"])
 def test_split_rig_matches_one_host(mode, lab, spec_file, reference, tmp_path):
     a, b, c = (lab.hosts[h] for h in "abc")
