@@ -225,9 +225,9 @@ class Lab:
 
     def run(self, host: str, cmd: Sequence[str], **kwargs: object) -> subprocess.CompletedProcess:
         """Run ``cmd`` on ``host`` to its end."""
-        kwargs.setdefault("check", False)
+        check = bool(kwargs.pop("check", False))
         return subprocess.run([*self.hosts[host].prefix(), *cmd],  # type: ignore[call-overload]
-                              **kwargs)
+                              check=check, **kwargs)
 
     def link(self, host: str, subnet: int, up: bool) -> None:
         """Plug ``host``'s cable on ``subnet`` in or out (its switch port goes up/down)."""

@@ -213,48 +213,35 @@ def test_netem_delay_jitter_loss_loses_nothing(spec_file, reference, tmp_path):
 
 def test_interface_allowlist_keeps_other_subnets_out(tmp_path):
     """a is on 10.213.1.0/24 (eth0) and 10.213.2.0/24 (eth1); d only on the second. A rig
-    on a restricted to eth0 is neither seen nor driven from d; one on every interface
-    (the control) is both."""
+    on a restricted to eth0 is neither seen nor driven from d, even with a's eth1 address
+    as a static peer; one on every interface (the control) is both. b, on eth0's subnet,
+    reaches both."""
+    probe = [sys.executable, str(Path(__file__).with_name("hosts_probe.py"))]
     with make_lab({"a": [1, 2], "b": [1], "d": [2]}) as lab:
-        a_second = lab.hosts["a"].address(2)
-        rigs = {name: lab.popen("a", [*CLI, "up", "--nodes", "simulator,wind", "--namespace",
-                                      name, *opts, "--log-dir", str(tmp_path / name)],
-                                stdout=subprocess.PIPE, text=True)
+        rigs = [lab.popen("a", [*CLI, "up", "--nodes", "simulator,wind", "--namespace", name,
+                                *opts, "--log-dir", str(tmp_path / name)],
+                          stdout=subprocess.PIPE, text=True)
                 for name, opts in (("closed", ["--interface", "eth0"]),
-                                   ("open", ["--network"]))}
+                                   ("open", ["--network"]))]
         try:
-            for p in rigs.values():
+            for p in rigs:
                 assert p.stdout is not None and "rig up" in p.stdout.readline()
-            d = ["--peers", a_second]
-            jobs = {
-                "d_status_closed": ("d", ["status", "--namespace", "closed", "--json",
-                                          "--timeout", "4", *d]),
-                "d_status_open": ("d", ["status", "--namespace", "open", "--json",
-                                        "--timeout", "4", *d]),
-                "d_wind_closed": ("d", ["wind", "--namespace", "closed", *d, "constant", "2"]),
-                "d_wind_open": ("d", ["wind", "--namespace", "open", *d, "constant", "2"]),
-            }
-            started = {k: lab.popen(h, [*CLI, *cmd], stdout=subprocess.PIPE,
-                                    stderr=subprocess.PIPE, text=True)
-                       for k, (h, cmd) in jobs.items()}
-            done = {k: (p.communicate(timeout=60), p.returncode) for k, p in started.items()}
-            # The same subnet as eth0 (b) sees the restricted rig, undriven.
-            ok = lab.run("b", [*CLI, "status", "--namespace", "closed", "--json", "--timeout",
-                               "4", "--interface", "eth0"], capture_output=True, text=True,
-                         timeout=60)
+            # b first (and it waits long enough for the rigs to come up); 'stop' holds U.
+            ok = lab.run("b", [*probe, "--interface", "eth0", "--seconds", "30", "closed",
+                               "open"], capture_output=True, text=True, timeout=120)
+            intruder = lab.run("d", [*probe, "--peers", lab.hosts["a"].address(2), "--drive",
+                                     "closed", "open"], capture_output=True, text=True,
+                               timeout=120)
         finally:
-            for p in rigs.values():
+            for p in rigs:
                 p.terminate()
-            for p in rigs.values():
+            for p in rigs:
                 p.wait(30)
-    (out, err), code = done["d_status_closed"]
-    assert code == 1 and json.loads(out)["nodes"] == [], (out, err)
-    (out, err), code = done["d_status_open"]
-    assert code == 0 and "/open/seesaw_simulator" in json.loads(out)["nodes"], (out, err)
-    (out, err), code = done["d_wind_closed"]
-    assert code != 0 and "no wind node listens on /closed/wind/command" in err, (out, err)
-    (out, err), code = done["d_wind_open"]
-    assert code == 0 and "accepted" in out, (out, err)
     seen = json.loads(ok.stdout)
-    assert "/closed/seesaw_simulator" in seen["nodes"], (ok.stdout, ok.stderr)
-    assert seen["simulator"]["u"] == 0.0 and seen["simulator"]["state"] != "running", seen
+    for ns in ("closed", "open"):
+        assert seen[ns]["wind_listens"] and seen[ns]["answer"]["accepted"], seen
+        assert f"/{ns}/seesaw_simulator" in seen[ns]["nodes"], seen
+    got = json.loads(intruder.stdout)
+    assert got["closed"] == {"nodes": [], "wind_listens": False, "answer": None}, got
+    assert got["open"]["wind_listens"] and got["open"]["answer"]["accepted"], got
+    assert "/open/seesaw_simulator" in got["open"]["nodes"], got
