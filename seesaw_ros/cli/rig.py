@@ -4,23 +4,24 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from collections.abc import Sequence
 
+from seesaw_ros.cli.discovery import add_network_options, network_options
 from seesaw_ros.cli.options import (
     check_bag_output, finite_float, non_negative_float, number, positive_float, ros_namespace,
     timeout_seconds, turbulence_option, writable_location,
 )
 from seesaw_ros.errors import ParameterError, SeesawError, WindSpecError, close_matches
 from seesaw_ros.launcher import (
-    DEFAULT_NODES, NODES, Rig, StopSignals, rig_environment, supervise,
+    DEFAULT_NODES, NODES, Rig, StopSignals, rig_environment, supervise, use_rig_environment,
 )
 from seesaw_ros.model.parameters import ALIASES, KEYS, PRESETS, alias_text, parse_overrides
 from seesaw_ros.node_parameters import (
     NODE_NAMES, NODE_PARAMETERS, RCLPY_PARAMETERS, accepted_names, node_values, resolve_name,
     unknown_names,
 )
+from seesaw_ros.network import NetworkOptions
 from seesaw_ros.textfile import read_text_file
 
 
@@ -40,8 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                          "NAME=VALUE works too)")
     up.add_argument("--experiment", metavar="JSON", help="wind command to start with")
     up.add_argument("--record", metavar="DIR", help="also record every rig topic to a bag")
-    up.add_argument("--network", action="store_true",
-                    help="allow DDS discovery beyond localhost (default: localhost only)")
+    add_network_options(up)
     up.add_argument("--log-dir", help="write node output to DIR/<node>.log")
     up.add_argument("--foxglove", action="store_true",
                     help="also stream the rig to the Foxglove app (live_view node; WebSocket "
@@ -62,6 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     wind.add_argument("--turbulence", type=turbulence_option, metavar="SPEC",
                       help="seeded gusts: intensity=0.05,time_scale=10,seed=1 (or "
                            "length_scale=, model=white, buffeting.intensity=; or JSON)")
+    add_network_options(wind)
     kinds = wind.add_subparsers(dest="profile", required=True, metavar="PROFILE")
     c = kinds.add_parser("constant", help="hold U")
     c.add_argument("u", type=finite_float)
@@ -90,6 +91,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                          "otherwise; JSON lines with --json) until Ctrl-C")
     st.add_argument("--interval", type=positive_float, default=1.0,
                     help="seconds between updates with --follow (default 1)")
+    add_network_options(st)
     st.set_defaults(func=cmd_status)
 
 
@@ -252,9 +254,11 @@ def cmd_up(args: argparse.Namespace) -> int:
         writable_location(args.log_dir, what="--log-dir", create=True, directory=True)
     if args.params_file:
         check_ros_params_file(args.params_file)
-    rig = Rig(nodes=nodes, namespace=args.namespace, network=args.network,
+    network = network_options(args)
+    rig = Rig(nodes=nodes, namespace=args.namespace, network=network,
               params_file=args.params_file, parameters=parameters, log_dir=args.log_dir)
-    env = rig_environment(network=args.network)
+    env = rig_environment(network=network)
+    how = network.describe() if isinstance(network, NetworkOptions) else "LOCALHOST"
     code = 0
     dead: dict[str, int] = {}
     with StopSignals() as stop:
@@ -262,7 +266,7 @@ def cmd_up(args: argparse.Namespace) -> int:
             rig.start()
             print(f"rig up in namespace {rig.namespace} (ROS_DOMAIN_ID="
                   f"{env.get('ROS_DOMAIN_ID', '0')}, discovery "
-                  f"{env['ROS_AUTOMATIC_DISCOVERY_RANGE']}): "
+                  f"{how}): "
                   + ", ".join(f"{n}[{p.pid}]" for n, p in rig.procs.items()), flush=True)
             print(parameter_echo(rig), flush=True)
             if args.foxglove:
@@ -308,7 +312,7 @@ def wind_command(args: argparse.Namespace) -> dict:
 
 def cmd_wind(args: argparse.Namespace) -> int:
     """Send a wind command; with --wait follow it to the end."""
-    os.environ.update(rig_environment())
+    use_rig_environment(network=network_options(args))
     from seesaw_ros.nodes.client import RigClient
 
     with RigClient(args.namespace) as client:
@@ -331,7 +335,7 @@ def cmd_wind(args: argparse.Namespace) -> int:
 
 def cmd_status(args: argparse.Namespace) -> int:
     """Print the running rig's nodes, wind, amplitude, state and last events."""
-    os.environ.update(rig_environment())
+    use_rig_environment(network=network_options(args))
     from seesaw_ros.cli.status import follow, format_report, gather
     from seesaw_ros.nodes.client import RigClient
 
