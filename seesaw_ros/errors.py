@@ -41,3 +41,7 @@ class TheoryError(SeesawError, ValueError):
 
 class MessageError(SeesawError, ValueError):
     """A received message is malformed: not the JSON, layout or values its topic carries."""
+
+
+class StudyError(ExperimentError):
+    """A study file is malformed, or a study directory holds a different study."""

@@ -13,7 +13,8 @@ from seesaw_ros import __version__
 from seesaw_ros.errors import SeesawError
 
 #: Sub-command modules; each defines ``register(subparsers)`` and sets ``func`` on its parser.
-COMMANDS = ("simulate", "theory", "rig", "bag", "experiment", "demo", "figures", "compare")
+COMMANDS = ("simulate", "theory", "rig", "bag", "experiment", "demo", "figures", "compare",
+            "study")
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -125,8 +125,10 @@ class RecorderNode(Node):
     about half a second of data (see `seesaw_ros.bag.writer` for the exact bound).
     """
 
-    def __init__(self) -> None:
-        super().__init__("seesaw_recorder")
+    def __init__(self, **node_options: Any) -> None:
+        # node_options (context, namespace, parameter_overrides, ...) let a process that
+        # already runs rclpy record in its own context (the study coordinator does).
+        super().__init__("seesaw_recorder", **node_options)
         # Every message is written as received; a malformed one on a metadata topic is
         # counted (rejected/<topic>) and sets no metadata, a bad /clock is not followed.
         self.inputs = Inputs(self)
