@@ -109,13 +109,17 @@ class Coordinator:
         workers: analysis worker processes (default: one per rig, at most the CPUs).
         on_line: called with each progress line.
         stop_requested: polled; True stops the study (finished runs are kept).
+        rig_timeout: wall seconds a rig may take to come up.
+        simulator_settings: ROS parameters of the local rigs' simulators (e.g.
+            ``real_time_factor``); the model's are set per run.
     """
 
     def __init__(self, study: Study, out: str | Path, *, local_rigs: int = 1,
                  discover: bool = False, retries: int = 2, workers: int | None = None,
                  on_line: Callable[[str], None] | None = None,
                  stop_requested: Callable[[], bool] | None = None,
-                 rig_timeout: float = STARTUP_TIMEOUT) -> None:
+                 rig_timeout: float = STARTUP_TIMEOUT,
+                 simulator_settings: dict[str, Any] | None = None) -> None:
         if local_rigs < 0 or (local_rigs == 0 and not discover):
             msg = (f"local_rigs = {local_rigs}: give at least one local rig, or discover "
                    "rigs on the network (--discover)")
@@ -129,6 +133,7 @@ class Coordinator:
         self.retries = retries
         self.workers = workers
         self.rig_timeout = rig_timeout
+        self.simulator_settings = dict(simulator_settings or {})
         self._line = on_line or (lambda s: None)
         self._stop_requested = stop_requested or (lambda: False)
         self._lock = threading.Lock()
@@ -199,7 +204,8 @@ class Coordinator:
         for k in range(self.local_rigs):
             ns = f"/study_{os.getpid()}_{k}"
             rig = Rig(nodes=("simulator", "wind"), namespace=ns,
-                      log_dir=self.out / "rigs" / ns.strip("/"))
+                      log_dir=self.out / "rigs" / ns.strip("/"),
+                      parameters={"simulator": self.simulator_settings})
             rig.start()
             self.pool.append(PoolRig(ns, rig=rig))
 
@@ -568,6 +574,7 @@ class _RigDriver:
     def start_recorder(self, spec: Any, bag: Path, run_id: str) -> Any:
         """A recorder node in this rig's namespace, in the client's own context and
         executor (no process to start per run), writing ``bag``."""
+        from rclpy.logging import LoggingSeverity
         from rclpy.parameter import Parameter
 
         from seesaw_ros.nodes.recorder import RecorderNode
@@ -583,6 +590,8 @@ class _RigDriver:
             parameter_overrides=[Parameter(k, value=v) for k, v in values.items()],
             cli_args=["--ros-args", "-r", f"/clock:={self.ns}/clock"],
             use_global_arguments=False, start_parameter_services=False)
+        # Its start-up line would interleave with the study's progress lines.
+        node.get_logger().set_level(LoggingSeverity.WARN)
         self.c._exec.add_node(node)
         return node
 
