@@ -171,7 +171,13 @@ def clock_seconds(topic: str, sec: int, nanosec: int) -> float:
         msg = (f"{topic}: time sec={sec}, nanosec={nanosec} is not a valid time "
                "(sec >= 0, 0 <= nanosec < 10^9)")
         raise MessageError(msg)
-    return sec + nanosec * 1e-9
+    return ns_to_tau(sec * 1_000_000_000 + nanosec)
+
+
+def ns_to_tau(ns: int) -> float:
+    """Integer nanoseconds as tau, correctly rounded: ``ns * 1e-9`` rounds twice, and put
+    a sim time of 30000 tau at 30000.000000000004, off the sample grid."""
+    return ns / 1e9
 
 
 def state_rows(topic: str, data: Any, sizes: Sequence[int],

@@ -18,7 +18,7 @@ from seesaw_ros.errors import ParameterError, WindSpecError
 from seesaw_ros.nodes.common import (
     OK_LEVEL, Inputs, diagnostic, json_data, json_message, run_node, topic_qos, use_sim_time,
 )
-from seesaw_ros.validate import finite_number
+from seesaw_ros.validate import finite_number, ns_to_tau
 from seesaw_ros.wind.commands import command_id, command_schedule, describe, parse_command
 from seesaw_ros.wind.profiles import U_MAX
 from seesaw_ros.wind.profiles import after_settled
@@ -103,7 +103,8 @@ class WindNode(Node):
 
     def now_tau(self) -> float:
         """Sim time in tau."""
-        return self.get_clock().now().nanoseconds * 1e-9
+        # Correctly rounded: a command must start exactly on the whole-tau horizon.
+        return ns_to_tau(self.get_clock().now().nanoseconds)
 
     def _publish(self, pub, topic: str, payload: dict) -> None:
         pub.publish(json_message(payload))

@@ -27,11 +27,13 @@ only, so this module imports without ROS.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
 import threading
 import time
+import uuid
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -46,6 +48,10 @@ from seesaw_ros.study.spec import Study, StudyRun
 from seesaw_ros.study.table import analyse_run, table_row, warm_up, write_table
 
 MANIFEST, RUNS_DIR, RUN_FILE = "study.json", "runs", "run.json"
+#: A run's attempts so far (kept across an interruption; run.json repeats them).
+ATTEMPTS_FILE = "attempts.json"
+#: Attempt statuses that use up a retry (an interrupted attempt does not).
+FAILED_ATTEMPTS = ("failed", "rig_lost")
 #: Statuses of a finished run (not redone on resume).
 DONE = ("completed", "diverged")
 #: Rig topics a study run does not record: transient-local with the history of earlier
@@ -106,7 +112,8 @@ class Coordinator:
         discover: also use the rigs found on the ROS graph (beyond this host: the
             coordinator's own participants then discover on the subnet too).
         retries: further attempts of a failed run.
-        workers: analysis worker processes (default: one per rig, at most the CPUs).
+        workers: analysis worker processes (default: one per rig, at most the CPUs; 0:
+            each run is analysed in its rig's thread, which then waits for it).
         on_line: called with each progress line.
         stop_requested: polled; True stops the study (finished runs are kept).
         rig_timeout: wall seconds a rig may take to come up.
@@ -179,6 +186,22 @@ class Coordinator:
             return None
         return rec if rec.get("status") in DONE and rec.get("run") == run.run_id else None
 
+    def _load_attempts(self, run: StudyRun) -> list[dict[str, Any]]:
+        try:
+            data = json.loads((self.run_dir(run) / ATTEMPTS_FILE).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return []
+        return [a for a in data if isinstance(a, dict)] if isinstance(data, list) else []
+
+    def _note_attempt(self, item: _Pending, attempt: dict[str, Any]) -> None:
+        """Append ``attempt`` to the run's attempts, on disk at once."""
+        item.attempts.append(attempt)
+        d = self.run_dir(item.run)
+        d.mkdir(parents=True, exist_ok=True)
+        tmp = d / f"{ATTEMPTS_FILE}.tmp"
+        tmp.write_text(json.dumps(item.attempts, indent=1) + "\n", encoding="utf-8")
+        os.replace(tmp, d / ATTEMPTS_FILE)
+
     def _write_record(self, run: StudyRun, rec: dict[str, Any]) -> None:
         d = self.run_dir(run)
         d.mkdir(parents=True, exist_ok=True)
@@ -202,7 +225,7 @@ class Coordinator:
     # --- the pool -----------------------------------------------------------------
     def _start_local(self) -> None:
         for k in range(self.local_rigs):
-            ns = f"/study_{os.getpid()}_{k}"
+            ns = f"/study_{os.getpid()}_{uuid.uuid4().hex[:4]}_{k}"
             rig = Rig(nodes=("simulator", "wind"), namespace=ns,
                       log_dir=self.out / "rigs" / ns.strip("/"),
                       parameters={"simulator": self.simulator_settings})
@@ -272,7 +295,7 @@ class Coordinator:
                 self.counts["done"] += 1
                 self.counts["skipped"] += 1
             else:
-                self._queue.append(_Pending(run))
+                self._queue.append(_Pending(run, self._load_attempts(run)))
         if self.counts["skipped"]:
             self._progress(f"resuming: {self.counts['skipped']} finished run(s) kept, "
                            f"{len(self._queue)} to run")
@@ -282,9 +305,10 @@ class Coordinator:
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = env["ROS_AUTOMATIC_DISCOVERY_RANGE"]
         use_fastdds_profile(os.environ)
         ctx = get_context("spawn")
-        n_workers = self.workers or max(1, min(self.local_rigs or 1, os.cpu_count() or 1))
-        pool = ProcessPoolExecutor(max_workers=n_workers, mp_context=ctx) if self._queue \
-            else None
+        n_workers = (max(1, min(self.local_rigs or 1, os.cpu_count() or 1))
+                     if self.workers is None else self.workers)
+        pool = ProcessPoolExecutor(max_workers=n_workers, mp_context=ctx) \
+            if self._queue and n_workers > 0 else None
         threads: list[threading.Thread] = []
         try:
             if pool is not None:
@@ -298,7 +322,6 @@ class Coordinator:
                     raise StudyError("no rig to run the study on")
                 self._progress(f"{len(self.pool)} rig(s): "
                                + ", ".join(p.label for p in self.pool))
-                assert pool is not None
                 for k, rig in enumerate(self.pool):
                     t = threading.Thread(target=self._rig_loop, args=(k, rig, pool),
                                          name=f"study-rig-{k}", daemon=True)
@@ -350,7 +373,7 @@ class Coordinator:
                    "overhead": self.overheads}
         return summary
 
-    def _rig_loop(self, k: int, rig: PoolRig, pool: ProcessPoolExecutor) -> None:
+    def _rig_loop(self, k: int, rig: PoolRig, pool: ProcessPoolExecutor | None) -> None:
         from seesaw_ros.nodes.client import RigClient
 
         try:
@@ -384,9 +407,11 @@ class Coordinator:
                                                    **driver.last}, pool, analyse=False)
                     continue
                 except StudyInterrupted:
+                    self._note_attempt(item, {"rig": rig.namespace, "status": "interrupted"})
                     with self._lock:
                         self.running.pop(item.run.run_id, None)
                         self._queue.append(item)
+                    driver.stop_wind()
                     return
                 except SeesawError as exc:
                     self._failed_attempt(item, rig, exc)
@@ -408,11 +433,12 @@ class Coordinator:
 
     def _failed_attempt(self, item: _Pending, rig: PoolRig, exc: Exception, *,
                         lost: bool = False) -> None:
-        item.attempts.append({"rig": rig.namespace, "status": "rig_lost" if lost else "failed",
-                              "error": str(exc)})
+        self._note_attempt(item, {"rig": rig.namespace,
+                                  "status": "rig_lost" if lost else "failed", "error": str(exc)})
         with self._lock:
             self.running.pop(item.run.run_id, None)
-        if len(item.attempts) <= self.retries:
+        used = sum(a["status"] in FAILED_ATTEMPTS for a in item.attempts)
+        if used <= self.retries:
             with self._lock:
                 self.counts["retried"] += 1
             self._progress(f"{item.run.run_id} failed on {rig.namespace} ({exc}); retrying")
@@ -433,10 +459,10 @@ class Coordinator:
                        f"{why}")
 
     def _attempt_done(self, item: _Pending, rig: PoolRig, attempt: dict[str, Any],
-                      pool: ProcessPoolExecutor, *, analyse: bool) -> None:
+                      pool: ProcessPoolExecutor | None, *, analyse: bool) -> None:
         rig.runs += 1
-        item.attempts.append({"rig": rig.namespace, "status": attempt["status"],
-                              **({"error": attempt["error"]} if "error" in attempt else {})})
+        self._note_attempt(item, {"rig": rig.namespace, "status": attempt["status"],
+                                  **({"error": attempt["error"]} if "error" in attempt else {})})
         run = item.run
         rec: dict[str, Any] = {
             "run": run.run_id, "index": run.index, "overrides": dict(run.overrides),
@@ -451,8 +477,17 @@ class Coordinator:
         with self._lock:
             self._analysing += 1
             self.running.pop(run.run_id, None)
-        future = pool.submit(analyse_run, attempt["bag"], analysis=run.spec.analysis.to_dict(),
-                             out=str(self.run_dir(run) / "compare.json"))
+        args = (attempt["bag"],)
+        kwargs = {"analysis": run.spec.analysis.to_dict(),
+                  "out": str(self.run_dir(run) / "compare.json")}
+        if pool is None:  # workers = 0: in this rig's thread
+            future: Future = Future()
+            try:
+                future.set_result(analyse_run(*args, **kwargs))
+            except Exception as exc:  # noqa: BLE001 - reported as the run's failure
+                future.set_exception(exc)
+        else:
+            future = pool.submit(analyse_run, *args, **kwargs)
 
         def done(f: Future) -> None:
             try:
@@ -603,6 +638,12 @@ class _RigDriver:
             self.c._exec.remove_node(node)
             node.destroy_node()
 
+    def stop_wind(self) -> None:
+        """Best effort: stop the rig's experiment (a discovered rig would run on)."""
+        with contextlib.suppress(Exception):
+            self.c.publish({"action": "stop"})
+            self.c.spin_until(lambda: False, 0.2)
+
     # --- one run -------------------------------------------------------------------
     def execute(self, run: StudyRun) -> dict[str, Any]:
         """Run ``run`` on this rig; returns the attempt (bag, tau_run, timings)."""
@@ -615,9 +656,13 @@ class _RigDriver:
         timings: dict[str, float] = {}
         run_dir = self.coord.run_dir(run)
         bag = run_dir / "bag"
-        if run_dir.exists():
-            shutil.rmtree(run_dir)  # an unfinished attempt of an earlier study run
-        run_dir.mkdir(parents=True)
+        for old in ("bag", "logs", "compare.json", RUN_FILE):  # an unfinished attempt's
+            path = run_dir / old
+            if path.is_dir():
+                shutil.rmtree(path)
+            elif path.exists():
+                path.unlink()
+        run_dir.mkdir(parents=True, exist_ok=True)
         self.last = {"bag": None, "timings": timings}
         try:
             answer = c.send({"action": "stop", "u": 0.0}, timeout=10.0)
