@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import TextIO
 
 from seesaw_ros.cli.options import writable_location
 from seesaw_ros.errors import SeesawError
@@ -98,7 +99,21 @@ def run(args: argparse.Namespace) -> int:
         print(f"study {study.name}: {summary['done']} of {summary['runs']} runs done, "
               f"{summary['failed']} failed, {summary['retried']} retried, "
               f"{summary['kept']} kept from before; {summary['wall_seconds']:.1f} s", file=out)
+        _comparison(summary["theory_comparison"], out)
         print(f"table: {summary['table_csv']}", file=out)
         if "plot" in summary:
             print(f"plot: {summary['plot']}", file=out)
     return 1 if summary["failed"] else 0
+
+
+def _comparison(c: dict, out: TextIO) -> None:
+    """Measured boundaries against the linear theory, in two lines."""
+    for key, what in (("first_onset", "first onsets (up leg)"),
+                      ("down_leg", "re-stabilizations (down leg)")):
+        d = c[key]
+        if d["runs"]:
+            print(f"  {what} minus the nearest linear boundary: median {d['median']:+.4f}, "
+                  f"largest {d['max_abs']:.4f} ({d['max_run']}), {d['runs']} runs", file=out)
+    for theory, counts in c["verdicts"].items():
+        print(f"  {theory} verdicts: " + ", ".join(f"{n} {v}" for v, n in sorted(counts.items())),
+              file=out)

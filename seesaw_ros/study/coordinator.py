@@ -45,7 +45,13 @@ from seesaw_ros.errors import SeesawError, StudyError
 from seesaw_ros.experiments.runner import locked_run_directory, rig_parameters
 from seesaw_ros.launcher import Rig, rig_environment, use_fastdds_profile
 from seesaw_ros.study.spec import Study, StudyRun
-from seesaw_ros.study.table import analyse_run, table_row, warm_up, write_table
+from seesaw_ros.study.table import (
+    analyse_run,
+    table_row,
+    theory_summary,
+    warm_up,
+    write_table,
+)
 
 MANIFEST, RUNS_DIR, RUN_FILE = "study.json", "runs", "run.json"
 #: A run's attempts so far (kept across an interruption; run.json repeats them).
@@ -364,6 +370,7 @@ class Coordinator:
         csv_path, json_path = write_table(self.out, self.study.axes, rows,
                                           study=self.study.to_dict())
         summary = {"study": self.study.name, "out": str(self.out), "table_csv": str(csv_path),
+                   "theory_comparison": theory_summary(rows),
                    "table_json": str(json_path), "runs": len(self.study.runs),
                    "done": self.counts["done"], "failed": self.counts["failed"],
                    "retried": self.counts["retried"], "kept": self.counts["skipped"],

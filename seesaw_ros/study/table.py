@@ -123,6 +123,41 @@ def table_row(axes: Sequence[str], overrides: Mapping[str, Any], record: Mapping
     return row
 
 
+def theory_summary(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """How the measured boundaries compare with the linear theory over the study.
+
+    Returns ``first_onset``: for the runs with an onset on the up leg, the measured U
+    minus the nearest linear boundary (count, median, largest magnitude, its run);
+    ``down_leg``: the same for the re-stabilizations on the down leg; ``verdicts``:
+    how many runs each theory's verdict agrees, disagrees or is untested in.
+    """
+    def diffs(kind: str, leg: str) -> dict[str, Any]:
+        found = []
+        for r in rows:
+            lin = r.get("linear_boundaries") or []
+            for b in r.get(kind) or []:
+                if b.get("direction") == leg and b.get("u") is not None and lin:
+                    near = min(lin, key=lambda u: abs(u - b["u"]))
+                    found.append((b["u"] - near, r["run"]))
+                    break
+        if not found:
+            return {"runs": 0}
+        worst = max(found, key=lambda x: abs(x[0]))
+        vals = sorted(d for d, _ in found)
+        return {"runs": len(found), "median": vals[len(vals) // 2], "max_abs": abs(worst[0]),
+                "max_run": worst[1]}
+
+    verdicts: dict[str, dict[str, int]] = {}
+    for r in rows:
+        for theory in ("linear", "asymptotic", "limit_cycle"):
+            v = r.get(f"verdict_{theory}")
+            if v:
+                d = verdicts.setdefault(theory, {})
+                d[v] = d.get(v, 0) + 1
+    return {"first_onset": diffs("onsets", "up"), "down_leg": diffs("restabilizations", "down"),
+            "verdicts": verdicts}
+
+
 def _cell(value: Any) -> str:
     if value is None:
         return ""
@@ -157,7 +192,8 @@ def write_table(out_dir: str | Path, axes: Sequence[str], rows: Sequence[Mapping
         for r in rows:
             w.writerow([_cell(r.get(k)) for k in header])
     os.replace(tmp, csv_path)
-    doc = {"study": dict(study), "columns": header, "rows": list(rows)}
+    doc = {"study": dict(study), "columns": header, "rows": list(rows),
+           "theory_comparison": theory_summary(rows)}
     tmp = json_path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n", encoding="utf-8")
     os.replace(tmp, json_path)

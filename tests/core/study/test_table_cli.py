@@ -6,6 +6,8 @@ from __future__ import annotations
 import csv
 import json
 
+import pytest
+
 from seesaw_ros.cli import main
 from seesaw_ros.study.plot import plot_study
 from seesaw_ros.study.table import table_row, write_table
@@ -60,7 +62,13 @@ def test_the_table_files_and_the_plot(tmp_path):
     assert table[0]["onsets"] == "4.0600(up);3.9000(down)"
     assert table[0]["saturated"] == "0.06@4.5(up);0.08@5(up)"
     assert table[3]["status"] == "failed" and table[3]["error"] == "boom"
-    assert json.loads(json_path.read_text())["rows"][2]["first_onset_u"] == 3.9
+    doc = json.loads(json_path.read_text())
+    assert doc["rows"][2]["first_onset_u"] == 3.9
+    # Measured against linear: the first up-leg onset 4.06 - 4.048 in the three runs.
+    c = doc["theory_comparison"]
+    assert c["first_onset"]["runs"] == 3
+    assert c["first_onset"]["max_abs"] == pytest.approx(0.012)
+    assert c["verdicts"]["linear"] == {"agrees": 3}
     # Neither axis is Q: measured points over each run's linear boundaries only.
     png = plot_study(tmp_path)
     assert png.name == "stability_map.png" and png.stat().st_size > 10_000
