@@ -30,6 +30,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/branches.py
 	$(BIN)/python bench/stability_map.py
 	$(BIN)/python bench/figures_map.py
+	$(BIN)/python bench/study_scaling.py
 
 bags: $(STAMP)
 	$(BIN)/seesaw-rig bag make-examples --out bags
