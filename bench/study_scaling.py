@@ -59,7 +59,11 @@ def one(n_rigs: int, n_runs: int, root: Path) -> dict:
     summary = Coordinator(s, root / f"rigs{n_rigs}", local_rigs=n_rigs).run()
     wall = time.perf_counter() - t0
     cpu1 = cpu_seconds()
-    assert summary["done"] == n_runs, summary
+    if summary["done"] != n_runs:
+        rows = json.loads((root / f"rigs{n_rigs}" / "table.json").read_text())["rows"]
+        bad = [(r["run"], r["error"]) for r in rows if r["status"] != "completed"]
+        msg = f"{n_rigs} rig(s): {summary['failed']} run(s) failed: {bad}"
+        raise SystemExit(msg)
     recs = [json.loads(p.read_text()) for p in (root / f"rigs{n_rigs}").glob("runs/*/run.json")]
     held = [sum(r["timings"][k] for k in ("prepare", "recorder", "settle")) for r in recs]
     return {
@@ -78,11 +82,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rigs", default="1,2,4,8")
     ap.add_argument("--runs", type=int, default=24)
+    ap.add_argument("--out", help="keep the study directories here (default: a temporary one)")
     args = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory(prefix="study_scaling_") as tmp:
         for n in (int(x) for x in args.rigs.split(",")):
-            rows.append(one(n, args.runs, Path(tmp)))
+            rows.append(one(n, args.runs, Path(args.out or tmp)))
             r = rows[-1]
             print(f"{r['rigs']} rig(s): {r['wall_s']:.1f} s wall for {r['runs']} runs "
                   f"(speed-up {rows[0]['wall_s'] / r['wall_s']:.2f}), CPU "
