@@ -7,18 +7,8 @@ import json
 import sys
 from typing import TextIO
 
-from seesaw_ros.cli.options import writable_location
+from seesaw_ros.cli.options import number, writable_location
 from seesaw_ros.errors import SeesawError
-
-
-def _count(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if n < 0 or n > 64:
-        raise argparse.ArgumentTypeError(f"{n} is out of range (allowed: 0..64)")
-    return n
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,11 +25,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("target", metavar="list|NAME|FILE",
                    help="'list', a shipped study name, or a YAML study file")
     p.add_argument("--out", metavar="DIR", help="study directory (required to run)")
-    p.add_argument("--local-rigs", type=_count, default=2, metavar="N",
+    count = number(low=0, high=64, integer=True)
+    p.add_argument("--local-rigs", type=count, default=2, metavar="N",
                    help="rigs to start on this host (default: %(default)s)")
     p.add_argument("--discover", action="store_true",
                    help="also use the rigs on the ROS graph (DDS discovery beyond localhost)")
-    p.add_argument("--retries", type=_count, default=2,
+    p.add_argument("--retries", type=count, default=2,
                    help="further attempts of a failed run, on another rig when there is one "
                         "(default: %(default)s)")
     p.add_argument("--check", action="store_true",

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -18,7 +18,7 @@ from typing import Any
 
 from seesaw_ros.analysis.settings import AnalysisSettings
 from seesaw_ros.errors import (
-    AnalysisError, ExperimentError, ParameterError, TheoryError, WindSpecError,
+    AnalysisError, ExperimentError, ParameterError, SeesawError, TheoryError, WindSpecError,
 )
 from seesaw_ros.model.equations import VARIANTS
 from seesaw_ros.model.parameters import PRESETS, ModelParameters, from_mapping
@@ -102,7 +102,14 @@ class ExperimentSpec:
 
 def list_experiments() -> tuple[str, ...]:
     """Names of the shipped experiments, sorted."""
-    return tuple(sorted(p.stem for p in EXPERIMENTS_DIR.iterdir()
+    return yaml_stems(EXPERIMENTS_DIR)
+
+
+def yaml_stems(directory: Path) -> tuple[str, ...]:
+    """Stems of the YAML files in ``directory``, sorted (none if it does not exist)."""
+    if not directory.is_dir():
+        return ()
+    return tuple(sorted(p.stem for p in directory.iterdir()
                         if p.suffix in SUFFIXES and p.is_file()))
 
 
@@ -112,22 +119,34 @@ def experiment_path(name_or_path: str | Path) -> Path:
     Raises:
         ExperimentError: neither a shipped name nor an existing file.
     """
+    return named_file(name_or_path, EXPERIMENTS_DIR, kind="experiment",
+                      shipped=list_experiments, error=ExperimentError)
+
+
+def named_file(name_or_path: str | Path, directory: Path, *, kind: str,
+               shipped: Callable[[], tuple[str, ...]], error: type[SeesawError]) -> Path:
+    """A shipped ``kind`` file of ``directory`` by name, or ``name_or_path`` itself if it is
+    a file (a path: it has a YAML suffix or a '/', or exists).
+
+    Raises:
+        error: neither a shipped name nor an existing file.
+    """
     text = str(name_or_path)
     path = Path(text)
     looks_like_path = path.suffix in SUFFIXES or "/" in text or path.exists()
     if looks_like_path:
         if not path.is_file():
             what = "is not a regular file" if path.exists() else "does not exist"
-            msg = f"experiment file {text!r} {what}; give the path of a .yaml file"
-            raise ExperimentError(msg)
+            msg = f"{kind} file {text!r} {what}; give the path of a .yaml file"
+            raise error(msg)
         return path
     for suffix in SUFFIXES:
-        shipped = EXPERIMENTS_DIR / f"{text}{suffix}"
-        if shipped.is_file():
-            return shipped
-    msg = (f"unknown experiment {text!r} (shipped: {', '.join(list_experiments())}; "
+        candidate = directory / f"{text}{suffix}"
+        if candidate.is_file():
+            return candidate
+    msg = (f"unknown {kind} {text!r} (shipped: {', '.join(shipped()) or 'none'}; "
            "or give a path to a .yaml file)")
-    raise ExperimentError(msg)
+    raise error(msg)
 
 
 def load_experiment(name_or_path: str | Path) -> ExperimentSpec:

@@ -30,7 +30,9 @@ from seesaw_ros.experiments.spec import (
     ExperimentSpec,
     _parse_yaml,
     experiment_path,
+    named_file,
     spec_from_dict,
+    yaml_stems,
 )
 from seesaw_ros.model.parameters import KEYS, canonical_name
 from seesaw_ros.textfile import read_text_file
@@ -110,10 +112,7 @@ class Study:
 
 def list_studies() -> tuple[str, ...]:
     """Names of the shipped studies, sorted."""
-    if not STUDIES_DIR.is_dir():
-        return ()
-    return tuple(sorted(p.stem for p in STUDIES_DIR.iterdir()
-                        if p.suffix in SUFFIXES and p.is_file()))
+    return yaml_stems(STUDIES_DIR)
 
 
 def study_path(name_or_path: str | Path) -> Path:
@@ -122,20 +121,8 @@ def study_path(name_or_path: str | Path) -> Path:
     Raises:
         StudyError: neither a shipped name nor an existing file.
     """
-    text = str(name_or_path)
-    path = Path(text)
-    if path.suffix in SUFFIXES or "/" in text or path.exists():
-        if not path.is_file():
-            what = "is not a regular file" if path.exists() else "does not exist"
-            raise StudyError(f"study file {text!r} {what}; give the path of a .yaml file")
-        return path
-    for suffix in SUFFIXES:
-        shipped = STUDIES_DIR / f"{text}{suffix}"
-        if shipped.is_file():
-            return shipped
-    shipped_names = ", ".join(list_studies()) or "none"
-    msg = f"unknown study {text!r} (shipped: {shipped_names}; or give a path to a .yaml file)"
-    raise StudyError(msg)
+    return named_file(name_or_path, STUDIES_DIR, kind="study", shipped=list_studies,
+                      error=StudyError)
 
 
 def load_study(name_or_path: str | Path) -> Study:
