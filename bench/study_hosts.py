@@ -81,7 +81,7 @@ def main() -> None:
             time.sleep(3.0)  # the rigs come up (the study waits for each, too)
             split = run_study(
                 [*CLI, "study", str(spec), "--out", str(tmp / "split"), "--local-rigs", "0",
-                 "--discover", "--no-plot", "--json"],
+                 "--discover", "--network", "--no-plot", "--json"],
                 lambda cmd: lab.run("c", cmd, capture_output=True, text=True, timeout=3600))
         local = run_study(
             [*CLI, "study", str(spec), "--out", str(tmp / "local"), "--local-rigs",

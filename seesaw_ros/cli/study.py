@@ -18,8 +18,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="'study list' shows the shipped studies. 'study NAME|FILE --out DIR' "
                     "runs the study's base experiment once per grid point on a pool of rigs "
                     "(--local-rigs started here, each in its own namespace, plus, with "
-                    "--discover, rigs found on the ROS graph, e.g. 'seesaw-rig up --namespace "
-                    "lab2 --network' on another host), records each run to DIR/runs/<id>/bag "
+                    "--discover, rigs found on the ROS graph: with --network too, rigs on other "
+                    "hosts, e.g. 'seesaw-rig up --namespace lab2 --network'), records each run to DIR/runs/<id>/bag "
                     "and writes DIR/table.csv, DIR/table.json and DIR/stability_map.png. "
                     "Interrupted, the same command resumes: finished runs are kept.")
     p.add_argument("target", metavar="list|NAME|FILE",
@@ -28,8 +28,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     count = number(low=0, high=64, integer=True)
     p.add_argument("--local-rigs", type=count, default=2, metavar="N",
                    help="rigs to start on this host (default: %(default)s)")
-    p.add_argument("--discover", action="store_true",
-                   help="also use the rigs on the ROS graph (DDS discovery beyond localhost)")
+    p.add_argument("--discover", nargs="?", const=True, default=False, metavar="GLOB",
+                   help="also use the rigs on the ROS graph (namespaces with a simulator and "
+                        "a wind node; with GLOB only those it matches, e.g. 'lab*')")
+    p.add_argument("--network", action="store_true",
+                   help="discover beyond localhost, to find rigs on other hosts "
+                        "(default: localhost only)")
     p.add_argument("--retries", type=count, default=2,
                    help="further attempts of a failed run, on another rig when there is one "
                         "(default: %(default)s)")
@@ -74,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
     with StopSignals() as stop:
         try:
             summary = run_study(study, args.out, local_rigs=args.local_rigs,
-                                discover=args.discover, retries=args.retries, on_line=line,
+                                discover=args.discover, network=args.network,
+                                retries=args.retries, on_line=line,
                                 stop_requested=lambda: stop.requested)
         except StudyInterrupted as exc:
             print(f"seesaw-rig study: {exc}", file=sys.stderr)

@@ -28,6 +28,7 @@ only, so this module imports without ROS.
 from __future__ import annotations
 
 import contextlib
+import fnmatch
 import json
 import os
 import shutil
@@ -67,6 +68,8 @@ NOT_RECORDED = ("wind/status", "wind/progress", "analysis/events", "analysis/pla
 #: while a run is on it is taken as lost (it reports its status every second).
 STARTUP_TIMEOUT = 30.0
 RIG_SILENT = 10.0
+#: Wall seconds the coordinator watches the graph for rigs (--discover).
+DISCOVERY_TIME = 3.0
 SETTLE_TIMEOUT = 30.0
 
 
@@ -115,8 +118,10 @@ class Coordinator:
         study: the study.
         out: the study directory.
         local_rigs: rigs to start here, each in its own namespace.
-        discover: also use the rigs found on the ROS graph (beyond this host: the
-            coordinator's own participants then discover on the subnet too).
+        discover: also use the rigs found on the ROS graph (True: all; a glob: those whose
+            namespace matches it, e.g. ``lab*``).
+        network: the coordinator's own participants discover beyond localhost (as
+            ``seesaw-rig up --network``), so that ``discover`` finds rigs on other hosts.
         retries: further attempts of a failed run.
         workers: analysis worker processes (default: one per rig, at most the CPUs; 0:
             each run is analysed in its rig's thread, which then waits for it).
@@ -128,7 +133,8 @@ class Coordinator:
     """
 
     def __init__(self, study: Study, out: str | Path, *, local_rigs: int = 1,
-                 discover: bool = False, retries: int = 2, workers: int | None = None,
+                 discover: bool | str = False, network: bool = False, retries: int = 2,
+                 workers: int | None = None,
                  on_line: Callable[[str], None] | None = None,
                  stop_requested: Callable[[], bool] | None = None,
                  rig_timeout: float = STARTUP_TIMEOUT,
@@ -143,6 +149,7 @@ class Coordinator:
         self.out = Path(out)
         self.local_rigs = local_rigs
         self.discover = discover
+        self.network = network
         self.retries = retries
         self.workers = workers
         self.rig_timeout = rig_timeout
@@ -245,18 +252,32 @@ class Coordinator:
         local = {p.namespace for p in self.pool}
         with RigClient("/", name="seesaw_study_discovery") as c:
             found: set[str] = set()
-            deadline = time.monotonic() + 3.0
-            while time.monotonic() < deadline:
+            # The graph for DISCOVERY_TIME; with no local rig, until a rig shows up (at
+            # most rig_timeout): one started just before the study may still be starting.
+            start = time.monotonic()
+            while True:
+                waited = time.monotonic() - start
+                if waited >= DISCOVERY_TIME and (found - local or self.pool
+                                                 or waited >= self.rig_timeout):
+                    break
                 c.spin_until(lambda: False, 0.2)
                 names: dict[str, set[str]] = {}
                 for ns, n in c.node_names():
                     names.setdefault(ns, set()).add(n)
-                found = {ns for ns, n in names.items() if {SIMULATOR, WIND} <= n}
+                found = {ns for ns, n in names.items() if {SIMULATOR, WIND} <= n
+                         and self._wanted(ns)}
         for ns in sorted(found - local):
             self.pool.append(PoolRig(ns, network=True))
         if not any(p.rig is None for p in self.pool):
             self._line("discover: no rig (a namespace with seesaw_simulator and seesaw_wind) "
                        "found on the graph")
+
+    def _wanted(self, namespace: str) -> bool:
+        if self.discover is True:
+            return True
+        pattern = str(self.discover)
+        return fnmatch.fnmatchcase(namespace, pattern) or fnmatch.fnmatchcase(
+            namespace.lstrip("/"), pattern.lstrip("/"))
 
     # --- the run queue --------------------------------------------------------------
     def _take(self, rig: PoolRig) -> _Pending | None:
@@ -305,7 +326,7 @@ class Coordinator:
         if self.counts["skipped"]:
             self._progress(f"resuming: {self.counts['skipped']} finished run(s) kept, "
                            f"{len(self._queue)} to run")
-        env = rig_environment(network=self.discover)
+        env = rig_environment(network=self.network)
         saved = {k: os.environ.get(k) for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE",
                                                  "FASTDDS_DEFAULT_PROFILES_FILE")}
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = env["ROS_AUTOMATIC_DISCOVERY_RANGE"]
@@ -395,35 +416,43 @@ class Coordinator:
                 self._retire(rig, str(exc))
                 return
             driver = _RigDriver(self, rig, c)
-            while True:
-                item = self._take(rig)
-                if item is None:
-                    return
+            try:
+                self._runs_on(rig, driver, pool)
+            finally:
+                driver.restore()
+
+    def _runs_on(self, rig: PoolRig, driver: _RigDriver,
+                 pool: ProcessPoolExecutor | None) -> None:
+        """Run queued runs on ``rig`` until none is left, it is lost, or a stop."""
+        while True:
+            item = self._take(rig)
+            if item is None:
+                return
+            with self._lock:
+                self.running[item.run.run_id] = rig.namespace
+            self._progress(f"{item.run.run_id} ({item.run.label()}) started on "
+                           f"{rig.namespace}")
+            try:
+                attempt = driver.execute(item.run)
+            except RigLost as exc:
+                self._failed_attempt(item, rig, exc, lost=True)
+                self._retire(rig, str(exc))
+                return
+            except RunDiverged as exc:
+                self._attempt_done(item, rig, {"status": "diverged", "error": str(exc),
+                                               **driver.last}, pool, analyse=False)
+                continue
+            except StudyInterrupted:
+                self._note_attempt(item, {"rig": rig.namespace, "status": "interrupted"})
                 with self._lock:
-                    self.running[item.run.run_id] = rig.namespace
-                self._progress(f"{item.run.run_id} ({item.run.label()}) started on "
-                               f"{rig.namespace}")
-                try:
-                    attempt = driver.execute(item.run)
-                except RigLost as exc:
-                    self._failed_attempt(item, rig, exc, lost=True)
-                    self._retire(rig, str(exc))
-                    return
-                except RunDiverged as exc:
-                    self._attempt_done(item, rig, {"status": "diverged", "error": str(exc),
-                                                   **driver.last}, pool, analyse=False)
-                    continue
-                except StudyInterrupted:
-                    self._note_attempt(item, {"rig": rig.namespace, "status": "interrupted"})
-                    with self._lock:
-                        self.running.pop(item.run.run_id, None)
-                        self._queue.append(item)
-                    driver.stop_wind()
-                    return
-                except SeesawError as exc:
-                    self._failed_attempt(item, rig, exc)
-                    continue
-                self._attempt_done(item, rig, attempt, pool, analyse=True)
+                    self.running.pop(item.run.run_id, None)
+                    self._queue.append(item)
+                driver.stop_wind()
+                return
+            except SeesawError as exc:
+                self._failed_attempt(item, rig, exc)
+                continue
+            self._attempt_done(item, rig, attempt, pool, analyse=True)
 
     def _retire(self, rig: PoolRig, why: str) -> None:
         with self._wake:
@@ -485,7 +514,7 @@ class Coordinator:
             self._analysing += 1
             self.running.pop(run.run_id, None)
         args = (attempt["bag"],)
-        kwargs = {"analysis": run.spec.analysis.to_dict(),
+        kwargs: dict[str, Any] = {"analysis": run.spec.analysis.to_dict(),
                   "out": str(self.run_dir(run) / "compare.json")}
         if pool is None:  # workers = 0: in this rig's thread
             future: Future = Future()
@@ -535,6 +564,8 @@ class _RigDriver:
         self.c = client
         self.ns = rig.namespace.rstrip("/")
         self.last: dict[str, Any] = {}
+        #: The simulator's min_state_subscribers before the study changed it.
+        self.subscribers_before: int | None = None
         self._seen: Any = None
         self._seen_at = time.monotonic()
 
@@ -645,6 +676,13 @@ class _RigDriver:
             self.c._exec.remove_node(node)
             node.destroy_node()
 
+    def restore(self) -> None:
+        """Best effort: give a rig that outlives the study its subscriber count back."""
+        if self.subscribers_before is None or not self.rig.alive:
+            return
+        with contextlib.suppress(Exception):
+            self.set_simulator({"min_state_subscribers": self.subscribers_before})
+
     def stop_wind(self) -> None:
         """Best effort: stop the rig's experiment (a discovered rig would run on)."""
         with contextlib.suppress(Exception):
@@ -682,6 +720,8 @@ class _RigDriver:
         params = rig_parameters(spec, bag=bag)["simulator"]
         params.pop("preset")
         params["min_state_subscribers"] = subscribers + 1
+        if self.subscribers_before is None:
+            self.subscribers_before = subscribers
         self.set_simulator(params)
         want = spec.params.to_dict()
         self.wait(lambda: c.sim_status is not None and from_mapping(

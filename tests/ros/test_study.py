@@ -8,11 +8,13 @@ import json
 import signal
 import threading
 import time
+import uuid
 
 import numpy as np
 import pytest
 
 from seesaw_ros.compare.load import load_run
+from seesaw_ros.launcher import Rig
 from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.study.coordinator import Coordinator, StudyInterrupted
 from seesaw_ros.study.spec import load_study
@@ -46,9 +48,10 @@ def _core_rows(spec) -> np.ndarray:
 
 
 def test_fan_out_a_killed_rig_an_interrupted_study_and_its_resumption(tmp_path):
-    """One study, two sessions. The first: two rigs, one killed in its first run (the run
-    goes to the other rig), stopped in the retried run's attempt there. The second
-    resumes: the finished runs are kept byte for byte, the interrupted one is run."""
+    """One study, two sessions. The first: two local rigs, one killed in its first run
+    (the run goes to the other rig), stopped in the retried run's attempt there. The
+    second resumes on a rig it discovers: the finished runs are kept byte for byte, the
+    interrupted one is run."""
     study = load_study(_files(tmp_path, "grid:\n  Q: [1.0, 1.022]\n  beta2: [0.028, 0.03]\n"))
     out = tmp_path / "out"
     lines: list[str] = []
@@ -88,16 +91,27 @@ def test_fan_out_a_killed_rig_an_interrupted_study_and_its_resumption(tmp_path):
     assert {r["run"]: r["status"] for r in half["rows"]}[lost] == "pending"
 
     lines.clear()
-    again = Coordinator(study, out, local_rigs=1, workers=0, on_line=on_line)
-    t0 = time.monotonic()
-    summary = again.run()
+    # The second session runs on a rig it finds on the graph, as one started elsewhere
+    # with 'seesaw-rig up --namespace ...' (here localhost, like everything in tests).
+    lab = Rig(nodes=("simulator", "wind"), namespace=f"/lab_{uuid.uuid4().hex[:6]}",
+              log_dir=tmp_path / "lab")
+    lab.start()
+    try:
+        again = Coordinator(study, out, local_rigs=0, discover=f"{lab.namespace[1:]}*",
+                            workers=0, on_line=on_line)
+        t0 = time.monotonic()
+        summary = again.run()
+    finally:
+        codes = lab.stop()
+    assert codes == {"simulator": 0, "wind": 0}
+    assert [(r["namespace"], r["local"]) for r in summary["rigs"]] == [(lab.namespace, False)]
     assert (summary["done"], summary["kept"], summary["failed"]) == (4, 3, 0)
     for run_id, text in finished.items():  # not redone: the same record, byte for byte
         assert (out / "runs" / run_id / "run.json").read_text() == text
     record = json.loads((out / "runs" / lost / "run.json").read_text())
     # Reported, not dropped: the lost attempt, the interrupted one, the one that finished.
     assert [(a["rig"], a["status"]) for a in record["attempts"]] == [
-        (ns0, "rig_lost"), (ns1, "interrupted"), (again.pool[0].namespace, "completed")]
+        (ns0, "rig_lost"), (ns1, "interrupted"), (lab.namespace, "completed")]
     rows = {r["run"]: r for r in json.loads((out / "table.json").read_text())["rows"]}
     assert rows[lost]["attempts"] == 3
     assert rows[lost]["error"].startswith(f"rig {ns0}: simulator killed by SIGKILL")
