@@ -125,10 +125,12 @@ class RecorderNode(Node):
     about half a second of data (see `seesaw_ros.bag.writer` for the exact bound).
     """
 
-    def __init__(self, **node_options: Any) -> None:
+    def __init__(self, *, quiet: bool = False, **node_options: Any) -> None:
         # node_options (context, namespace, parameter_overrides, ...) let a process that
-        # already runs rclpy record in its own context (the study coordinator does).
+        # already runs rclpy record in its own context (the study coordinator does);
+        # quiet: no 'closed ...' line on stderr (it would interleave with the caller's).
         super().__init__("seesaw_recorder", **node_options)
+        self.quiet = quiet
         # Every message is written as received; a malformed one on a metadata topic is
         # counted (rejected/<topic>) and sets no metadata, a bad /clock is not followed.
         self.inputs = Inputs(self)
@@ -260,6 +262,8 @@ class RecorderNode(Node):
                 self.writer.write(held, 0, held_data)
             self._pending.clear()
         written = self.writer.close()
+        if self.quiet:
+            return
         # The ROS context may be shut down already (SIGINT), so no rosout here.
         print(f"recorder: closed {written.path} with {written.message_count} messages",
               file=sys.stderr)
