@@ -728,6 +728,9 @@ class _RigDriver:
             c.sim_status["params"]).to_dict() == want and c.sim_status["variant"] == spec.variant,
             10.0, "the simulator did not report the run's parameters")
         self.reset()
+        # The state count before the run: the simulator is idle, and holds its first
+        # sample until the recorder below is matched, so no block goes out in between.
+        sent0 = int(c.sim_status["sent"]["state"])
         timings["prepare"] = time.monotonic() - t0
 
         t_rec = time.monotonic()
@@ -740,10 +743,6 @@ class _RigDriver:
 
             self.wait(lambda: c.node.count_subscribers(state_topic) > subscribers,
                       STARTUP_TIMEOUT, "the run's recorder did not appear on the graph")
-            # A status after the reset, with the recorder matched: the state count before.
-            seen = c.sim_status
-            self.wait(lambda: c.sim_status is not seen, 5.0, "no simulator status")
-            sent0 = int(c.sim_status["sent"]["state"])
             timings["recorder"] = time.monotonic() - t_rec
 
             t_exp = time.monotonic()
