@@ -35,6 +35,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/stability_map.py
 	$(BIN)/python bench/figures_map.py
 	$(BIN)/python bench/split_rig.py
+	$(BIN)/python bench/study_scaling.py
 
 bags: $(STAMP)
 	$(BIN)/seesaw-rig bag make-examples --out bags

@@ -45,6 +45,10 @@ class MessageError(SeesawError, ValueError):
     """A received message is malformed: not the JSON, layout or values its topic carries."""
 
 
+class StudyError(ExperimentError):
+    """A study file is malformed, or a study directory holds a different study."""
+
+
 def close_matches(name: str, known: Iterable[str]) -> str:
     """``" (did you mean 'beta2'?)"`` for the known names closest to ``name``, else ``""``."""
     import difflib

@@ -14,7 +14,7 @@ from seesaw_ros.errors import SeesawError
 
 #: Sub-command modules; each defines ``register(subparsers)`` and sets ``func`` on its parser.
 COMMANDS = ("simulate", "theory", "rig", "watch", "bag", "experiment", "demo", "figures",
-            "compare", "discovery")
+            "compare", "discovery", "study")
 
 
 class OneLineParser(argparse.ArgumentParser):
