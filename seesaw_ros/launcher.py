@@ -77,6 +77,9 @@ def rig_environment(*, network: bool = False, domain_id: int | None = None,
     if domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("PYTHONUNBUFFERED", "1")
+    # Every node's linear algebra is small (identification SVDs of ~100x100): OpenBLAS
+    # threads only contend on a loaded machine (an SVD took 150 ms instead of 0.6 ms).
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")
     use_fastdds_profile(env)
     return env
 

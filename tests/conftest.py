@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 import random
 
+# Before numpy loads: small matrices, and OpenBLAS threads contend on a loaded machine.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 from seesaw_ros.launcher import use_fastdds_profile
 
 # Hard rule: nothing a test starts may discover beyond localhost, and parallel runs must

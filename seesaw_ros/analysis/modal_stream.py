@@ -1,0 +1,177 @@
+"""Per-plateau modal identification and the running onset prediction, from state blocks.
+
+:class:`ModalTracker` keeps every ``decimate``-th sample (by sample index since the run
+started, so the result does not depend on how the stream is cut into blocks) of psi and w
+on the current plateau, a maximal run of bit-identical wind as in the online analyzer.
+When the wind leaves a plateau of at least ``min_plateau_tau`` it identifies the modes
+there and updates the prediction from every stable plateau so far.
+
+Which identification: a record whose leading block Hankel matrix has numerical rank at
+most the model's state dimension (singular value ``FREE_DECAY_RANK`` below the largest) is
+a free response (a kick in smooth wind) and is identified by ERA on the record itself from
+the plateau start ('free_decay'); any other record is ambient and identified by
+'ssi_cov' (primary) and 'random_decrement' from ``settle_tau`` on.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from seesaw_ros.analysis.modal_id import ModalFit, identify
+from seesaw_ros.analysis.prediction import PlateauModes, Prediction, predict
+from seesaw_ros.errors import AnalysisError
+
+#: Relative singular value under which the raw-record Hankel counts as rank-deficient.
+FREE_DECAY_RANK = 1e-4
+
+
+class PlateauIdentification(NamedTuple):
+    """The modes identified on one plateau.
+
+    Attributes:
+        u: the plateau's wind.
+        t0: time of its first sample.
+        t1: time of its last sample.
+        method: the primary method ('free_decay' or 'ssi_cov').
+        fits: every method's fit, the primary first.
+        variance: variance of psi over the identified record.
+        autocorrelation: autocorrelation of psi at one period of the least-damped mode.
+    """
+
+    u: float
+    t0: float
+    t1: float
+    method: str
+    fits: tuple[ModalFit, ...]
+    variance: float
+    autocorrelation: float
+
+
+def _autocorrelation(x: np.ndarray, lag: int) -> float:
+    if lag < 1 or lag >= x.size - 1:
+        return math.nan
+    a = x - x.mean()
+    den = float(np.dot(a, a))
+    return float(np.dot(a[:-lag], a[lag:]) / den) if den > 0 else math.nan
+
+
+def is_free_decay(y: np.ndarray, *, order: int, rows: int = 20) -> bool:
+    """Whether the leading part of ``y`` is a free response of at most ``order`` states."""
+    n = y.shape[0]
+    if n < 2 * rows + 1:
+        return False
+    h = np.concatenate([y[i:i + rows] for i in range(rows)], axis=1)
+    s = np.linalg.svd(h, compute_uv=False)
+    return bool(s[0] > 0 and order < s.size and s[order] < FREE_DECAY_RANK * s[0])
+
+
+def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float,
+                     settle: int, span: float = 60.0) -> PlateauIdentification | None:
+    """Identify one plateau's record ``y`` (samples, channels); None if it is too short."""
+    keep = [c for c in range(y.shape[1]) if np.any(y[:, c] != 0.0)]
+    if not keep or y.shape[0] < 4 * int(span / dt) + 8:
+        return None
+    y = y[:, keep]
+    order = 2 * y.shape[1]
+    fits: list[ModalFit] = []
+    try:
+        if is_free_decay(y[1:], order=order):
+            rec = y[1:]
+            fits.append(identify(rec, dt, method="free_decay", span=span))
+        else:
+            rec = y[settle:] if y.shape[0] - settle > 8 * int(span / dt) else y
+            for method in ("ssi_cov", "random_decrement"):
+                fits.append(identify(rec, dt, method=method, span=span))
+    except AnalysisError:
+        return None
+    if not fits or not fits[0].modes:
+        return None
+    psi = rec[:, 0]
+    period = 2 * math.pi / fits[0].modes[0].omega
+    return PlateauIdentification(u=u, t0=t0, t1=t1, method=fits[0].method,
+                                 fits=tuple(fits), variance=float(np.var(psi)),
+                                 autocorrelation=_autocorrelation(psi,
+                                                                  round(period / dt)))
+
+
+class ModalTracker:
+    """Identification per plateau and the prediction after each, from state blocks.
+
+    Args:
+        decimate: keep every ``decimate``-th sample (4 at 8 samples per tau: dt = 0.5).
+        min_plateau_tau: shorter runs of constant wind are not identified.
+        settle_tau: ambient records skip this much of the plateau start.
+        max_tau: at most the newest ``max_tau`` of a plateau is kept.
+    """
+
+    def __init__(self, *, decimate: int = 4, min_plateau_tau: float = 400.0,
+                 settle_tau: float = 400.0, max_tau: float = 2e6) -> None:
+        if int(decimate) != decimate or decimate < 1:
+            msg = f"decimate = {decimate!r} must be an integer >= 1"
+            raise AnalysisError(msg)
+        self.decimate = int(decimate)
+        self.min_plateau_tau = float(min_plateau_tau)
+        self.settle_tau = float(settle_tau)
+        self.max_tau = float(max_tau)
+        self._n = 0
+        self._u = math.nan
+        self._t0 = math.nan
+        self._t_last = math.nan
+        self._chunks: list[np.ndarray] = []
+        self._kept = 0
+        self._dt = math.nan
+        self.plateaus: list[PlateauIdentification] = []
+        self.predictions: list[Prediction] = []
+
+    def feed(self, rows: np.ndarray) -> list[PlateauIdentification | Prediction]:
+        """Take a block of rows (t, psi, psi', w, w', U); return what it completes."""
+        out: list[PlateauIdentification | Prediction] = []
+        n = rows.shape[0]
+        if not n:
+            return out
+        g = self._n + np.arange(n)
+        self._n += n
+        u = rows[:, 5]
+        prev = np.concatenate(([self._u], u[:-1]))
+        cuts = np.flatnonzero(u != prev)
+        edges = [0, *cuts.tolist(), n]
+        for a, b in itertools.pairwise(edges):
+            if a == b:
+                continue
+            if a in cuts:
+                out += self._close()
+                self._u, self._t0 = float(u[a]), float(rows[a, 0])
+            sel = rows[a:b][g[a:b] % self.decimate == 0]
+            if sel.shape[0]:
+                if math.isnan(self._dt) and n > 1 and b - a > 1:
+                    self._dt = float(rows[a + 1, 0] - rows[a, 0]) * self.decimate
+                self._chunks.append(sel[:, [1, 3]].copy())
+                self._kept += sel.shape[0]
+            self._t_last = float(rows[b - 1, 0])
+        return out
+
+    def finish(self) -> list[PlateauIdentification | Prediction]:
+        """Close the last plateau."""
+        return self._close()
+
+    def _close(self) -> list[PlateauIdentification | Prediction]:
+        chunks, self._chunks, self._kept = self._chunks, [], 0
+        if not chunks or math.isnan(self._dt) or \
+                self._t_last - self._t0 < self.min_plateau_tau:
+            return []
+        y = np.concatenate(chunks)
+        y = y[-max(1, int(self.max_tau / self._dt)):]
+        ident = identify_plateau(y, self._dt, u=self._u, t0=self._t0, t1=self._t_last,
+                                 settle=int(self.settle_tau / self._dt))
+        if ident is None:
+            return []
+        self.plateaus.append(ident)
+        rows = [PlateauModes(p.u, p.t1, p.fits[0], p.variance, p.autocorrelation)
+                for p in self.plateaus]
+        pred = predict(rows)
+        self.predictions.append(pred)
+        return [ident, pred]

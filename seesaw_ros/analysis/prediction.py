@@ -1,0 +1,252 @@
+"""Onset prediction from the modes identified on plateaus below it.
+
+Three extrapolations of what the plateaus so far show to the wind where the trivial state
+loses stability, each with an interval from the modes' uncertainties (Monte Carlo over
+``DRAWS`` draws with a fixed seed, so the same plateaus always give the same numbers):
+
+- ``damping_trend``: the least-damped mode's growth rate sigma(U), fitted by a line (one
+  mode) or a quadratic (two modes), extrapolated to sigma = 0.
+- ``flutter_margin``: the Zimmerman-Weissenburger margin of two modes (1964),
+  F = (a1 a2 a3 - a1^2 - a0 a3^2) / a3^2 from the characteristic polynomial
+  (l - l1)(l - l1*)(l - l2)(l - l2*) = l^4 + a3 l^3 + a2 l^2 + a1 l + a0 of the two
+  identified modes, fitted as a quadratic in U and extrapolated to F = 0. F > 0 exactly
+  while both modes are stable.
+- ``margin_polynomial``: the same margin with each coefficient fitted in U at the degree
+  quasi-steady aerodynamics gives it (damping linear in U, stiffness quadratic: a3 linear,
+  a2, a1 and a0 quadratic; a1 linear and a0 quadratic for one mode), and the first root
+  of the fitted margin above the last plateau. Exact for the rig's linearized model given
+  exact modes; the other two are exact only for one mode (damping_trend).
+
+Early warning (critical slowing down) is a third, model-free signal: the response's
+variance and its autocorrelation at one period (exp(sigma*T) for a lightly damped mode)
+per plateau, each with Kendall's tau over the plateaus; a rising trend of both warns.
+
+The primary prediction is ``margin_polynomial`` where its fit has enough plateaus,
+``damping_trend`` otherwise. A prediction whose extrapolation never reaches instability
+below ``REACH`` times the last plateau's wind is reported with status 'no_crossing' and
+no number.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+from scipy.stats import kendalltau
+
+from seesaw_ros.analysis.modal_id import ModalFit
+
+PREDICTION_METHODS = ("margin_polynomial", "flutter_margin", "damping_trend")
+#: Monte Carlo draws for the interval.
+DRAWS = 100
+#: An extrapolation is searched up to this multiple of the last plateau's wind.
+REACH = 3.0
+#: Grid intervals over which a crossing is searched.
+GRID = 2000
+#: Fewest plateaus a fit uses.
+MIN_PLATEAUS = 3
+
+
+class PlateauModes(NamedTuple):
+    """What the identification saw on one plateau.
+
+    Attributes:
+        u: the plateau's wind.
+        t: time of its last sample.
+        fit: the identified modes.
+        variance: variance of psi over the identified record.
+        autocorrelation: autocorrelation of psi at one period of the least-damped mode.
+    """
+
+    u: float
+    t: float
+    fit: ModalFit
+    variance: float
+    autocorrelation: float
+
+
+class MethodPrediction(NamedTuple):
+    """One method's predicted critical wind (NaN without a crossing) and its interval."""
+
+    method: str
+    u: float
+    low: float
+    high: float
+    plateaus: tuple[float, ...]
+
+
+class Prediction(NamedTuple):
+    """The onset prediction after a plateau.
+
+    Attributes:
+        after_u: wind of the plateau that completed the prediction.
+        t: its last sample's time.
+        predicted_u: primary predicted critical wind (NaN when none).
+        low: lower end of its 95 % interval.
+        high: upper end (inf when some draws never cross).
+        method: the primary method.
+        status: 'ok', 'insufficient' (fewer than ``MIN_PLATEAUS`` plateaus with modes),
+            'no_crossing' (no instability within reach of the trend), or 'unstable'
+            (the last plateau already shows a non-negative growth rate).
+        plateaus: winds of the plateaus used.
+        methods: every method's prediction.
+        variance_trend: Kendall's tau of the variance over the plateaus (NaN below 3).
+        autocorrelation_trend: Kendall's tau of the one-period autocorrelation.
+        margin: 1 - after_u / predicted_u (NaN without a prediction).
+    """
+
+    after_u: float
+    t: float
+    predicted_u: float
+    low: float
+    high: float
+    method: str
+    status: str
+    plateaus: tuple[float, ...]
+    methods: tuple[MethodPrediction, ...]
+    variance_trend: float
+    autocorrelation_trend: float
+    margin: float
+
+
+def _coefficients(sig: np.ndarray, om: np.ndarray) -> np.ndarray:
+    """Monic characteristic coefficients (a_{2M-1} .. a0) of M modes, over leading axes."""
+    r = sig**2 + om**2
+    if sig.shape[-1] == 1:
+        return np.stack((-2 * sig[..., 0], r[..., 0]), axis=-1)
+    s1, s2, r1, r2 = sig[..., 0], sig[..., 1], r[..., 0], r[..., 1]
+    return np.stack((-2 * (s1 + s2), r1 + r2 + 4 * s1 * s2, -2 * (s1 * r2 + s2 * r1),
+                     r1 * r2), axis=-1)
+
+
+def _margin(coeffs: np.ndarray) -> np.ndarray:
+    """Margin of monic coefficients (last axis): a1 for one mode, the ZW F for two."""
+    if coeffs.shape[-1] == 2:
+        return coeffs[..., 0]
+    a3, a2, a1, a0 = np.moveaxis(coeffs, -1, 0)
+    return (a1 * a2 * a3 - a1**2 - a0 * a3**2) / a3**2
+
+
+def _first_roots(polys: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """First sign change in (lo, hi] of each row's polynomial (highest power first).
+
+    Found on a grid of ``GRID`` winds and refined by linear interpolation (the grid step
+    is (hi - lo)/GRID, the interpolation error of a smooth root far below it); NaN where
+    a row does not change sign.
+    """
+    x = np.linspace(lo, hi, GRID + 1)
+    val = np.zeros((polys.shape[0], x.size))
+    for k in range(polys.shape[1]):
+        val = val * x + polys[:, k:k + 1]
+    sign = val > 0
+    change = sign[:, 1:] != sign[:, :1]
+    has = change.any(axis=1) & np.all(np.isfinite(val), axis=1)
+    i = np.argmax(change, axis=1)
+    rows = np.arange(polys.shape[0])
+    v0, v1 = val[rows, i], val[rows, i + 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = x[i] + (x[i + 1] - x[i]) * v0 / (v0 - v1)
+    return np.where(has, root, np.nan)
+
+
+def _crossings(method: str, us: np.ndarray, sig: np.ndarray, om: np.ndarray, hi: float
+               ) -> np.ndarray:
+    """Predicted crossing per draw; ``sig``, ``om`` are (draws, plateaus, modes)."""
+    lo = float(us[-1])
+    deg2 = min(2, us.size - 1)
+    if method == "damping_trend":
+        deg = 1 if sig.shape[-1] == 1 else deg2
+        return _first_roots(np.polyfit(us, sig[:, :, 0].T, deg).T, lo, hi)
+    coeffs = _coefficients(sig, om)
+    if method == "flutter_margin":
+        return _first_roots(np.polyfit(us, _margin(coeffs).T, deg2).T, lo, hi)
+    # margin_polynomial: coefficients at their quasi-steady degrees, then the margin.
+    a3 = np.polyfit(us, coeffs[:, :, 0].T, 1).T
+    if coeffs.shape[-1] == 2:
+        return _first_roots(a3, lo, hi)
+    a2, a1, a0 = (np.polyfit(us, coeffs[:, :, k].T, deg2).T for k in (1, 2, 3))
+    conv = _conv_rows
+    num = conv(conv(a1, a2), a3)
+    tail = conv(a1, a1) + conv(a0, conv(a3, a3))
+    num[:, num.shape[1] - tail.shape[1]:] -= tail
+    return _first_roots(num, lo, hi)
+
+
+def _conv_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise polynomial product (highest power first)."""
+    out = np.zeros((a.shape[0], a.shape[1] + b.shape[1] - 1))
+    for j in range(b.shape[1]):
+        out[:, j:j + a.shape[1]] += a * b[:, j:j + 1]
+    return out
+
+
+def _method(method: str, rows: list[PlateauModes], n_modes: int, rng: np.random.Generator
+            ) -> MethodPrediction:
+    use = [r for r in rows if len(r.fit.modes) >= n_modes]
+    us = np.array([r.u for r in use])
+    if len(use) < MIN_PLATEAUS:
+        return MethodPrediction(method, math.nan, math.nan, math.nan, tuple(float(u) for u in us))
+    modes = [r.fit.modes[:n_modes] for r in use]
+    sig = np.array([[m.sigma for m in ms] for ms in modes])
+    om = np.array([[m.omega for m in ms] for ms in modes])
+    sig_sd = np.nan_to_num(np.array([[m.sigma_std for m in ms] for ms in modes]),
+                           nan=0.0, posinf=0.0)
+    om_sd = np.nan_to_num(np.array([[m.omega_std for m in ms] for ms in modes]),
+                          nan=0.0, posinf=0.0)
+    hi = REACH * float(us[-1])
+    u = float(_crossings(method, us, sig[None], om[None], hi)[0])
+    shape = (DRAWS, *sig.shape)
+    d = _crossings(method, us, sig + sig_sd * rng.standard_normal(shape),
+                   om + om_sd * rng.standard_normal(shape), hi)
+    ok = np.isfinite(d)
+    low = float(np.percentile(d[ok], 2.5)) if ok.any() else math.nan
+    high = float(np.percentile(d[ok], 97.5)) if ok.mean() >= 0.975 else math.inf
+    return MethodPrediction(method, u, low, high, tuple(float(x) for x in us))
+
+
+def _trend(values: list[float]) -> float:
+    v = np.array(values, dtype=float)
+    ok = np.isfinite(v)
+    if ok.sum() < 3:
+        return math.nan
+    return float(kendalltau(np.arange(v.size)[ok], v[ok]).statistic)
+
+
+def predict(rows: Sequence[PlateauModes], *, n_modes: int | None = None) -> Prediction:
+    """The prediction from the plateaus ``rows`` (rising wind), after the last of them.
+
+    ``n_modes``: modes each fit needs (2 with the absorber, 1 without); by default the
+    most common mode count over the plateaus.
+    """
+    found = [r for r in rows if r.fit.modes]
+    last = max(found, key=lambda r: r.t) if found else None
+    rows = sorted((r for r in found if r.fit.modes[0].sigma < 0.0), key=lambda r: r.u)
+    counts = [min(len(r.fit.modes), 2) for r in rows]
+    n = n_modes or (max(set(counts), key=counts.count) if counts else 1)
+    rng = np.random.default_rng(20031)
+    methods = tuple(_method(m, rows, n, rng) for m in PREDICTION_METHODS
+                    if not (m == "flutter_margin" and n < 2))
+    primary = next((m for m in methods if m.method == "margin_polynomial"), methods[0])
+    if len(primary.plateaus) < MIN_PLATEAUS:
+        primary = next(m for m in methods if m.method == "damping_trend")
+    used = primary.plateaus
+    after_u = last.u if last else math.nan
+    if len(used) < MIN_PLATEAUS:
+        status = "insufficient"
+    elif last is not None and last.fit.modes[0].sigma >= 0.0:
+        status = "unstable"
+    elif math.isnan(primary.u):
+        status = "no_crossing"
+    else:
+        status = "ok"
+    pu = primary.u if status == "ok" else math.nan
+    return Prediction(
+        after_u=after_u, t=last.t if last else math.nan, predicted_u=pu,
+        low=primary.low if status == "ok" else math.nan,
+        high=primary.high if status == "ok" else math.nan, method=primary.method,
+        status=status, plateaus=used, methods=methods,
+        variance_trend=_trend([r.variance for r in rows]),
+        autocorrelation_trend=_trend([r.autocorrelation for r in rows]),
+        margin=1.0 - after_u / pu if status == "ok" else math.nan)
