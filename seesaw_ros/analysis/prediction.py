@@ -151,22 +151,26 @@ def _first_roots(polys: np.ndarray, lo: float, hi: float) -> np.ndarray:
     return np.where(has, root, np.nan)
 
 
-def _crossings(method: str, us: np.ndarray, sig: np.ndarray, om: np.ndarray, hi: float
-               ) -> np.ndarray:
-    """Predicted crossing per draw; ``sig``, ``om`` are (draws, plateaus, modes)."""
+def _crossings(method: str, us: np.ndarray, sig: np.ndarray, om: np.ndarray, hi: float,
+               w: np.ndarray) -> np.ndarray:
+    """Predicted crossing per draw; ``sig``, ``om`` are (draws, plateaus, modes).
+
+    ``w`` weighs each plateau in the fits (the inverse uncertainty of its least-damped
+    rate).
+    """
     lo = float(us[-1])
     deg2 = min(2, us.size - 1)
     if method == "damping_trend":
         deg = 1 if sig.shape[-1] == 1 else deg2
-        return _first_roots(np.polyfit(us, sig[:, :, 0].T, deg).T, lo, hi)
+        return _first_roots(np.polyfit(us, sig[:, :, 0].T, deg, w=w).T, lo, hi)
     coeffs = _coefficients(sig, om)
     if method == "flutter_margin":
-        return _first_roots(np.polyfit(us, _margin(coeffs).T, deg2).T, lo, hi)
+        return _first_roots(np.polyfit(us, _margin(coeffs).T, deg2, w=w).T, lo, hi)
     # margin_polynomial: coefficients at their quasi-steady degrees, then the margin.
-    a3 = np.polyfit(us, coeffs[:, :, 0].T, 1).T
+    a3 = np.polyfit(us, coeffs[:, :, 0].T, 1, w=w).T
     if coeffs.shape[-1] == 2:
         return _first_roots(a3, lo, hi)
-    a2, a1, a0 = (np.polyfit(us, coeffs[:, :, k].T, deg2).T for k in (1, 2, 3))
+    a2, a1, a0 = (np.polyfit(us, coeffs[:, :, k].T, deg2, w=w).T for k in (1, 2, 3))
     conv = _conv_rows
     num = conv(conv(a1, a2), a3)
     tail = conv(a1, a1) + conv(a0, conv(a3, a3))
@@ -180,6 +184,12 @@ def _conv_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     for j in range(b.shape[1]):
         out[:, j:j + a.shape[1]] += a * b[:, j:j + 1]
     return out
+
+
+def _weights(sd: np.ndarray) -> np.ndarray:
+    """Fit weights 1/sd, with sd floored at a tenth of the median (no plateau dominates)."""
+    floor = max(0.1 * float(np.median(sd)), 1e-15)
+    return 1.0 / np.maximum(sd, floor)
 
 
 def _method(method: str, rows: list[PlateauModes], n_modes: int, rng: np.random.Generator
@@ -196,10 +206,11 @@ def _method(method: str, rows: list[PlateauModes], n_modes: int, rng: np.random.
     om_sd = np.nan_to_num(np.array([[m.omega_std for m in ms] for ms in modes]),
                           nan=0.0, posinf=0.0)
     hi = REACH * float(us[-1])
-    u = float(_crossings(method, us, sig[None], om[None], hi)[0])
+    w = _weights(sig_sd[:, 0])
+    u = float(_crossings(method, us, sig[None], om[None], hi, w)[0])
     shape = (DRAWS, *sig.shape)
     d = _crossings(method, us, sig + sig_sd * rng.standard_normal(shape),
-                   om + om_sd * rng.standard_normal(shape), hi)
+                   om + om_sd * rng.standard_normal(shape), hi, w)
     ok = np.isfinite(d)
     low = float(np.percentile(d[ok], 2.5)) if ok.any() else math.nan
     high = float(np.percentile(d[ok], 97.5)) if ok.mean() >= 0.975 else math.inf
