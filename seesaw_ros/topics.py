@@ -69,6 +69,7 @@ TOPICS: tuple[TopicSpec, ...] = (
               QosSpec(reliable=True, depth=1000), ANALYSIS),
     TopicSpec("analysis/plateaus", "std_msgs/msg/String", EVENTS, ANALYSIS),
     TopicSpec("analysis/events", "std_msgs/msg/String", EVENTS, ANALYSIS),
+    TopicSpec("analysis/prediction", "std_msgs/msg/String", EVENTS, ANALYSIS),
     TopicSpec("recorder/status", "std_msgs/msg/String", LATCHED, RECORDER),
     TopicSpec("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray",
               QosSpec(reliable=True, depth=1000), "*"),

@@ -40,6 +40,7 @@ JSON_FIELDS: dict[str, dict[str, str]] = {
     "wind/progress": {"event": "string", "t": _NUMBER},
     "analysis/events": {"type": "string", "t": _NUMBER},
     "analysis/plateaus": {"type": "string", "u": _NUMBER},
+    "analysis/prediction": {"type": "string", "t": _NUMBER},
     "recorder/status": {"received": "object"},
 }
 
@@ -77,9 +78,30 @@ def _sim_status(data: dict[str, Any]) -> None:
         raise ValueError(msg)
 
 
+def _prediction(data: dict[str, Any]) -> None:
+    if data["type"] == "identification":
+        return
+    if data["type"] != "prediction":
+        msg = f"'type' must be 'identification' or 'prediction', got {_show(repr(data['type']))}"
+        raise ValueError(msg)
+    if not isinstance(data.get("status"), str):
+        msg = f"'status' must be a string, got {_show(repr(data.get('status')))}"
+        raise TypeError(msg)
+    for key in ("after_u", "predicted_u", "low", "high"):
+        x = data.get(key)
+        if x is not None and (isinstance(x, bool) or not isinstance(x, (int, float))
+                              or x < 0):
+            msg = f"{key!r} must be a number >= 0 or null, got {_show(repr(x))}"
+            raise ValueError(msg)
+    if data["status"] == "ok" and data.get("predicted_u") is None:
+        msg = "'predicted_u' must be a number when 'status' is 'ok'"
+        raise ValueError(msg)
+
+
 #: Whole-payload checks beyond the keys, per topic: raise on a bad payload.
 _PAYLOAD_CHECKS: dict[str, Callable[[dict[str, Any]], Any]] = {
-    "wind/schedule": _schedule, "simulator/status": _sim_status}
+    "wind/schedule": _schedule, "simulator/status": _sim_status,
+    "analysis/prediction": _prediction}
 
 
 def json_object(topic: str, text: Any) -> dict[str, Any]:

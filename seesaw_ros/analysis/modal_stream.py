@@ -17,16 +17,25 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from seesaw_ros.analysis.modal_id import ModalFit, identify
-from seesaw_ros.analysis.prediction import PlateauModes, Prediction, predict
+from seesaw_ros.analysis.prediction import (
+    MIN_PLATEAUS,
+    REACH,
+    PlateauModes,
+    Prediction,
+    predict,
+)
 from seesaw_ros.errors import AnalysisError
 
 #: Relative singular value under which the raw-record Hankel counts as rank-deficient.
 FREE_DECAY_RANK = 1e-4
+#: A plateau whose |psi| exceeds this is not a linear response (the analysis's
+#: ``linear_amplitude_max``): the prediction, a linear extrapolation, is withheld.
+LINEAR_PEAK = 0.02
 
 
 class PlateauIdentification(NamedTuple):
@@ -39,6 +48,7 @@ class PlateauIdentification(NamedTuple):
         method: the primary method ('free_decay' or 'ssi_cov').
         fits: every method's fit, the primary first.
         variance: variance of psi over the identified record.
+        peak: largest |psi| in it.
         autocorrelation: autocorrelation of psi at one period of the least-damped mode.
     """
 
@@ -48,6 +58,7 @@ class PlateauIdentification(NamedTuple):
     method: str
     fits: tuple[ModalFit, ...]
     variance: float
+    peak: float
     autocorrelation: float
 
 
@@ -92,8 +103,9 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
         return None
     psi = rec[:, 0]
     period = 2 * math.pi / fits[0].modes[0].omega
+    peak = float(np.max(np.abs(psi)))
     return PlateauIdentification(u=u, t0=t0, t1=t1, method=fits[0].method,
-                                 fits=tuple(fits), variance=float(np.var(psi)),
+                                 fits=tuple(fits), variance=float(np.var(psi)), peak=peak,
                                  autocorrelation=_autocorrelation(psi,
                                                                   round(period / dt)))
 
@@ -117,6 +129,10 @@ class ModalTracker:
         self.min_plateau_tau = float(min_plateau_tau)
         self.settle_tau = float(settle_tau)
         self.max_tau = float(max_tau)
+        self._restart()
+
+    def _restart(self) -> None:
+        self._ended = False
         self._n = 0
         self._u = math.nan
         self._t0 = math.nan
@@ -128,11 +144,21 @@ class ModalTracker:
         self.predictions: list[Prediction] = []
 
     def feed(self, rows: np.ndarray) -> list[PlateauIdentification | Prediction]:
-        """Take a block of rows (t, psi, psi', w, w', U); return what it completes."""
+        """Take a block of rows (t, psi, psi', w, w', U); return what it completes.
+
+        Runs as in :class:`~seesaw_ros.analysis.stream.StateStream`: an empty block (the
+        end-of-schedule marker) closes the run's last plateau; the next block, or one whose
+        time goes back, starts a new run with no plateaus.
+        """
         out: list[PlateauIdentification | Prediction] = []
         n = rows.shape[0]
         if not n:
+            out = self._close()
+            self._ended = True
             return out
+        if self._ended or rows[0, 0] <= self._t_last:
+            out += self._close()
+            self._restart()
         g = self._n + np.arange(n)
         self._n += n
         u = rows[:, 5]
@@ -173,5 +199,50 @@ class ModalTracker:
         rows = [PlateauModes(p.u, p.t1, p.fits[0], p.variance, p.autocorrelation)
                 for p in self.plateaus]
         pred = predict(rows)
+        if pred.status == "ok" and any(p.peak > LINEAR_PEAK for p in self.plateaus):
+            pred = pred._replace(status="nonlinear", predicted_u=math.nan, low=math.nan,
+                                 high=math.nan, margin=math.nan)
         self.predictions.append(pred)
         return [ident, pred]
+
+
+def _modes_payload(fit: ModalFit) -> list[dict[str, Any]]:
+    return [{k: _finite(getattr(m, k)) for k in
+             ("omega", "sigma", "zeta", "omega_std", "sigma_std", "zeta_std")}
+            for m in fit.modes]
+
+
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def modal_payload(rec: PlateauIdentification | Prediction) -> dict[str, Any]:
+    """JSON-ready form of an identification or a prediction (NaN and inf as None)."""
+    if isinstance(rec, PlateauIdentification):
+        return {"type": "identification", "t": rec.t1, "u": rec.u, "t0": rec.t0,
+                "method": rec.method, "modes": _modes_payload(rec.fits[0]),
+                "other": {f.method: _modes_payload(f) for f in rec.fits[1:]},
+                "variance": _finite(rec.variance), "peak": _finite(rec.peak),
+                "autocorrelation": _finite(rec.autocorrelation)}
+    return {"type": "prediction", "t": _finite(rec.t), "after_u": _finite(rec.after_u),
+            "predicted_u": _finite(rec.predicted_u), "low": _finite(rec.low),
+            "high": _finite(rec.high), "method": rec.method, "status": rec.status,
+            "plateaus": list(rec.plateaus), "margin": _finite(rec.margin),
+            "methods": [{"method": m.method, "u": _finite(m.u), "low": _finite(m.low),
+                         "high": _finite(m.high)} for m in rec.methods],
+            "early_warning": {"variance_trend": _finite(rec.variance_trend),
+                              "autocorrelation_trend": _finite(rec.autocorrelation_trend)},
+            "note": STATUS_NOTES[rec.status]}
+
+
+#: What each prediction status means, carried in the payload's ``note``.
+STATUS_NOTES = {
+    "ok": "linear extrapolation of the identified modes; it assumes a soft (supercritical) "
+          "onset: a subcritical Hopf point or a fold of cycles below it is invisible to it",
+    "insufficient": f"fewer than {MIN_PLATEAUS} stable plateaus with identified modes",
+    "no_crossing": "the trend of the identified modes reaches no instability within "
+                   f"{REACH:g} times the last plateau's wind",
+    "unstable": "the last plateau already grows: the onset lies below its wind",
+    "nonlinear": f"a plateau's |psi| exceeded {LINEAR_PEAK}: the response is not linear, "
+                 "so a linear extrapolation would be a confident wrong number",
+}

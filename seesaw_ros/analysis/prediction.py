@@ -88,8 +88,10 @@ class Prediction(NamedTuple):
         high: upper end (inf when some draws never cross).
         method: the primary method.
         status: 'ok', 'insufficient' (fewer than ``MIN_PLATEAUS`` plateaus with modes),
-            'no_crossing' (no instability within reach of the trend), or 'unstable'
-            (the last plateau already shows a non-negative growth rate).
+            'no_crossing' (no instability within reach of the trend), 'unstable' (the
+            last plateau already shows a non-negative growth rate), or 'nonlinear' (set
+            by :class:`~seesaw_ros.analysis.modal_stream.ModalTracker`: a plateau's
+            response was not linear).
         plateaus: winds of the plateaus used.
         methods: every method's prediction.
         variance_trend: Kendall's tau of the variance over the plateaus (NaN below 3).

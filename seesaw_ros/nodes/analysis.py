@@ -14,6 +14,7 @@ from seesaw_ros.analysis import (
     AnalysisSettings, BoundaryEstimate, OnsetEvent, OnsetState, PlateauReport,
 )
 from seesaw_ros.analysis.envelope import load_compiled
+from seesaw_ros.analysis.modal_stream import ModalTracker, modal_payload
 from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
@@ -42,6 +43,9 @@ class AnalysisNode(Node):
         self.settings = AnalysisSettings.from_dict(
             {k: self.declare_parameter(k, v).value for k, v in defaults.items()})
         self.stream = StateStream(self.settings)
+        # Modal identification per plateau and the onset prediction (analysis/prediction).
+        self.identification = bool(self.declare_parameter("identification", True).value)
+        self.modal = ModalTracker()
         # The compiled envelope fit (0.3 s from numba's cache) loads now, not mid-run.
         load_compiled()
         self.pub_est = self.create_publisher(Float64MultiArray, "analysis/estimate",
@@ -50,6 +54,8 @@ class AnalysisNode(Node):
                                                 topic_qos("analysis/events"))
         self.pub_plateaus = self.create_publisher(String, "analysis/plateaus",
                                                   topic_qos("analysis/plateaus"))
+        self.pub_prediction = self.create_publisher(String, "analysis/prediction",
+                                                    topic_qos("analysis/prediction"))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
                                               topic_qos("/diagnostics"))
         self.inputs.subscribe(Float64MultiArray, "state", self._on_state, state_samples)
@@ -57,7 +63,8 @@ class AnalysisNode(Node):
         self.received = 0
         self.samples = 0
         self.sent = {"analysis/estimate": 0, "analysis/events": 0, "analysis/plateaus": 0,
-                     "/diagnostics": 0}
+                     "analysis/prediction": 0, "/diagnostics": 0}
+        self._prediction: dict = {}
         self._last_diag = 0.0
         self._last_state = self.analyzer.state
         # Heartbeat on the wall clock: sim time stands still while the simulator waits.
@@ -78,6 +85,7 @@ class AnalysisNode(Node):
             return SetParametersResult(successful=False, reason=str(exc))
         self.settings = new
         self.stream = StateStream(new)
+        self.modal = ModalTracker()
         self.get_logger().info("analysis settings changed: analysis restarted")
         return SetParametersResult(successful=True)
 
@@ -85,6 +93,8 @@ class AnalysisNode(Node):
         self.received += 1
         self.samples += len(s)
         self._publish(self.stream.feed(s))
+        if self.identification:
+            self._publish_modal(self.modal.feed(s))
         if not len(s):
             return
         lt = self.analyzer.latest
@@ -112,9 +122,23 @@ class AnalysisNode(Node):
                     self.get_logger().info(f"{rec.kind} boundary U = {rec.u:.4f} "
                                            f"({rec.method}, {rec.direction} leg)")
 
+    def _publish_modal(self, outputs) -> None:
+        for rec in outputs:
+            payload = modal_payload(rec)
+            self.pub_prediction.publish(json_message(payload))
+            self.sent["analysis/prediction"] += 1
+            if payload["type"] == "prediction":
+                self._prediction = payload
+                self.get_logger().info(
+                    f"prediction after U = {payload['after_u']:g}: {payload['status']}"
+                    + (f", critical U = {payload['predicted_u']:.4f} ({payload['method']})"
+                       if payload["predicted_u"] is not None else ""))
+
     def close(self) -> None:
         """Publish the last plateau of an unfinished run on shutdown."""
         self._publish(self.stream.finish())
+        if self.identification:
+            self._publish_modal(self.modal.finish())
 
     def _diagnostics(self) -> None:
         state = self.analyzer.state
@@ -127,12 +151,24 @@ class AnalysisNode(Node):
                   "amplitude": f"{lt.amplitude:.6g}", "frequency": f"{lt.frequency:.6g}",
                   "growth_rate": f"{lt.growth_rate:.6g}", "u": f"{lt.u:.6g}",
                   "t": f"{lt.t:.6g}", "received/state": self.received,
+                  "prediction": _prediction_text(self._prediction),
                   "received/samples": self.samples,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}
         text = f"{state.value}" + (" (oscillation growing or galloping)" if galloping else "")
         self.pub_diag.publish(diagnostic(self, level=level, message=text, values=values))
         self._last_diag = time.monotonic()
+
+
+def _prediction_text(p: dict) -> str:
+    """One line of the latest prediction for /diagnostics and the live status."""
+    if not p:
+        return "none yet"
+    if p.get("predicted_u") is None:
+        return f"{p['status']} after U = {p['after_u']:g}"
+    high = "inf" if p.get("high") is None else f"{p['high']:.4f}"
+    return (f"critical U = {p['predicted_u']:.4f} [{p['low']:.4f}, {high}] "
+            f"({p['method']}, after U = {p['after_u']:g}, margin {100 * p['margin']:.1f} %)")
 
 
 def main(args=None) -> int:

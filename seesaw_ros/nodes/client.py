@@ -52,6 +52,8 @@ class RigClient:
         self.progress: list[dict] = []
         self.events: list[dict] = []
         self.plateaus: list[dict] = []
+        #: analysis/prediction payloads: identifications and predictions, in order.
+        self.predictions: list[dict] = []
         self.recorder: list[dict] = []
         self.sim_status: dict | None = None
         self.estimate: dict | None = None
@@ -69,6 +71,7 @@ class RigClient:
         sub("wind/progress", self.progress.append)
         sub("analysis/events", self.events.append)
         sub("analysis/plateaus", self.plateaus.append)
+        sub("analysis/prediction", self.predictions.append)
         sub("simulator/status", self._on_sim_status)
         sub("recorder/status", self.recorder.append)
         self._subs["analysis/estimate"] = self.inputs.subscribe(
