@@ -246,3 +246,14 @@ STATUS_NOTES = {
     "nonlinear": f"a plateau's |psi| exceeded {LINEAR_PEAK}: the response is not linear, "
                  "so a linear extrapolation would be a confident wrong number",
 }
+
+
+def prediction_text(p: dict[str, Any] | None) -> str:
+    """One line for a prediction payload (live status, /diagnostics)."""
+    if not p:
+        return "none yet"
+    if p.get("predicted_u") is None:
+        return f"{p['status']} after U = {p['after_u']:g}"
+    high = "inf" if p.get("high") is None else f"{p['high']:.4f}"
+    return (f"critical U = {p['predicted_u']:.4f} [{p['low']:.4f}, {high}] "
+            f"({p['method']}, after U = {p['after_u']:g}, margin {100 * p['margin']:.1f} %)")

@@ -312,6 +312,8 @@ def cmd_status(args: argparse.Namespace) -> int:
         nodes = seen
         report = {"namespace": ns, "nodes": nodes, "simulator": client.sim_status,
                   "analysis": client.estimate,
+                  "prediction": next((m for m in reversed(client.predictions)
+                                      if m["type"] == "prediction"), None),
                   "events": client.events[-5:]}
     if args.json:
         print(json.dumps(report))
@@ -331,6 +333,10 @@ def cmd_status(args: argparse.Namespace) -> int:
         print(f"  analysis: amplitude {est['amplitude']:.4g}, frequency {est['frequency']:.5g}, "
               f"growth rate {est['growth_rate']:.3g}, state "
               f"{list(OnsetState)[int(est['state'])].value}")
+    if report["prediction"]:
+        from seesaw_ros.analysis.modal_stream import prediction_text
+
+        print(f"  prediction: {prediction_text(report['prediction'])}")
     for ev in report["events"]:
         print(f"  event: {ev}")
     return 0

@@ -14,7 +14,7 @@ from seesaw_ros.analysis import (
     AnalysisSettings, BoundaryEstimate, OnsetEvent, OnsetState, PlateauReport,
 )
 from seesaw_ros.analysis.envelope import load_compiled
-from seesaw_ros.analysis.modal_stream import ModalTracker, modal_payload
+from seesaw_ros.analysis.modal_stream import ModalTracker, modal_payload, prediction_text
 from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
@@ -151,24 +151,13 @@ class AnalysisNode(Node):
                   "amplitude": f"{lt.amplitude:.6g}", "frequency": f"{lt.frequency:.6g}",
                   "growth_rate": f"{lt.growth_rate:.6g}", "u": f"{lt.u:.6g}",
                   "t": f"{lt.t:.6g}", "received/state": self.received,
-                  "prediction": _prediction_text(self._prediction),
+                  "prediction": prediction_text(self._prediction),
                   "received/samples": self.samples,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}
         text = f"{state.value}" + (" (oscillation growing or galloping)" if galloping else "")
         self.pub_diag.publish(diagnostic(self, level=level, message=text, values=values))
         self._last_diag = time.monotonic()
-
-
-def _prediction_text(p: dict) -> str:
-    """One line of the latest prediction for /diagnostics and the live status."""
-    if not p:
-        return "none yet"
-    if p.get("predicted_u") is None:
-        return f"{p['status']} after U = {p['after_u']:g}"
-    high = "inf" if p.get("high") is None else f"{p['high']:.4f}"
-    return (f"critical U = {p['predicted_u']:.4f} [{p['low']:.4f}, {high}] "
-            f"({p['method']}, after U = {p['after_u']:g}, margin {100 * p['margin']:.1f} %)")
 
 
 def main(args=None) -> int:

@@ -42,7 +42,8 @@ INTERNAL_SERVICES = {"describe_parameters", "get_parameter_types", "get_paramete
                      "get_type_description", "list_parameters", "set_parameters",
                      "set_parameters_atomically"}
 JSON_TOPICS = ("simulator/status", "wind/schedule", "wind/status", "wind/progress",
-               "analysis/plateaus", "analysis/events", "recorder/status")
+               "analysis/plateaus", "analysis/events", "analysis/prediction",
+               "recorder/status")
 #: Seconds to wait for the rig before failing: a guard against a hung rig, not a measurement.
 PATIENCE = 60.0
 
