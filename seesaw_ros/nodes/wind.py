@@ -19,6 +19,7 @@ from seesaw_ros.nodes.common import (
     OK_LEVEL, Inputs, diagnostic, json_data, json_message, run_node, topic_qos, use_sim_time,
 )
 from seesaw_ros.validate import finite_number
+from seesaw_ros.wind.envelope import Envelope, EnvelopeLoop
 from seesaw_ros.wind.commands import command_id, command_schedule, describe, parse_command
 from seesaw_ros.wind.profiles import U_MAX
 from seesaw_ros.wind.profiles import after_settled
@@ -79,6 +80,10 @@ class WindNode(Node):
                                                       high=U_MAX))
         self.inputs.subscribe(String, "simulator/status", self._on_sim_status,
                               json_data("simulator/status"))
+        # The envelope profile's closed loop: levels are cleared by the analysis' predictions.
+        self.inputs.subscribe(String, "analysis/prediction", self._on_prediction,
+                              json_data("analysis/prediction"))
+        self.envelope: EnvelopeLoop | None = None
         # Ids of commands that came without one: unique to this node's run.
         self._ids = (f"wind-{os.getpid()}-{uuid.uuid4().hex[:6]}-{n}" for n in itertools.count(1))
         self.id: str | None = None  # the running (or last) experiment's command id
@@ -137,6 +142,23 @@ class WindNode(Node):
         self.horizon = min(self.horizon, self.end)
         self._publish_schedule()
 
+    def _on_prediction(self, payload: dict) -> None:
+        if self.envelope is None or self.finished:
+            return
+        d = self.envelope.update(payload)
+        if d is None:
+            return
+        self._publish(self.pub_progress, "wind/progress", {
+            "event": "envelope", "id": self.id, "name": self.name, "t": self.clock,
+            "level": d.level, "u": d.u, "cleared": d.cleared, "status": d.status,
+            "predicted_u": d.predicted_u})
+        if not d.cleared:
+            self.schedule = self.envelope.schedule
+            self.end = self.schedule.end
+            self.get_logger().info(f"envelope stopped before U = {d.u:g} ({d.status}, "
+                                   f"predicted critical U = {d.predicted_u})")
+        self._publish_schedule()
+
     def _on_command(self, msg: String) -> None:
         cid = command_id(msg.data) or next(self._ids)
         try:
@@ -170,6 +192,9 @@ class WindNode(Node):
         self._extended = (wall, self.clock)
         # Whole tau: a command starts at the horizon, which is then on the sample grid.
         self.horizon = min(self.end, math.ceil(max(self.clock, self.horizon) + self.lookahead))
+        if self.envelope is not None and not self.finished:
+            # The simulator waits at the envelope's gate until a prediction clears more.
+            self.horizon = min(self.horizon, max(self.envelope.gate(), self.clock))
         final = self.horizon >= self.end
         self._publish(self.pub_schedule, "wind/schedule",
                       self.schedule.with_horizon(self.horizon, final=final).to_dict())
@@ -188,6 +213,9 @@ class WindNode(Node):
                 "id": self.id, "by": cid, "name": self.name, "t": t0, "u": u_now})
         self.schedule = new if self.schedule is None else self.schedule.splice(new, t0)
         self.end = max(end, new.end) if math.isfinite(end) else math.inf
+        self.envelope = (EnvelopeLoop(cmd.profile, self.schedule)
+                         if cmd.action == "start" and isinstance(cmd.profile, Envelope)
+                         else None)
         self.level = -1
         self.name = cmd.name if cmd.action == "start" else None
         self.profile = cmd.profile
@@ -241,7 +269,7 @@ class WindNode(Node):
             self.finished = True
             self._publish(self.pub_progress, "wind/progress", {
                 "event": "finished", "id": self.id, "name": self.name, "t": t,
-                "u": self.u_applied})
+                "u": self.u_applied, "levels": len(plateaus)})
 
 
 def main(args=None) -> int:

@@ -754,11 +754,13 @@ class CsvProfile:
                 f"{_fmt(self.rows[-1][0])} tau{_extras(self.kick, self.ramp_in)}")
 
 
-Profile = Constant | Step | Ramp | Staircase | Sweep | CsvProfile
+from seesaw_ros.wind.envelope import Envelope  # noqa: E402 - it builds on Staircase
+
+Profile = Constant | Step | Ramp | Staircase | Sweep | CsvProfile | Envelope
 
 #: Profile classes by their ``type`` name.
 PROFILE_TYPES: dict[str, type] = {c.kind: c for c in
-                                  (Constant, Step, Ramp, Staircase, Sweep, CsvProfile)}
+                                  (Constant, Step, Ramp, Staircase, Sweep, CsvProfile, Envelope)}
 
 _REQUIRED = {
     "constant": ("u",),
@@ -767,6 +769,7 @@ _REQUIRED = {
     "staircase": ("dwell",),
     "sweep": ("u_lo", "u_hi", "step", "dwell"),
     "csv": (),
+    "envelope": ("u_start", "u_max", "step", "dwell"),
 }
 _OPTIONAL = {
     "constant": ("kick", "ramp_in"),
@@ -776,6 +779,7 @@ _OPTIONAL = {
                   "settle"),
     "sweep": ("kick", "transition", "ramp_in", "settle"),
     "csv": ("path", "rows", "source", "kick", "ramp_in"),
+    "envelope": ("kick", "fraction", "after", "hold"),
 }
 _RANGE_KEYS = ("u_start", "u_stop", "step")
 
@@ -840,6 +844,8 @@ def _build(kind: str, a: dict[str, Any], where: str, base_dir: str | Path | None
     if kind == "sweep":
         return Sweep(a["u_lo"], a["u_hi"], a["step"], a["dwell"],
                      **_opts(a, "kick", "transition", "ramp_in", "settle"))
+    if kind == "envelope":
+        return Envelope.from_dict(a)
     if kind == "staircase":
         opts = _opts(a, "kick", "transition", "ramp_in", "settle")
         given = [k for k in _RANGE_KEYS if k in a]

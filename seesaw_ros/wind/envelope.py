@@ -1,0 +1,221 @@
+"""Safe envelope expansion: a staircase that steps up only while the predicted margin allows.
+
+The ``envelope`` profile is a staircase ``u_start, u_start + step, ..., u_max`` whose
+levels are entered one by one as the analysis allows, the flight-test practice of
+clearing a speed envelope without entering the instability. :class:`EnvelopeLoop` holds
+the decisions; the wind node (or any driver, such as :func:`run_envelope` for the pure
+core) keeps the simulator before :meth:`EnvelopeLoop.gate` and hands it every prediction.
+
+The rule, for level j (index from 0): levels 0 and 1 are cleared at the start. Level j
+>= 2 is decided by the prediction made after level j - 2 (the one after j - 1 arrives only
+once the simulator is past it): it is cleared if that prediction's status is 'ok' and
+U_j <= ``fraction`` * predicted U, if its status is 'no_crossing' (the trend reaches no
+instability), or if it is 'insufficient' while fewer than ``MIN_PLATEAUS`` plateaus lie
+below; otherwise ('unstable', 'nonlinear', too close, or still no prediction) the wind
+stops at level j - 1: it holds it for ``hold`` tau, or ramps down to ``u_start`` over
+``hold`` tau (``after``), and the experiment ends there.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import KW_ONLY, dataclass
+from typing import Any, ClassVar
+
+from seesaw_ros.errors import WindSpecError
+from seesaw_ros.wind.schedule import WindSchedule
+
+AFTER = ("hold", "ramp_down")
+#: Plateaus a prediction needs (as :data:`seesaw_ros.analysis.prediction.MIN_PLATEAUS`).
+MIN_PLATEAUS = 3
+#: Shortest level: the analysis identifies plateaus of 400 tau and more.
+MIN_DWELL = 500.0
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Staircase u_start .. u_max in ``step``, entered level by level as predictions allow.
+
+    Attributes:
+        u_start: first level.
+        u_max: no level lies above it (> u_start; the levels are u_start + k * step).
+        step: level spacing.
+        dwell: plateau time of each level, tau (>= MIN_DWELL).
+        kick: psi' impulse at the start of each level; 0 = none.
+        fraction: a level is entered only up to this fraction of the predicted critical
+            wind, in (0, 1].
+        after: what the wind does once it stops: 'hold' the last cleared level for
+            ``hold`` tau, or 'ramp_down' to ``u_start`` over ``hold`` tau.
+        hold: duration of that, tau (> 0).
+    """
+
+    u_start: float
+    u_max: float
+    step: float
+    dwell: float
+    _: KW_ONLY
+    kick: float = 0.0
+    fraction: float = 0.97
+    after: str = "hold"
+    hold: float = 1000.0
+    kind: ClassVar[str] = "envelope"
+
+    def __post_init__(self) -> None:
+        from seesaw_ros.wind.profiles import Staircase
+
+        for key in ("fraction", "hold", "dwell"):
+            v = getattr(self, key)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                msg = f"envelope.{key} must be a finite number, got {v!r}"
+                raise WindSpecError(msg)
+        if not 0.0 < self.fraction <= 1.0:
+            msg = f"envelope.fraction must be in (0, 1], got {self.fraction!r}"
+            raise WindSpecError(msg)
+        if self.after not in AFTER:
+            msg = f"envelope.after must be one of {', '.join(AFTER)}, got {self.after!r}"
+            raise WindSpecError(msg)
+        if self.hold <= 0.0:
+            msg = f"envelope.hold must be > 0 tau, got {self.hold!r}"
+            raise WindSpecError(msg)
+        if self.dwell < MIN_DWELL:
+            msg = (f"envelope.dwell must be >= {MIN_DWELL:g} tau (the analysis identifies "
+                   f"plateaus of 400 tau and more), got {self.dwell!r}")
+            raise WindSpecError(msg)
+        if not self.u_max > self.u_start:
+            msg = f"envelope.u_max = {self.u_max!r} must be > u_start = {self.u_start!r}"
+            raise WindSpecError(msg)
+        if isinstance(self.step, bool) or not isinstance(self.step, (int, float)) or \
+                not self.step > 0:
+            msg = f"envelope.step must be a number > 0, got {self.step!r}"
+            raise WindSpecError(msg)
+        # The highest level on the grid at or below u_max.
+        n = math.floor((self.u_max - self.u_start) / self.step + 1e-9)
+        top = float(f"{self.u_start + n * self.step:.12g}")
+        stairs = Staircase.from_range(self.u_start, top, self.step, self.dwell,
+                                      kick=self.kick) if n >= 1 else None
+        if stairs is None:
+            msg = (f"envelope.step = {self.step!r} leaves no level above u_start = "
+                   f"{self.u_start!r} up to u_max = {self.u_max!r}")
+            raise WindSpecError(msg)
+        object.__setattr__(self, "_stairs", stairs)
+
+    @property
+    def levels(self) -> tuple[float, ...]:
+        """Every level the envelope may reach."""
+        return self._stairs.levels  # type: ignore[attr-defined]
+
+    @property
+    def duration(self) -> float:
+        """Duration with every level cleared (a stop ends it earlier, or ``hold`` later)."""
+        return self._stairs.duration  # type: ignore[attr-defined]
+
+    def schedule(self, t0: float, u_now: float) -> WindSchedule:
+        """Every level, as if all were cleared; the wind node gates it (:class:`EnvelopeLoop`)."""
+        return self._stairs.schedule(t0, u_now)  # type: ignore[attr-defined]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {"type": self.kind, "u_start": self.u_start, "u_max": self.u_max,
+                "step": self.step, "dwell": self.dwell, "kick": self.kick,
+                "fraction": self.fraction, "after": self.after, "hold": self.hold}
+
+    def summary(self) -> str:
+        """One-line human description."""
+        return (f"envelope U={self.u_start:.6g} .. at most {self.u_max:.6g} step "
+                f"{self.step:.6g}, dwell {self.dwell:.6g} tau, up to {self.fraction:.3g} of "
+                f"the predicted critical U, then {self.after} {self.hold:.6g} tau"
+                + (f", kick {self.kick:.6g}" if self.kick else ""))
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> Envelope:
+        """From the profile dict (without ``type``)."""
+        required = ("u_start", "u_max", "step", "dwell")
+        allowed = (*required, "kick", "fraction", "after", "hold")
+        for key in d:
+            if key not in allowed:
+                msg = (f"profile.{key} is not a key of an 'envelope' profile "
+                       f"(allowed: type, {', '.join(allowed)})")
+                raise WindSpecError(msg)
+        for key in required:
+            if key not in d:
+                msg = f"profile.{key} is required for an 'envelope' profile"
+                raise WindSpecError(msg)
+        return cls(**d)
+
+
+@dataclass
+class Decision:
+    """What a prediction decided: level ``level`` cleared or the envelope stopped before it."""
+
+    level: int
+    cleared: bool
+    u: float
+    predicted_u: float | None
+    status: str
+
+
+class EnvelopeLoop:
+    """The decisions of one running envelope experiment.
+
+    Args:
+        profile: the envelope.
+        schedule: its schedule (every level), as published.
+    """
+
+    def __init__(self, profile: Envelope, schedule: WindSchedule) -> None:
+        self.profile = profile
+        self.schedule = schedule
+        self.plateaus = schedule.plateaus
+        self.cleared = min(2, len(self.plateaus))
+        self.stopped: Decision | None = None
+        self.decisions: list[Decision] = []
+
+    def gate(self) -> float:
+        """Time the simulator may not pass: the end of the last cleared level (inf: none)."""
+        if self.stopped is not None or self.cleared >= len(self.plateaus):
+            return math.inf
+        return self.plateaus[self.cleared - 1].t1
+
+    def _level_of(self, after_u: float, t: float) -> int | None:
+        for i, p in enumerate(self.plateaus):
+            if p.u == after_u and p.t0 <= t <= p.t1 + 1e-9:
+                return i
+        return None
+
+    def update(self, prediction: dict[str, Any]) -> Decision | None:
+        """Take one ``analysis/prediction`` payload; the decision it makes, if any."""
+        if prediction.get("type") != "prediction" or self.stopped is not None:
+            return None
+        k = self._level_of(prediction.get("after_u"), prediction.get("t", math.nan))
+        if k is None or k + 2 != self.cleared or self.cleared >= len(self.plateaus):
+            return None
+        j = k + 2
+        u = self.plateaus[j].u
+        status = prediction.get("status")
+        pu = prediction.get("predicted_u")
+        if status == "ok" and pu is not None:
+            ok = u <= self.profile.fraction * pu
+        else:
+            ok = status == "no_crossing" or (status == "insufficient" and k + 1 < MIN_PLATEAUS)
+        d = Decision(level=j, cleared=ok, u=u, predicted_u=pu, status=str(status))
+        self.decisions.append(d)
+        if ok:
+            self.cleared = j + 1
+        else:
+            self.stopped = d
+            self.schedule = self._stop_schedule(j)
+        return d
+
+    def _stop_schedule(self, j: int) -> WindSchedule:
+        last = self.plateaus[j - 1]
+        g = last.t1
+        end = g + self.profile.hold
+        if self.profile.after == "hold":
+            rest = WindSchedule((g, end), (last.u, last.u))
+            plats = (*self.plateaus[:j - 1], dataclasses.replace(last, t1=end))
+        else:
+            rest = WindSchedule((g, end), (last.u, self.profile.u_start))
+            plats = self.plateaus[:j]
+        cut = self.schedule.splice(rest, g)
+        return dataclasses.replace(cut, plateaus=plats)
