@@ -59,7 +59,7 @@ def run_envelope(params: ModelParameters, profile: Envelope, *, variant: str = "
 
     while True:
         stop_at = min(loop.gate(), loop.schedule.end)
-        n = int(round((stop_at - sim.time) * rate))
+        n = round((stop_at - sim.time) * rate)
         if n <= 0:
             break
         chunk = sim.advance(n)

@@ -187,7 +187,7 @@ class EnvelopeLoop:
         """Take one ``analysis/prediction`` payload; the decision it makes, if any."""
         if prediction.get("type") != "prediction" or self.stopped is not None:
             return None
-        k = self._level_of(prediction.get("after_u"), prediction.get("t", math.nan))
+        k = self._level_of(prediction.get("after_u", math.nan), prediction.get("t", math.nan))
         if k is None or k + 2 != self.cleared or self.cleared >= len(self.plateaus):
             return None
         j = k + 2
