@@ -23,8 +23,22 @@ import math
 from dataclasses import KW_ONLY, dataclass
 from typing import Any, ClassVar
 
-from seesaw_ros.errors import WindSpecError
+from seesaw_ros.wind.assemble import extras, fmt, turbulence_dict
+from seesaw_ros.wind.fields import (
+    INTERVAL_SCHEMA,
+    KICK,
+    TURBULENCE,
+    WIND_SCHEMA,
+    FieldError,
+    Key,
+    check_number,
+    check_wind,
+    set_field,
+)
+from seesaw_ros.wind.profiles import STEP_SCHEMA, Staircase
+from seesaw_ros.wind.registry import ProfileBase, register
 from seesaw_ros.wind.schedule import WindSchedule
+from seesaw_ros.wind.turbulence import Turbulence
 
 AFTER = ("hold", "ramp_down")
 #: Plateaus a prediction needs (as :data:`seesaw_ros.analysis.prediction.MIN_PLATEAUS`).
@@ -33,8 +47,9 @@ MIN_PLATEAUS = 3
 MIN_DWELL = 500.0
 
 
+@register
 @dataclass(frozen=True)
-class Envelope:
+class Envelope(ProfileBase):
     """Staircase u_start .. u_max in ``step``, entered level by level as predictions allow.
 
     Attributes:
@@ -48,6 +63,7 @@ class Envelope:
         after: what the wind does once it stops: 'hold' the last cleared level for
             ``hold`` tau, or 'ramp_down' to ``u_start`` over ``hold`` tau.
         hold: duration of that, tau (> 0).
+        turbulence: gusts and buffeting, as for a staircase; None = smooth wind.
     """
 
     u_start: float
@@ -59,45 +75,57 @@ class Envelope:
     fraction: float = 0.97
     after: str = "hold"
     hold: float = 1000.0
+    turbulence: Turbulence | None = None
     kind: ClassVar[str] = "envelope"
+    keys: ClassVar[tuple[Key, ...]] = (
+        Key("u_start", WIND_SCHEMA, "first level", required=True),
+        Key("u_max", WIND_SCHEMA, "no level above it; > u_start", required=True),
+        Key("step", STEP_SCHEMA, "level spacing", required=True),
+        Key("dwell", {"type": "number", "minimum": MIN_DWELL},
+            "plateau time of each level, tau (>= 500: the analysis identifies plateaus of "
+            "400 tau and more)", required=True),
+        KICK,
+        Key("fraction", {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
+            "a level is entered only up to this fraction of the predicted critical U",
+            default=0.97),
+        Key("after", {"enum": list(AFTER)}, "once stopped: hold the last cleared level, or "
+            "ramp down to u_start", default="hold"),
+        Key("hold", INTERVAL_SCHEMA, "duration of the hold or the ramp down, tau",
+            default=1000.0),
+        TURBULENCE)
 
     def __post_init__(self) -> None:
-        from seesaw_ros.wind.profiles import Staircase
-
-        for key in ("fraction", "hold", "dwell"):
-            v = getattr(self, key)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                msg = f"envelope.{key} must be a finite number, got {v!r}"
-                raise WindSpecError(msg)
+        for key in ("u_start", "u_max"):
+            set_field(self, key, check_wind(self.kind, key, getattr(self, key)))
+        for key in ("fraction", "hold", "dwell", "step"):
+            set_field(self, key, check_number(self.kind, key, getattr(self, key)))
         if not 0.0 < self.fraction <= 1.0:
-            msg = f"envelope.fraction must be in (0, 1], got {self.fraction!r}"
-            raise WindSpecError(msg)
+            raise FieldError(self.kind, "fraction", f"must be in (0, 1], got {self.fraction!r}")
         if self.after not in AFTER:
-            msg = f"envelope.after must be one of {', '.join(AFTER)}, got {self.after!r}"
-            raise WindSpecError(msg)
+            msg = f"must be one of {', '.join(AFTER)}, got {self.after!r}"
+            raise FieldError(self.kind, "after", msg)
         if self.hold <= 0.0:
-            msg = f"envelope.hold must be > 0 tau, got {self.hold!r}"
-            raise WindSpecError(msg)
+            raise FieldError(self.kind, "hold", f"must be > 0 tau, got {self.hold!r}")
         if self.dwell < MIN_DWELL:
-            msg = (f"envelope.dwell must be >= {MIN_DWELL:g} tau (the analysis identifies "
-                   f"plateaus of 400 tau and more), got {self.dwell!r}")
-            raise WindSpecError(msg)
+            msg = (f"must be >= {MIN_DWELL:g} tau (the analysis identifies plateaus of 400 "
+                   f"tau and more), got {self.dwell!r}")
+            raise FieldError(self.kind, "dwell", msg)
         if not self.u_max > self.u_start:
-            msg = f"envelope.u_max = {self.u_max!r} must be > u_start = {self.u_start!r}"
-            raise WindSpecError(msg)
-        if isinstance(self.step, bool) or not isinstance(self.step, (int, float)) or \
-                not self.step > 0:
-            msg = f"envelope.step must be a number > 0, got {self.step!r}"
-            raise WindSpecError(msg)
+            msg = f"= {self.u_max!r} must be > u_start = {self.u_start!r}"
+            raise FieldError(self.kind, "u_max", msg)
+        if not self.step > 0.0:
+            raise FieldError(self.kind, "step", f"must be > 0, got {self.step!r}")
         # The highest level on the grid at or below u_max.
         n = math.floor((self.u_max - self.u_start) / self.step + 1e-9)
+        if n < 1:
+            msg = (f"= {self.step!r} leaves no level above u_start = {self.u_start!r} up to "
+                   f"u_max = {self.u_max!r}")
+            raise FieldError(self.kind, "step", msg)
         top = float(f"{self.u_start + n * self.step:.12g}")
         stairs = Staircase.from_range(self.u_start, top, self.step, self.dwell,
-                                      kick=self.kick) if n >= 1 else None
-        if stairs is None:
-            msg = (f"envelope.step = {self.step!r} leaves no level above u_start = "
-                   f"{self.u_start!r} up to u_max = {self.u_max!r}")
-            raise WindSpecError(msg)
+                                      kick=self.kick, turbulence=self.turbulence)
+        set_field(self, "kick", stairs.kick)
+        set_field(self, "turbulence", stairs.turbulence)
         object.__setattr__(self, "_stairs", stairs)
 
     @property
@@ -115,33 +143,18 @@ class Envelope:
         return self._stairs.schedule(t0, u_now)  # type: ignore[attr-defined]
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
+        """JSON-ready form; :func:`~seesaw_ros.wind.profiles.profile_from_dict` inverts it."""
         return {"type": self.kind, "u_start": self.u_start, "u_max": self.u_max,
                 "step": self.step, "dwell": self.dwell, "kick": self.kick,
-                "fraction": self.fraction, "after": self.after, "hold": self.hold}
+                "fraction": self.fraction, "after": self.after, "hold": self.hold,
+                **turbulence_dict(self.turbulence)}
 
     def summary(self) -> str:
         """One-line human description."""
-        return (f"envelope U={self.u_start:.6g} .. at most {self.u_max:.6g} step "
-                f"{self.step:.6g}, dwell {self.dwell:.6g} tau, up to {self.fraction:.3g} of "
-                f"the predicted critical U, then {self.after} {self.hold:.6g} tau"
-                + (f", kick {self.kick:.6g}" if self.kick else ""))
-
-    @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> Envelope:
-        """From the profile dict (without ``type``)."""
-        required = ("u_start", "u_max", "step", "dwell")
-        allowed = (*required, "kick", "fraction", "after", "hold")
-        for key in d:
-            if key not in allowed:
-                msg = (f"profile.{key} is not a key of an 'envelope' profile "
-                       f"(allowed: type, {', '.join(allowed)})")
-                raise WindSpecError(msg)
-        for key in required:
-            if key not in d:
-                msg = f"profile.{key} is required for an 'envelope' profile"
-                raise WindSpecError(msg)
-        return cls(**d)
+        return (f"envelope U={fmt(self.u_start)} .. at most {fmt(self.u_max)} step "
+                f"{fmt(self.step)}, dwell {fmt(self.dwell)} tau, up to {self.fraction:.3g} of "
+                f"the predicted critical U, then {self.after} {fmt(self.hold)} tau"
+                f"{extras(self.kick, 0.0, 0.0, None, self.turbulence)}")
 
 
 @dataclass
@@ -218,4 +231,6 @@ class EnvelopeLoop:
             rest = WindSchedule((g, end), (last.u, self.profile.u_start))
             plats = self.plateaus[:j]
         cut = self.schedule.splice(rest, g)
-        return dataclasses.replace(cut, plateaus=plats)
+        # The experiment goes on through the hold: its gusts continue, from their origin.
+        gusts = tuple(s for s in self.schedule.gusts if s.t < g)
+        return dataclasses.replace(cut, plateaus=plats, gusts=gusts)

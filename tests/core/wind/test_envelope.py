@@ -88,10 +88,10 @@ def test_ramp_down_returns_to_the_start():
 
 
 @pytest.mark.parametrize(("extra", "match"), [
-    ({"fraction": 1.5}, r"envelope.fraction must be in \(0, 1\], got 1.5"),
-    ({"after": "land"}, "envelope.after must be one of hold, ramp_down, got 'land'"),
-    ({"dwell": 100}, "envelope.dwell must be >= 500 tau"),
-    ({"u_max": 2.0}, "envelope.u_max = 2.0 must be > u_start = 3.0"),
+    ({"fraction": 1.5}, r"profile.fraction must be in \(0, 1\], got 1.5"),
+    ({"after": "land"}, "profile.after must be one of hold, ramp_down, got 'land'"),
+    ({"dwell": 100}, "profile.dwell must be >= 500 tau"),
+    ({"u_max": 2.0}, "profile.u_max = 2.0 must be > u_start = 3.0"),
     ({"gust": 1}, "profile.gust is not a key of a"),
 ])
 def test_bad_envelope_commands_are_named(extra, match):
