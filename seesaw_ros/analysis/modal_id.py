@@ -15,8 +15,8 @@ matrix (the eigensystem realization algorithm, ERA). They differ in the sequence
   signature is a free decay for ambient and transient records alike. A single trigger
   channel sees a mode only through psi, and the average smears modes whose decay over
   the signature differs: see the identification notes in the docs.
-- ``free_decay``: ERA on the record itself, exact for the response to a kick in smooth
-  wind (no input after the kick).
+- ``free_decay``: ERA on the record itself (block rows over ``span``, columns over the
+  whole record), exact for the response to a kick in smooth wind (no input after it).
 
 Every realization runs over model orders 2, 4, ... ``max_order``; a pole is *stable* when
 the next lower order has one within ``FREQ_TOL`` in frequency and ``SIGMA_TOL`` in growth
@@ -44,6 +44,8 @@ FREQ_TOL = 0.005
 #: for rates near zero) plus SIGMA_REL * |sigma|.
 SIGMA_TOL = 2e-5
 SIGMA_REL = 0.1
+#: Most samples a free-decay identification uses (from the record's start).
+FREE_DECAY_MAX = 2048
 #: Physical modes of the rig lie in this band of frequency (rad/tau).
 FREQ_BAND = (0.3, 3.0)
 
@@ -170,10 +172,26 @@ def realize(seq: np.ndarray, dt: float, order: int, *, rows: int | None = None
         msg = (f"model order {order} needs more data: {k_blocks} blocks of {l}x{m} give "
                f"at most order {min(r * l, c * m)}")
         raise AnalysisError(msg)
-    h = np.concatenate([np.concatenate(list(seq[i:i + c]), axis=1) for i in range(r)],
-                       axis=0)
-    u, s, _ = np.linalg.svd(h, full_matrices=False)
+    u, s = _left_svd(_hankel(seq, r, c))
     return _poles(u, s, l, order, dt)
+
+
+def _hankel(seq: np.ndarray, r: int, c: int) -> np.ndarray:
+    """Block Hankel matrix H[i, j] = seq[i + j] of r x c blocks."""
+    _, l, m = seq.shape
+    idx = np.arange(r)[:, None] + np.arange(c)[None, :]
+    return seq[idx].transpose(0, 2, 1, 3).reshape(r * l, c * m)
+
+
+def _left_svd(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Left singular vectors and values of h, from the eigensystem of h h^T when h is wide
+    (a 240 x 900 Hankel: 4x faster than the SVD)."""
+    if h.shape[1] <= 2 * h.shape[0]:
+        u, s, _ = np.linalg.svd(h, full_matrices=False)
+        return u, s
+    w, v = np.linalg.eigh(h @ h.T)
+    order = np.argsort(w)[::-1]
+    return v[:, order], np.sqrt(np.maximum(w[order], 0.0))
 
 
 def _poles(u: np.ndarray, s: np.ndarray, l: int, order: int, dt: float
@@ -186,14 +204,12 @@ def _poles(u: np.ndarray, s: np.ndarray, l: int, order: int, dt: float
     return lam, obs[:l] @ vec
 
 
-def _order_poles(seq: np.ndarray, dt: float, max_order: int) -> list[tuple[int, np.ndarray,
-                                                                           np.ndarray]]:
+def _order_poles(seq: np.ndarray, dt: float, max_order: int, rows: int | None = None
+                 ) -> list[tuple[int, np.ndarray, np.ndarray]]:
     k_blocks, l, m = seq.shape
-    r = k_blocks // 2
+    r = min(rows, k_blocks // 2) if rows else k_blocks // 2
     c = k_blocks - r
-    h = np.concatenate([np.concatenate(list(seq[i:i + c]), axis=1) for i in range(r)],
-                       axis=0)
-    u, s, _ = np.linalg.svd(h, full_matrices=False)
+    u, s = _left_svd(_hankel(seq, r, c))
     top = min(max_order, r * l - l, c * m)
     out = []
     for n in range(2, top + 1, 2):
@@ -236,12 +252,13 @@ def _robust_std(x: np.ndarray) -> float:
 
 
 def modes_of_sequence(seq: np.ndarray, dt: float, *, max_order: int = 12,
-                      max_modes: int = 2) -> list[Mode]:
+                      max_modes: int = 2, rows: int | None = None) -> list[Mode]:
     """The physical modes a block sequence holds (without uncertainties), least damped first.
 
-    At most ``max_modes`` modes: the clusters with the most stable poles.
+    At most ``max_modes`` modes: the clusters with the most stable poles. The Hankel
+    matrix has ``rows`` block rows (half the sequence when omitted) and uses every block.
     """
-    clusters = _stable_clusters(_order_poles(seq, dt, max_order))
+    clusters = _stable_clusters(_order_poles(seq, dt, max_order, rows))
     clusters.sort(key=len, reverse=True)
     modes = []
     for c in clusters[:max_modes]:
@@ -264,8 +281,9 @@ def _sequence(method: str, y: np.ndarray, dt: float, span: float) -> np.ndarray:
     if method == "random_decrement":
         return random_decrement(y, n_lags)[0]
     if method == "free_decay":
-        a = _as_channels(y)
-        return a[:n_lags, :, None] if a.shape[0] >= n_lags else a[:, :, None]
+        # The whole record (at most FREE_DECAY_MAX samples): a longer decay pins sigma
+        # down against small perturbations such as gusts.
+        return _as_channels(y)[:FREE_DECAY_MAX, :, None]
     msg = f"unknown identification method {method!r} (known: {', '.join(METHODS)})"
     raise AnalysisError(msg)
 
@@ -277,8 +295,9 @@ def identify(y: np.ndarray, dt: float, *, method: str = "ssi_cov", span: float =
     ``span`` is the time the sequence covers (lags for ``ssi_cov``, signature length for
     ``random_decrement``, the leading part of the record for ``free_decay``). The
     uncertainty of each mode is the standard error over ``segments`` equal parts of the
-    record identified alone (matched by frequency), or its stabilization spread if larger;
-    ``free_decay`` uses the spread only (its segments would start at different states).
+    record identified alone (matched by frequency), or its stabilization spread if larger
+    (the spread alone for a mode seen in fewer than two parts, such as a fast mode that
+    has died out after a kick).
 
     Raises:
         AnalysisError: on an unknown method or a record too short for ``span``.
@@ -287,15 +306,19 @@ def identify(y: np.ndarray, dt: float, *, method: str = "ssi_cov", span: float =
         msg = f"sample spacing dt = {dt!r} must be finite and > 0"
         raise AnalysisError(msg)
     a = _as_channels(y)
+    rows = max(8, round(span / dt)) if method == "free_decay" else None
     modes = modes_of_sequence(_sequence(method, a, dt, span), dt, max_order=max_order,
-                              max_modes=max_modes)
-    if method != "free_decay" and segments >= 2 and modes:
-        parts = np.array_split(a, segments)
+                              max_modes=max_modes, rows=rows)
+    if segments >= 2 and modes:
+        # A free decay's segments are free decays too (from their own start states).
+        rec = a[:FREE_DECAY_MAX] if method == "free_decay" else a
+        parts = np.array_split(rec, segments)
         found: list[list[Mode]] = []
         for part in parts:
             try:
                 found.append(modes_of_sequence(_sequence(method, part, dt, span), dt,
-                                               max_order=max_order, max_modes=max_modes))
+                                               max_order=max_order, max_modes=max_modes,
+                                               rows=rows))
             except AnalysisError:
                 found.append([])
         modes = [_with_segment_errors(md, found) for md in modes]
@@ -315,7 +338,8 @@ def _with_segment_errors(md: Mode, found: list[list[Mode]]) -> Mode:
         om_se = float(np.std(om, ddof=1) / math.sqrt(k))
         sg_se = float(np.std(sg, ddof=1) / math.sqrt(k))
     else:
-        om_se = sg_se = math.inf
+        # Seen in one segment at most (a free decay's fast mode): its spread only.
+        om_se = sg_se = 0.0
     om_se, sg_se = max(om_se, md.omega_std), max(sg_se, md.sigma_std)
     mag = math.hypot(md.omega, md.sigma)
     return md._replace(omega_std=om_se, sigma_std=sg_se, zeta_std=sg_se / mag)

@@ -21,8 +21,8 @@ Early warning (critical slowing down) is a third, model-free signal: the respons
 variance and its autocorrelation at one period (exp(sigma*T) for a lightly damped mode)
 per plateau, each with Kendall's tau over the plateaus; a rising trend of both warns.
 
-The primary prediction is ``margin_polynomial`` where its fit has enough plateaus,
-``damping_trend`` otherwise. A prediction whose extrapolation never reaches instability
+The primary prediction is ``margin_polynomial`` where its fit has enough plateaus and
+crosses, ``damping_trend`` otherwise. A prediction whose extrapolation never reaches instability
 below ``REACH`` times the last plateau's wind is reported with status 'no_crossing' and
 no number.
 """
@@ -227,6 +227,19 @@ def _trend(values: list[float]) -> float:
     return float(kendalltau(np.arange(v.size)[ok], v[ok]).statistic)
 
 
+def _primary(methods: tuple[MethodPrediction, ...]) -> MethodPrediction:
+    """margin_polynomial where it has its plateaus and crosses, else damping_trend.
+
+    Not the narrowest interval: the intervals hold the modes' statistical errors only,
+    and the simpler fits' model error (exact modes, yet 1-4 % off at two modes) is not
+    in them.
+    """
+    poly = next(m for m in methods if m.method == "margin_polynomial")
+    if len(poly.plateaus) >= MIN_PLATEAUS and math.isfinite(poly.u):
+        return poly
+    return next(m for m in methods if m.method == "damping_trend")
+
+
 def predict(rows: Sequence[PlateauModes], *, n_modes: int | None = None) -> Prediction:
     """The prediction from the plateaus ``rows`` (rising wind), after the last of them.
 
@@ -241,9 +254,7 @@ def predict(rows: Sequence[PlateauModes], *, n_modes: int | None = None) -> Pred
     rng = np.random.default_rng(20031)
     methods = tuple(_method(m, rows, n, rng) for m in PREDICTION_METHODS
                     if not (m == "flutter_margin" and n < 2))
-    primary = next((m for m in methods if m.method == "margin_polynomial"), methods[0])
-    if len(primary.plateaus) < MIN_PLATEAUS:
-        primary = next(m for m in methods if m.method == "damping_trend")
+    primary = _primary(methods)
     used = primary.plateaus
     after_u = last.u if last else math.nan
     if len(used) < MIN_PLATEAUS:

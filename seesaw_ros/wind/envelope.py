@@ -43,6 +43,9 @@ from seesaw_ros.wind.turbulence import Turbulence
 AFTER = ("hold", "ramp_down")
 #: Plateaus a prediction needs (as :data:`seesaw_ros.analysis.prediction.MIN_PLATEAUS`).
 MIN_PLATEAUS = 3
+#: The simulator waits this long (tau, whole: the wind node's horizon is on whole tau)
+#: before the end of the last cleared level.
+GATE_LEAD = 1.0
 #: Shortest level: the analysis identifies plateaus of 400 tau and more.
 MIN_DWELL = 500.0
 
@@ -185,10 +188,12 @@ class EnvelopeLoop:
         self.decisions: list[Decision] = []
 
     def gate(self) -> float:
-        """Time the simulator may not pass: the end of the last cleared level (inf: none)."""
+        """Time the simulator may not pass: ``GATE_LEAD`` before the end of the last cleared
+        level (inf: none). The sample at a level's end already has the next level's wind,
+        so waiting there would enter the level before it is decided."""
         if self.stopped is not None or self.cleared >= len(self.plateaus):
             return math.inf
-        return self.plateaus[self.cleared - 1].t1
+        return self.plateaus[self.cleared - 1].t1 - GATE_LEAD
 
     def _level_of(self, after_u: float, t: float) -> int | None:
         for i, p in enumerate(self.plateaus):

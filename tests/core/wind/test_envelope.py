@@ -40,18 +40,19 @@ def test_envelope_stops_below_the_onset_within_5_percent(case):
 
 
 def test_at_the_optimum_the_envelope_stops_at_the_cliff_near_5():
-    """Finding: the optimal tuning's margin nearly vanishes at U = 5 (sigma ~ -2e-7 /tau),
-    so the prediction from the first plateaus is about 5.0 and the envelope stops there,
-    far below the onset 8.413; the prediction's interval reaches up to the onset."""
+    """Finding: the optimal tuning's margin nearly vanishes near U = 5 (sigma ~ -2e-7 /tau),
+    so the plateaus below it predict a crossing at about 4.95 and the envelope stops there,
+    far below the onset 8.413."""
     o = optimal_tuning(ModelParameters())
     p = dataclasses.replace(ModelParameters(), q=o.q, beta2=o.beta2)
     run = run_envelope(p, Envelope(4.2, 8.4, 0.168, 500.0, kick=0.001))
     assert run.highest_u < 5.0 < o.u
-    assert abs(growth_rate(p, 5.0).sigma) < 1e-6
-    last = run.predictions[-1]
-    assert last["status"] == "ok"
-    assert last["predicted_u"] == pytest.approx(5.0, abs=0.05)
-    assert last["low"] < last["predicted_u"] < o.u <= last["high"] * 1.001
+    first, last = (q for q in run.predictions if q["status"] == "ok")
+    # The first prediction's interval reached far beyond the cliff (to 6.78), the last not.
+    assert first["low"] < first["predicted_u"] < 5.05 < 6.0 < first["high"]
+    assert 4.9 < last["predicted_u"] < 5.05
+    # There the trivial state is within 2e-6 /tau of instability: the cliff, not an error.
+    assert -2e-6 < growth_rate(p, last["predicted_u"]).sigma < 0
 
 
 def test_loop_gates_the_schedule_and_stops_with_a_hold():
@@ -59,12 +60,12 @@ def test_loop_gates_the_schedule_and_stops_with_a_hold():
     sched = prof.schedule(0.0, 1.0)
     loop = EnvelopeLoop(prof, sched)
     assert len(sched.plateaus) == 5
-    assert loop.gate() == sched.plateaus[1].t1
+    assert loop.gate() == sched.plateaus[1].t1 - 1.0
     # Prediction after level 0: still insufficient, level 2 cleared.
     d = loop.update({"type": "prediction", "after_u": 1.0, "t": 499.875,
                      "status": "insufficient", "predicted_u": None})
     assert d is not None and d.cleared and d.level == 2
-    assert loop.gate() == sched.plateaus[2].t1
+    assert loop.gate() == sched.plateaus[2].t1 - 1.0
     # A stale or foreign prediction decides nothing.
     assert loop.update({"type": "prediction", "after_u": 1.0, "t": 499.875,
                         "status": "ok", "predicted_u": 9.0}) is None
