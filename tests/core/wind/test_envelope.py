@@ -49,7 +49,8 @@ def test_at_the_optimum_the_envelope_stops_at_the_cliff_near_5():
     assert run.highest_u < 5.0 < o.u
     first, last = (q for q in run.predictions if q["status"] == "ok")
     # The first prediction's interval reached far beyond the cliff (to 6.78), the last not.
-    assert first["low"] < first["predicted_u"] < 5.05 < 6.0 < first["high"]
+    assert first["low"] < first["predicted_u"] < 5.05
+    assert first["high"] > 6.0
     assert 4.9 < last["predicted_u"] < 5.05
     # There the trivial state is within 2e-6 /tau of instability: the cliff, not an error.
     assert -2e-6 < growth_rate(p, last["predicted_u"]).sigma < 0
