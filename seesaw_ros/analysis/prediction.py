@@ -45,8 +45,9 @@ DRAWS = 100
 REACH = 3.0
 #: Grid intervals over which a crossing is searched.
 GRID = 2000
-#: Fewest plateaus a fit uses.
-MIN_PLATEAUS = 3
+#: Fewest plateaus a fit uses: a quadratic in U then keeps one residual degree of freedom
+#: (with three, gust noise in the modes went straight into the extrapolation).
+MIN_PLATEAUS = 4
 
 
 class PlateauModes(NamedTuple):

@@ -8,7 +8,8 @@ move the gate or stop the envelope. For tests, benchmarks and studies.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+import math
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -69,3 +70,46 @@ def run_envelope(params: ModelParameters, profile: Envelope, *, variant: str = "
     take(tracker.feed(np.empty((0, 6))))
     entered = [p.u for p in loop.schedule.plateaus if p.t0 < sim.time]
     return Clearance(max(entered), loop.stopped, preds, loop.decisions, sim.time)
+
+
+def prediction_limits(params: ModelParameters, variant: str = "full") -> dict[str, Any]:
+    """Whether a linear onset prediction can be right for this model, from its theory.
+
+    The prediction extrapolates the trivial state's modes to its first Hopf point. If a
+    stable galloping cycle exists below that point (a subcritical Hopf point, or a fold of
+    cycles below the linear boundary: the *safe wind* of
+    :func:`~seesaw_ros.theory.bifurcation_map.safe_wind` is lower), a large enough
+    disturbance gallops there and no prediction from small motions can see it.
+
+    Returns:
+        ``{"first_instability", "safe_wind", "applies", "note"}``.
+    """
+    from seesaw_ros.theory.bifurcation_map import first_root, safe_wind
+    from seesaw_ros.theory.linear import stability_boundaries
+
+    if variant == "no_absorber":
+        uc = stability_boundaries(params, u_max=12.0, variant=variant)[0].u
+    else:
+        uc = first_root(params)
+    sw = safe_wind(params, u_range=(0.0, 1.2 * uc), variant=variant)
+    applies = not sw < uc - 1e-6 * uc
+    note = ("the first instability is a soft onset: the linear prediction applies" if applies
+            else f"a stable galloping cycle exists from U = {sw:.4f}, below the linear onset "
+                 f"U = {uc:.4f} (subcritical Hopf point or fold of cycles): the prediction "
+                 "finds the linear onset only and does not see the lower galloping wind")
+    return {"first_instability": uc, "safe_wind": sw, "applies": applies, "note": note}
+
+
+def prediction_record(params: ModelParameters, variant: str, payloads: list[dict],
+                      envelope: list[dict], *, envelope_run: bool) -> dict[str, Any]:
+    """The ``predictions`` list of an experiment result (one entry per plateau once a
+    prediction exists) and, for an envelope run, its decisions and the theory's limits."""
+    preds = [{"after_u": q["after_u"], "predicted_u": q["predicted_u"], "low": q["low"],
+              "high": q["high"] if q["high"] is not None and math.isfinite(q["high"])
+              else None, "method": q["method"]}
+             for q in payloads if q.get("type") == "prediction" and q["predicted_u"] is not None]
+    out: dict[str, Any] = {"predictions": preds}
+    if envelope_run:
+        out["envelope"] = envelope
+        out["prediction_limits"] = prediction_limits(params, variant)
+    return out

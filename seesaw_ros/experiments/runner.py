@@ -27,13 +27,14 @@ from pathlib import Path
 from typing import Any
 
 from seesaw_ros.errors import ExperimentError
+from seesaw_ros.experiments.clearance import prediction_record
 from seesaw_ros.experiments.spec import ExperimentSpec
 from seesaw_ros.launcher import Rig
 
 RIG_NODES = ("recorder", "simulator", "wind", "analysis")
 #: Topics the runner follows: matched before the experiment starts (and its clock).
 FOLLOWED = ("wind/status", "wind/progress", "simulator/status", "analysis/plateaus",
-            "analysis/events", "recorder/status")
+            "analysis/events", "analysis/prediction", "recorder/status")
 #: Nodes of the rig that subscribe to ``state`` (the simulator waits for them).
 STATE_SUBSCRIBERS = 2
 BAG_DIR, COMPARE_DIR, LOG_DIR, RESULT_FILE = "bag", "compare", "logs", "experiment.json"
@@ -244,7 +245,7 @@ def _write_partial(path: Path, spec: ExperimentSpec, exc: ExperimentError, *,
            "namespace": namespace, "bag": str(bag) if bag.exists() else None,
            "tau": sim.get("t"), "sim_state": sim.get("state"),
            "live": {k: list(getattr(c, k)) if c is not None else []
-                    for k in ("events", "plateaus", "progress")},
+                    for k in ("events", "plateaus", "progress", "predictions")},
            "exit_codes": codes, "wall_seconds": wall, "timings": timings}
     with contextlib.suppress(OSError, ValueError):
         path.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n", encoding="utf-8")
@@ -341,6 +342,8 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
             msg = f"{spec.name}: the experiment was {finished['event']} by another command"
             raise ExperimentError(msg)
         check_diverged()
+        # An envelope that stopped early ran fewer levels than it was sent with.
+        levels = int(finished.get("levels", levels))
         wait(lambda: len(c.plateaus) >= levels, SETTLE_TIMEOUT,
              f"the analysis did not report all {levels} plateaus "
              f"(got {len(c.plateaus)})")
@@ -358,11 +361,15 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
             got = recorder[-1]["received"]
             return (got.get("state", 0) >= st["sent"]["state"]
                     and got.get("analysis/plateaus", 0) >= len(c.plateaus)
-                    and got.get("analysis/events", 0) >= len(c.events))
+                    and got.get("analysis/events", 0) >= len(c.events)
+                    and got.get("analysis/prediction", 0) >= len(c.predictions))
 
         wait(recorded, SETTLE_TIMEOUT, "the recorder did not receive every state block")
         timings["settle"] = time.perf_counter() - t_exp - timings["experiment"]
         return {"events": list(c.events), "plateaus": list(c.plateaus), "levels": levels,
+                "predictions": list(c.predictions),
+                "envelope": [ev for ev in c.progress
+                             if ev.get("id") == answer["id"] and ev.get("event") == "envelope"],
                 "end": end, "ended_by": "wind" if finished["event"] == "finished" else
                 "simulator", "sim_status": c.sim_status, "recorder": recorder[-1]}
 
@@ -391,6 +398,8 @@ def _result(spec: ExperimentSpec, doc: dict[str, Any], *, live: dict[str, Any], 
         "report": doc["report"],
         "plots": doc["plots"],
         "live": {"events": live["events"], "plateaus": live["plateaus"]},
+        **prediction_record(spec.params, spec.variant, live["predictions"], live["envelope"],
+                            envelope_run=spec.profile.kind == "envelope"),
         "levels": live["levels"],
         "tau": live["end"],
         "tau_run": live["sim_status"]["t"] if live.get("sim_status") else None,

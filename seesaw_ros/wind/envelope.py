@@ -23,6 +23,7 @@ import math
 from dataclasses import KW_ONLY, dataclass
 from typing import Any, ClassVar
 
+from seesaw_ros.analysis.prediction import MIN_PLATEAUS
 from seesaw_ros.wind.assemble import extras, fmt, turbulence_dict
 from seesaw_ros.wind.fields import (
     INTERVAL_SCHEMA,
@@ -41,8 +42,6 @@ from seesaw_ros.wind.schedule import WindSchedule
 from seesaw_ros.wind.turbulence import Turbulence
 
 AFTER = ("hold", "ramp_down")
-#: Plateaus a prediction needs (as :data:`seesaw_ros.analysis.prediction.MIN_PLATEAUS`).
-MIN_PLATEAUS = 3
 #: The simulator waits this long (tau, whole: the wind node's horizon is on whole tau)
 #: before the end of the last cleared level.
 GATE_LEAD = 1.0

@@ -44,7 +44,7 @@ def test_kicks_in_smooth_wind_predict_the_onset_within_2_percent(case):
     tr = ModalTracker()
     out = tr.feed(_kicked_rows(p, variant, uc)) + tr.finish()
     preds = [o for o in out if isinstance(o, Prediction)]
-    assert [p.status for p in preds] == ["insufficient"] * 2 + ["ok"] * 4
+    assert [p.status for p in preds] == ["insufficient"] * 3 + ["ok"] * 3
     last = preds[-1]
     assert last.method == "margin_polynomial"
     assert max(last.plateaus) < 0.9 * uc
@@ -89,16 +89,16 @@ def test_one_mode_damping_trend_is_linear_and_exact():
 
 
 def test_too_few_plateaus_and_a_flat_trend_give_no_number():
-    few = predict(_rows([0.5, 0.6], lambda u: -1e-3))
+    few = predict(_rows([0.5, 0.6, 0.7], lambda u: -1e-3 * (1.3 - u)))
     assert few.status == "insufficient"
     assert math.isnan(few.predicted_u)
-    flat = predict(_rows([0.5, 0.6, 0.7], lambda u: -1e-3 * (1 + u)))
+    flat = predict(_rows([0.5, 0.6, 0.7, 0.8], lambda u: -1e-3 * (1 + u)))
     assert flat.status == "no_crossing"
     assert math.isnan(flat.predicted_u)
 
 
 def test_an_unstable_last_plateau_is_reported_as_such():
-    rows = _rows([0.5, 0.6, 0.7, 0.8], lambda u: -1e-3 * (0.75 - u))
+    rows = _rows([0.5, 0.6, 0.7, 0.8, 0.9], lambda u: -1e-3 * (0.85 - u))
     pred = predict(rows)
     assert pred.status == "unstable"
-    assert pred.plateaus == (0.5, 0.6, 0.7)
+    assert pred.plateaus == (0.5, 0.6, 0.7, 0.8)

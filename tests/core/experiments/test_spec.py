@@ -13,8 +13,8 @@ from seesaw_ros.model.parameters import preset
 from seesaw_ros.theory.linear import stability_boundaries
 from seesaw_ros.theory.optimum import optimal_tuning
 
-SHIPPED = ("absorber-q1", "galloping-branch", "hysteresis", "no-absorber", "optimal-tuning",
-           "restabilization")
+SHIPPED = ("absorber-q1", "envelope-clearance", "galloping-branch", "hysteresis",
+           "no-absorber", "optimal-tuning", "restabilization")
 
 GOOD = """\
 description: a user's own experiment

@@ -41,19 +41,18 @@ def test_envelope_stops_below_the_onset_within_5_percent(case):
 
 def test_at_the_optimum_the_envelope_stops_at_the_cliff_near_5():
     """Finding: the optimal tuning's margin nearly vanishes near U = 5 (sigma ~ -2e-7 /tau),
-    so the plateaus below it predict a crossing at about 4.95 and the envelope stops there,
-    far below the onset 8.413."""
+    so four plateaus below it predict a crossing at about 4.98 and the envelope stops
+    before 5, far below the onset 8.413. The prediction after the held last level, closer
+    to the cliff, calls the onset itself."""
     o = optimal_tuning(ModelParameters())
     p = dataclasses.replace(ModelParameters(), q=o.q, beta2=o.beta2)
     run = run_envelope(p, Envelope(4.2, 8.4, 0.168, 500.0, kick=0.001))
+    assert run.stopped is not None
     assert run.highest_u < 5.0 < o.u
-    first, last = (q for q in run.predictions if q["status"] == "ok")
-    # The first prediction's interval reached far beyond the cliff (to 6.78), the last not.
-    assert first["low"] < first["predicted_u"] < 5.05
-    assert first["high"] > 6.0
-    assert 4.9 < last["predicted_u"] < 5.05
+    assert 4.9 < run.stopped.predicted_u < 5.05
     # There the trivial state is within 2e-6 /tau of instability: the cliff, not an error.
-    assert -2e-6 < growth_rate(p, last["predicted_u"]).sigma < 0
+    assert -2e-6 < growth_rate(p, run.stopped.predicted_u).sigma < 0
+    assert run.predictions[-1]["predicted_u"] == pytest.approx(o.u, rel=0.002)
 
 
 def test_loop_gates_the_schedule_and_stops_with_a_hold():
