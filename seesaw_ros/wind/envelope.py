@@ -131,6 +131,11 @@ class Envelope(ProfileBase):
         object.__setattr__(self, "_stairs", stairs)
 
     @property
+    def settle(self) -> None:
+        """Levels never end early by settling (a stop is the envelope's own decision)."""
+        return None
+
+    @property
     def levels(self) -> tuple[float, ...]:
         """Every level the envelope may reach."""
         return self._stairs.levels  # type: ignore[attr-defined]

@@ -163,7 +163,8 @@ def test_a_bad_file_names_the_key(tmp_path, case):
 
 def test_unknown_name_and_missing_file():
     with pytest.raises(ExperimentError, match=r"unknown experiment 'nope' \(shipped: "
-                                              r"absorber-q1, galloping-branch, hysteresis, "
+                                              r"absorber-q1, envelope-clearance, "
+                                              r"galloping-branch, hysteresis, "
                                               r"no-absorber"):
         load_experiment("nope")
     with pytest.raises(ExperimentError, match=r"experiment file '/no/such\.yaml' does not exist"):
