@@ -9,7 +9,8 @@ core) keeps the simulator before :meth:`EnvelopeLoop.gate` and hands it every pr
 The rule, for level j (index from 0): levels 0 and 1 are cleared at the start. Level j
 >= 2 is decided by the prediction made after level j - 2 (the one after j - 1 arrives only
 once the simulator is past it): it is cleared if that prediction's status is 'ok' and
-U_j <= ``fraction`` * predicted U, if its status is 'no_crossing' (the trend reaches no
+U_j <= ``fraction`` * the lower end of its 95 % interval (the predicted U if lower), if
+its status is 'no_crossing' (the trend reaches no
 instability), or if it is 'insufficient' while fewer than ``MIN_PLATEAUS`` plateaus lie
 below; otherwise ('unstable', 'nonlinear', too close, or still no prediction) the wind
 stops at level j - 1: it holds it for ``hold`` tau, or ramps down to ``u_start`` over
@@ -216,8 +217,11 @@ class EnvelopeLoop:
         u = self.plateaus[j].u
         status = prediction.get("status")
         pu = prediction.get("predicted_u")
+        low = prediction.get("low")
         if status == "ok" and pu is not None:
-            ok = u <= self.profile.fraction * pu
+            # The lower end of the interval where there is one: clear with the bound.
+            bound = min(pu, low) if isinstance(low, (int, float)) else pu
+            ok = u <= self.profile.fraction * bound
         else:
             ok = status == "no_crossing" or (status == "insufficient" and k + 1 < MIN_PLATEAUS)
         d = Decision(level=j, cleared=ok, u=u, predicted_u=pu, status=str(status))
