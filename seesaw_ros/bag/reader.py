@@ -280,3 +280,25 @@ def open_bag(path: Path | str, *, allow_empty: bool = False) -> Bag:
 
     """
     return Bag(Path(path), allow_empty=allow_empty)
+
+
+def recorded_json(path: Path | str, topic: str) -> list[dict]:
+    """Every JSON payload of a std_msgs/String rig topic in the bag (empty if absent).
+
+    ``topic`` is relative to the rig's namespace (``seesaw/namespace`` in the metadata);
+    a payload that is not JSON is skipped.
+    """
+    import json
+
+    with open_bag(path, allow_empty=True) as bag:
+        ns = bag.custom_metadata.get("seesaw/namespace", "/").rstrip("/")
+        name = next((n for n in (f"{ns}/{topic}", topic) if n in bag.topics), None)
+        if name is None:
+            return []
+        out = []
+        for message in bag.messages(topics=[name]):
+            try:
+                out.append(json.loads(bag.deserialize(message).data))
+            except ValueError:
+                continue
+        return out

@@ -13,6 +13,7 @@ from typing import Any, NamedTuple
 
 from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
+from seesaw_ros.bag.reader import recorded_json as _recorded_json
 from seesaw_ros.cli.options import (
     check_bag_output, non_empty, non_negative_float, number, ros_namespace, timeout_seconds,
     writable_location,
@@ -204,22 +205,6 @@ def cmd_info(args: argparse.Namespace) -> int:
     print(bag_info(args.bag).format())
     print(experiment_summary(args.bag))
     return 0
-
-
-def _recorded_json(path: str, topic: str) -> list[dict]:
-    """Every JSON payload of a std_msgs/String rig topic in the bag (empty if absent)."""
-    with open_bag(path, allow_empty=True) as bag:
-        ns = bag.custom_metadata.get("seesaw/namespace", "/").rstrip("/")
-        name = next((n for n in (f"{ns}/{topic}", topic) if n in bag.topics), None)
-        if name is None:
-            return []
-        out = []
-        for message in bag.messages(topics=[name]):
-            try:
-                out.append(json.loads(bag.deserialize(message).data))
-            except ValueError:
-                continue
-        return out
 
 
 def _fmt(value: object) -> str:

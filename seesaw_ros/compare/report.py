@@ -20,7 +20,9 @@ from seesaw_ros.compare.compare import (
 )
 from seesaw_ros.compare.load import RunData, load_run
 from seesaw_ros.compare.plots import write_plots
+from seesaw_ros.compare.prediction import onset_prediction, prediction_lines
 from seesaw_ros.errors import BagError
+from seesaw_ros.theory.linear import DESTABILIZING
 
 REPORT_FILE = "report.md"
 JSON_FILE = "compare.json"
@@ -89,7 +91,8 @@ def comparison_json(comparisons: Sequence[RunComparison], *, tolerances: Toleran
                     "omega_sq": b.omega_sq} for b in c.theory.boundaries]
         per_bag[name] = {"critical_u": c.theory.critical_u, "u_max": c.theory.u_max,
                          "linear_boundaries": [b.u for b in c.theory.boundaries],
-                         "limit_cycles": _cycles_json(c)}
+                         "limit_cycles": _cycles_json(c),
+                         "onset_prediction": _prediction(c)}
     return {
         "bags": bags,
         "tolerances": {**vars(tolerances), "text": tolerances.describe()},
@@ -136,6 +139,11 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
             *("| " + " | ".join(r) + " |" for r in rows), ""]
 
 
+def _prediction(c: RunComparison) -> dict[str, Any]:
+    onset = next((b.u for b in c.theory.boundaries if b.direction == DESTABILIZING), None)
+    return onset_prediction(c.run.path, onset)
+
+
 def _run_section(c: RunComparison) -> list[str]:
     run = c.run
     p = run.params
@@ -157,7 +165,8 @@ def _run_section(c: RunComparison) -> list[str]:
     for v in c.verdicts.values():
         lines.append(f"- **{v.theory}: {v.status}** — {v.summary}")
         lines += [f"  - {d}" for d in v.details]
-    lines += ["", "### Boundaries", ""]
+    lines += ["", *prediction_lines(_prediction(c))]
+    lines += ["### Boundaries", ""]
     lines += _table(
         ["U", "leg", "kind", "method", "bracket", "linear U", "ΔU", "ok", "asympt. U", "ΔU",
          "ok"],
