@@ -3,6 +3,10 @@
 Q = 1.022, beta2 = 0.028, sweep 3 -> 10 -> 3 step 0.25, dwell 2000 tau, kick 0.001.
 Reports wall time, simulated tau per wall second end to end, delivered state samples
 per second, and the ratio against the simulation core alone on the same schedule.
+
+``--turbulence`` runs it twice: in smooth wind with the analysis's identification off
+(the baseline), then with 5 % von Karman gusts (T_L = 10 tau) and identification on, and
+prints the throughput ratio of the second to the first (the target is >= 0.8).
 """
 
 from __future__ import annotations
@@ -10,6 +14,7 @@ from __future__ import annotations
 import json
 import os
 import random
+import sys
 import time
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
@@ -22,11 +27,12 @@ from seesaw_ros.wind.commands import command_schedule, parse_command  # noqa: E4
 
 PROFILE = {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
            "kick": 0.001}
+TURBULENCE = {"intensity": 0.05, "time_scale": 10.0, "seed": 1, "model": "von_karman"}
 
 
-def core_alone() -> tuple[float, float]:
+def core_alone(profile: dict = PROFILE) -> tuple[float, float]:
     """(tau, wall seconds) of the core integrating the same schedule."""
-    cmd = parse_command(json.dumps({"action": "start", "profile": PROFILE}))
+    cmd = parse_command(json.dumps({"action": "start", "profile": profile}))
     schedule = command_schedule(cmd, t0=0.0, u_now=0.0)
     sim = Simulator(preset("paper-q1022"), schedule=schedule)
     sim.advance(1)
@@ -36,7 +42,7 @@ def core_alone() -> tuple[float, float]:
     return sim.time, time.perf_counter() - t0
 
 
-def pipeline() -> dict:
+def pipeline(profile: dict = PROFILE, *, identification: bool = True) -> dict:
     """Run the experiment through the rig until the analysis has reported every plateau.
 
     End to end means the analysis node has analysed every sample: its last plateau comes
@@ -50,7 +56,9 @@ def pipeline() -> dict:
     from seesaw_ros.nodes.common import topic_qos
 
     wall0 = time.perf_counter()
-    with Rig(parameters={"simulator": {"q": 1.022}}, log_dir="/tmp/seesaw_bench_logs"):
+    with Rig(parameters={"simulator": {"q": 1.022},
+                         "analysis": {"identification": identification}},
+             log_dir="/tmp/seesaw_bench_logs"):
         with RigClient() as c:
             analysis: dict[str, str] = {}
 
@@ -66,7 +74,7 @@ def pipeline() -> dict:
             # Discovery done, down to the topics followed: what follows is the experiment.
             c.wait_for_publishers(("wind/status", "wind/progress", "analysis/plateaus"))
             ready = time.perf_counter()
-            answer = c.send({"action": "start", "name": "bench", "profile": PROFILE})
+            answer = c.send({"action": "start", "name": "bench", "profile": profile})
             c.wait_finished(timeout=600)
             c.spin_until(lambda: len(c.plateaus) >= answer["levels"], 60.0)
             done = time.perf_counter()
@@ -77,20 +85,41 @@ def pipeline() -> dict:
             "samples_expected": expected,
             "samples_received": int(analysis.get("received/samples", 0)),
             "plateaus": len(c.plateaus),
+            "predictions": sum(p["type"] == "prediction" for p in c.predictions),
             "boundaries": [round(e["u"], 4) for e in c.events if e["type"] == "boundary"]}
 
 
-def main() -> None:
-    """Print the figures."""
-    tau_core, wall_core = core_alone()
-    out = pipeline()
+def figures(profile: dict = PROFILE, *, identification: bool = True) -> dict:
+    """One pipeline run and its core-alone reference."""
+    tau_core, wall_core = core_alone(profile)
+    out = pipeline(profile, identification=identification)
     out["core_tau_per_s"] = tau_core / wall_core
     out["pipeline_tau_per_s"] = out["tau"] / out["experiment_wall_s"]
     out["delivered_samples_per_s"] = out["samples_received"] / out["experiment_wall_s"]
     out["ratio_pipeline_vs_core"] = out["pipeline_tau_per_s"] / out["core_tau_per_s"]
+    return out
+
+
+def _print(out: dict) -> None:
     for k, v in out.items():
         print(f"{k:<26} {v:.6g}" if isinstance(v, float) else f"{k:<26} {v}")
     print(json.dumps(out))
+
+
+def main() -> None:
+    """Print the figures (``--turbulence``: smooth baseline, then gusts + identification)."""
+    if "--turbulence" not in sys.argv[1:]:
+        _print(figures())
+        return
+    smooth = figures(identification=False)
+    gusty = figures({**PROFILE, "turbulence": TURBULENCE}, identification=True)
+    print("--- smooth wind, identification off")
+    _print(smooth)
+    print("--- 5 % gusts, identification on")
+    _print(gusty)
+    ratio = gusty["pipeline_tau_per_s"] / smooth["pipeline_tau_per_s"]
+    print(f"{'throughput_ratio':<26} {ratio:.6g}  (gusts + identification / smooth; "
+          "target >= 0.8)")
 
 
 if __name__ == "__main__":

@@ -40,11 +40,12 @@ from seesaw_ros.analysis.modal_id import ModalFit
 
 PREDICTION_METHODS = ("margin_polynomial", "flutter_margin", "damping_trend")
 #: Monte Carlo draws for the interval.
-DRAWS = 100
+DRAWS = 64
 #: An extrapolation is searched up to this multiple of the last plateau's wind.
 REACH = 3.0
-#: Grid intervals over which a crossing is searched.
-GRID = 2000
+#: Grid intervals over which a crossing is bracketed, and regula-falsi steps in it.
+GRID = 300
+REFINE = 4
 #: Fewest plateaus a fit uses: a quadratic in U then keeps one residual degree of freedom
 #: (with three, gust noise in the modes went straight into the extrapolation).
 MIN_PLATEAUS = 4
@@ -132,25 +133,37 @@ def _margin(coeffs: np.ndarray) -> np.ndarray:
     return (a1 * a2 * a3 - a1**2 - a0 * a3**2) / a3**2
 
 
+def _horner(polys: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Each row's polynomial (highest power first) at x (one x per row, or a shared grid)."""
+    val = np.zeros(np.broadcast_shapes(polys[:, :1].shape, x.shape))
+    for k in range(polys.shape[1]):
+        val = val * x + polys[:, k:k + 1]
+    return val
+
+
 def _first_roots(polys: np.ndarray, lo: float, hi: float) -> np.ndarray:
     """First sign change in (lo, hi] of each row's polynomial (highest power first).
 
-    Found on a grid of ``GRID`` winds and refined by linear interpolation (the grid step
-    is (hi - lo)/GRID, the interpolation error of a smooth root far below it); NaN where
-    a row does not change sign.
+    Bracketed on a grid of ``GRID`` winds, then refined by ``REFINE`` steps of regula
+    falsi inside the bracket; NaN where a row does not change sign.
     """
     x = np.linspace(lo, hi, GRID + 1)
-    val = np.zeros((polys.shape[0], x.size))
-    for k in range(polys.shape[1]):
-        val = val * x + polys[:, k:k + 1]
+    val = _horner(polys, x[None, :])
     sign = val > 0
     change = sign[:, 1:] != sign[:, :1]
     has = change.any(axis=1) & np.all(np.isfinite(val), axis=1)
     i = np.argmax(change, axis=1)
     rows = np.arange(polys.shape[0])
-    v0, v1 = val[rows, i], val[rows, i + 1]
+    a, b = x[i], x[i + 1]
+    fa, fb = val[rows, i], val[rows, i + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        root = x[i] + (x[i + 1] - x[i]) * v0 / (v0 - v1)
+        for _ in range(REFINE):
+            c = a + (b - a) * fa / (fa - fb)
+            fc = _horner(polys, c[:, None])[:, 0]
+            left = (fc > 0) == (fa > 0)
+            a, fa = np.where(left, c, a), np.where(left, fc, fa)
+            b, fb = np.where(left, b, c), np.where(left, fb, fc)
+        root = a + (b - a) * fa / (fa - fb)
     return np.where(has, root, np.nan)
 
 
