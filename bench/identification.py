@@ -18,17 +18,17 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from seesaw_ros.analysis.modal_id import identify  # noqa: E402
-from seesaw_ros.analysis.modal_stream import ModalTracker, identify_plateau  # noqa: E402
-from seesaw_ros.analysis.prediction import PlateauModes, Prediction, predict  # noqa: E402
-from seesaw_ros.model.parameters import ModelParameters  # noqa: E402
-from seesaw_ros.model.simulator import Simulator  # noqa: E402
-from seesaw_ros.theory.ambient import ambient_response  # noqa: E402
-from seesaw_ros.theory.linear import stability_boundaries, state_matrix  # noqa: E402
-from seesaw_ros.theory.optimum import optimal_tuning  # noqa: E402
-from seesaw_ros.wind.profiles import profile_from_dict  # noqa: E402
+from seesaw_ros.analysis.modal_id import identify
+from seesaw_ros.analysis.modal_stream import ModalTracker, identify_plateau
+from seesaw_ros.analysis.prediction import PlateauModes, Prediction, predict
+from seesaw_ros.model.parameters import ModelParameters
+from seesaw_ros.model.simulator import Simulator
+from seesaw_ros.theory.ambient import ambient_response
+from seesaw_ros.theory.linear import stability_boundaries, state_matrix
+from seesaw_ros.theory.optimum import optimal_tuning
+from seesaw_ros.wind.profiles import profile_from_dict
 
 
 def cases() -> dict[str, tuple[ModelParameters, str]]:
