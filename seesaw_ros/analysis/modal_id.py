@@ -254,13 +254,18 @@ def _robust_std(x: np.ndarray) -> float:
 
 
 def modes_of_sequence(seq: np.ndarray, dt: float, *, max_order: int = 12,
-                      max_modes: int = 2, rows: int | None = None) -> list[Mode]:
+                      max_modes: int = 2, rows: int | None = None,
+                      decaying: bool = False) -> list[Mode]:
     """The physical modes a block sequence holds (without uncertainties), least damped first.
 
-    At most ``max_modes`` modes: the clusters with the most stable poles. The Hankel
-    matrix has ``rows`` block rows (half the sequence when omitted) and uses every block.
+    At most ``max_modes`` modes: the clusters with the most stable poles (with
+    ``decaying``, only those with sigma < 0: a stationary response has no growing mode,
+    and noise poles with sigma > 0 were picked otherwise, 2 of 6 seeds without absorber).
+    The Hankel matrix has ``rows`` block rows (half the sequence when omitted).
     """
     clusters = _stable_clusters(_order_poles(seq, dt, max_order, rows))
+    if decaying:
+        clusters = [c for c in clusters if np.median([p.real for p, _ in c]) < 0.0]
     clusters.sort(key=len, reverse=True)
     modes = []
     for c in clusters[:max_modes]:
@@ -309,8 +314,9 @@ def identify(y: np.ndarray, dt: float, *, method: str = "ssi_cov", span: float =
         raise AnalysisError(msg)
     a = _as_channels(y)
     rows = max(8, round(span / dt)) if method == "free_decay" else None
+    ambient = method != "free_decay"
     modes = modes_of_sequence(_sequence(method, a, dt, span), dt, max_order=max_order,
-                              max_modes=max_modes, rows=rows)
+                              max_modes=max_modes, rows=rows, decaying=ambient)
     if segments >= 2 and modes:
         # A free decay's segments are free decays too (from their own start states).
         rec = a[:FREE_DECAY_MAX] if method == "free_decay" else a
@@ -320,7 +326,7 @@ def identify(y: np.ndarray, dt: float, *, method: str = "ssi_cov", span: float =
             try:
                 found.append(modes_of_sequence(_sequence(method, part, dt, span), dt,
                                                max_order=max_order, max_modes=max_modes,
-                                               rows=rows))
+                                               rows=rows, decaying=ambient))
             except AnalysisError:
                 found.append([])
         modes = [_with_segment_errors(md, found) for md in modes]
