@@ -27,6 +27,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/sim_core.py
 	$(BIN)/python bench/pipeline.py
 	$(BIN)/python bench/bags.py
+	$(BIN)/python bench/identification.py
 	$(BIN)/python bench/branches.py
 	$(BIN)/python bench/stability_map.py
 	$(BIN)/python bench/figures_map.py
