@@ -15,6 +15,7 @@ from typing import Any, NamedTuple
 from seesaw_ros import __version__
 from seesaw_ros.bag import bag_info, export_state, export_topic, open_bag, recover_bag
 from seesaw_ros.bag.recovery import RecoveryReport
+from seesaw_ros.bag.reader import recorded_json as _recorded_json
 from seesaw_ros.cli.options import (
     RenamedOption,
     add_quiet_argument,
@@ -300,22 +301,6 @@ def cmd_info(args: argparse.Namespace) -> int:
     print(info.format(verbose=args.verbose))
     print(experiment_summary(args.bag))
     return 0
-
-
-def _recorded_json(path: str, topic: str) -> list[dict]:
-    """Every JSON payload of a std_msgs/String rig topic in the bag (empty if absent)."""
-    with open_bag(path, allow_empty=True) as bag:
-        ns = bag.custom_metadata.get("seesaw/namespace", "/").rstrip("/")
-        name = next((n for n in (f"{ns}/{topic}", topic) if n in bag.topics), None)
-        if name is None:
-            return []
-        out = []
-        for message in bag.messages(topics=[name]):
-            try:
-                out.append(json.loads(bag.deserialize(message).data))
-            except ValueError:
-                continue
-        return out
 
 
 def _fmt(value: object) -> str:

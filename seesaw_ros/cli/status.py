@@ -63,6 +63,8 @@ def report(client: Any, namespace: str,
     return {"namespace": namespace, "nodes": rig, "other_nodes": other,
             "simulator": client.sim_status, "analysis": client.estimate,
             "wind": client.progress[-1] if client.progress else None,
+            "prediction": next((m for m in reversed(client.predictions)
+                                if m["type"] == "prediction"), None),
             "events": client.events[-EVENTS_SHOWN:]}
 
 
@@ -120,6 +122,10 @@ def format_report(rep: dict[str, Any]) -> list[str]:
         lines.append(f"  analysis: amplitude {est['amplitude']:.4g}, frequency "
                      f"{est['frequency']:.5g}, growth rate {est['growth_rate']:.3g}, state "
                      f"{list(OnsetState)[int(est['state'])].value}")
+    if rep.get("prediction"):
+        from seesaw_ros.analysis.modal_stream import prediction_text
+
+        lines.append(f"  prediction: {prediction_text(rep['prediction'])}")
     lines += [f"  event: {event_line(ev)}" for ev in rep["events"]]
     return lines
 

@@ -14,6 +14,7 @@ from seesaw_ros.analysis import (
     AnalysisSettings, BoundaryEstimate, OnsetEvent, OnsetState, PlateauReport,
 )
 from seesaw_ros.analysis.envelope import load_compiled
+from seesaw_ros.analysis.modal_stream import ModalTracker, modal_payload, prediction_text
 from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
@@ -41,6 +42,9 @@ class AnalysisNode(Node):
         use_sim_time(self, self.inputs)
         self.settings = AnalysisSettings.from_dict(declare_node_parameters(self, "analysis"))
         self.stream = StateStream(self.settings)
+        # Modal identification per plateau and the onset prediction (analysis/prediction).
+        self.identification = bool(self.declare_parameter("identification", True).value)
+        self.modal = ModalTracker()
         # The compiled envelope fit (0.3 s from numba's cache) loads now, not mid-run.
         load_compiled()
         self.pub_est = self.create_publisher(Float64MultiArray, "analysis/estimate",
@@ -49,6 +53,8 @@ class AnalysisNode(Node):
                                                 topic_qos("analysis/events"))
         self.pub_plateaus = self.create_publisher(String, "analysis/plateaus",
                                                   topic_qos("analysis/plateaus"))
+        self.pub_prediction = self.create_publisher(String, "analysis/prediction",
+                                                    topic_qos("analysis/prediction"))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
                                               topic_qos("/diagnostics"))
         self.inputs.subscribe(Float64MultiArray, "state", self._on_state, state_samples)
@@ -56,7 +62,8 @@ class AnalysisNode(Node):
         self.received = 0
         self.samples = 0
         self.sent = {"analysis/estimate": 0, "analysis/events": 0, "analysis/plateaus": 0,
-                     "/diagnostics": 0}
+                     "analysis/prediction": 0, "/diagnostics": 0}
+        self._prediction: dict = {}
         self._last_diag = 0.0
         self._last_state = self.analyzer.state
         # Heartbeat on the wall clock: sim time stands still while the simulator waits.
@@ -77,6 +84,7 @@ class AnalysisNode(Node):
             return SetParametersResult(successful=False, reason=str(exc))
         self.settings = new
         self.stream = StateStream(new)
+        self.modal = ModalTracker()
         self.get_logger().info("analysis settings changed: analysis restarted")
         return SetParametersResult(successful=True)
 
@@ -84,6 +92,8 @@ class AnalysisNode(Node):
         self.received += 1
         self.samples += len(s)
         self._publish(self.stream.feed(s))
+        if self.identification:
+            self._publish_modal(self.modal.feed(s))
         if not len(s):
             return
         lt = self.analyzer.latest
@@ -109,9 +119,23 @@ class AnalysisNode(Node):
                     self.get_logger().info(f"{rec.kind} boundary U = {rec.u:.4f} "
                                            f"({rec.method}, {rec.direction} leg)")
 
+    def _publish_modal(self, outputs) -> None:
+        for rec in outputs:
+            payload = modal_payload(rec)
+            self.pub_prediction.publish(json_message(payload))
+            self.sent["analysis/prediction"] += 1
+            if payload["type"] == "prediction":
+                self._prediction = payload
+                self.get_logger().info(
+                    f"prediction after U = {payload['after_u']:g}: {payload['status']}"
+                    + (f", critical U = {payload['predicted_u']:.4f} ({payload['method']})"
+                       if payload["predicted_u"] is not None else ""))
+
     def close(self) -> None:
         """Publish the last plateau of an unfinished run on shutdown."""
         self._publish(self.stream.finish())
+        if self.identification:
+            self._publish_modal(self.modal.finish())
 
     def _diagnostics(self) -> None:
         state = self.analyzer.state
@@ -124,6 +148,7 @@ class AnalysisNode(Node):
                   "amplitude": f"{lt.amplitude:.6g}", "frequency": f"{lt.frequency:.6g}",
                   "growth_rate": f"{lt.growth_rate:.6g}", "u": f"{lt.u:.6g}",
                   "t": f"{lt.t:.6g}", "received/state": self.received,
+                  "prediction": prediction_text(self._prediction),
                   "received/samples": self.samples,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}

@@ -490,7 +490,9 @@ def profile_from_dict(d: Any, *, where: str = "profile", base_dir: str | Path | 
 
 # Registered after the five above, so the type list reads in their order.
 from seesaw_ros.wind.csv_profile import CsvProfile, confined_path
+from seesaw_ros.wind.envelope import Envelope
 
-__all__ = ["PROFILE_TYPES", "Constant", "Context", "CsvProfile", "Profile", "ProfileBase",
+__all__ = ["PROFILE_TYPES", "Constant", "Context", "CsvProfile", "Envelope", "Profile",
+           "ProfileBase",
            "Ramp", "Staircase", "Step", "Sweep", "after_settled", "allowed_keys",
            "confined_path", "profile_from_dict", "register"]

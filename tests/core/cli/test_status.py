@@ -33,7 +33,7 @@ class _Client:
     def __init__(self, stop):
         self.sim_status = {"state": "running", "t": 0.0, "u": 1.0, "variant": "full"}
         self.estimate = None
-        self.progress, self.events = [], [TRANSITION]
+        self.progress, self.events, self.predictions = [], [TRANSITION], []
         self.stop = stop
         self.node = type("N", (), {"get_namespace": lambda s: "/r", "get_name": lambda s: "me"})()
 
@@ -80,6 +80,17 @@ def test_format_report_without_nodes_says_so():
     rep = {"namespace": "/r", "nodes": [], "other_nodes": [], "simulator": None,
            "analysis": None, "wind": None, "events": []}
     assert format_report(rep) == ["no rig nodes found in namespace /r"]
+
+
+def test_format_report_shows_the_latest_prediction():
+    """The last analysis/prediction payload of type 'prediction' is one readable line."""
+    rep = {"namespace": "/r", "nodes": ["/r/seesaw_analysis"], "other_nodes": [],
+           "simulator": None, "analysis": None, "wind": None, "events": [],
+           "prediction": {"type": "prediction", "predicted_u": 5.4631, "low": 5.41,
+                          "high": None, "method": "damping_trend", "after_u": 4.8,
+                          "margin": 0.121}}
+    assert format_report(rep)[-1] == ("  prediction: critical U = 5.4631 [5.4100, inf] "
+                                      "(damping_trend, after U = 4.8, margin 12.1 %)")
 
 
 @pytest.mark.parametrize(("text", "match"), [
