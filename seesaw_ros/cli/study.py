@@ -68,6 +68,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if not args.out:
         raise SeesawError("--out DIR is required to run a study")
+    if args.local_rigs == 0 and not args.discover:
+        raise SeesawError("--local-rigs 0: give at least one local rig, or --discover the "
+                          "rigs on the graph")
     writable_location(args.out, what="--out", create=True, directory=True)
     from seesaw_ros.launcher import StopSignals
     from seesaw_ros.study.coordinator import StudyInterrupted, run_study

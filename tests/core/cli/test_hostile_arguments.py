@@ -191,6 +191,16 @@ CASES = [
     (["compare", "BIN"], "not a storage file"),
     (["compare", "BADCOUNT", "--out", "UNDER_FILE"], "not a directory"),
     (["demo", "--rig"], "--rig"),
+    (["study", "FIFO", "--check"], "not a regular file"),
+    (["study", "BIN", "--check"], "binary.yaml"),
+    (["study", "LIST", "--check"], "must be a mapping"),
+    (["study", "no-such-study"], "no-such-study"),
+    (["study", "tuning-map"], "--out"),
+    (["study", "tuning-map", "--out", "x", "--local-rigs", "0"], "--local-rigs"),
+    *[(["study", "tuning-map", "--out", "x", "--local-rigs", v], "local-rigs")
+      for v in (*NUMBERS, "65", "1.5")],
+    *[(["study", "tuning-map", "--out", "x", "--retries", v], "retries") for v in NUMBERS],
+    (["study", "tuning-map", "--out", "UNDER_FILE"], "not a directory"),
 ]
 
 
