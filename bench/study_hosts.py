@@ -28,10 +28,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # bench.study_s
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(random.SystemRandom().randint(102, 200)))
 
+from bench.study_scaling import BASE, BETA2, QS
 from seesaw_ros.testing.netns import lab as make_lab
 from seesaw_ros.testing.netns import lab_unavailable
-
-from bench.study_scaling import BASE, BETA2, QS
 
 CLI = [sys.executable, "-m", "seesaw_ros.cli"]
 
@@ -90,8 +89,10 @@ def main() -> None:
         load1 = os.getloadavg()[0]
     n = 2 * args.per_host
     print(f"{args.runs} runs on {n} rigs split across hosts a and b (coordinator on c): "
-          f"{split['wall_s']:.1f} s; on {n} local rigs: {local['wall_s']:.1f} s; split / "
-          f"local = {split['wall_s'] / local['wall_s']:.2f}; load {load0:.1f} -> {load1:.1f}")
+          f"study {split['study_wall_s']:.1f} s (command {split['wall_s']:.1f} s); on {n} "
+          f"local rigs: study {local['study_wall_s']:.1f} s (command {local['wall_s']:.1f} s);"
+          f" split / local = {split['study_wall_s'] / local['study_wall_s']:.2f} (commands "
+          f"{split['wall_s'] / local['wall_s']:.2f}); load {load0:.1f} -> {load1:.1f}")
     print(json.dumps({"split": split, "local": local, "load": [load0, load1]}))
 
 
