@@ -189,8 +189,15 @@ def test_an_interrupted_experiment_says_so_and_writes_what_it_knows(tmp_path, si
     complete, experiment.json says 'interrupted'; meanwhile a second run into the same
     directory is refused with the first one's PID (exit 2). SIGTERM goes through the same
     handler (launcher.StopSignals, unit-tested) and is left out to keep the suite lean."""
+    # A stable level held for 1e7 tau: the run cannot end on its own before the signal,
+    # however slowly the second CLI process starts on a loaded machine.
+    spec = tmp_path / "long.yaml"
+    spec.write_text("description: a stable level held until interrupted\n"
+                    "model: {preset: paper}\n"
+                    "wind: {profile: {type: staircase, u_start: 0.5, u_stop: 0.5, step: 1.0,"
+                    " dwell: 10000000, kick: 0.01}}\n", encoding="utf-8")
     out_dir = tmp_path / "run"
-    proc = _cli("experiment", "no-absorber", "--out", str(out_dir), start_new_session=True)
+    proc = _cli("experiment", str(spec), "--out", str(out_dir), start_new_session=True)
     kids: list[int] = []
     try:
         _read_until(proc, "started:")
@@ -198,7 +205,7 @@ def test_an_interrupted_experiment_says_so_and_writes_what_it_knows(tmp_path, si
         assert len(kids) == 4, kids
         if sig == signal.SIGINT:
             second = subprocess.run(
-                [sys.executable, "-m", "seesaw_ros.cli", "experiment", "no-absorber", "--out",
+                [sys.executable, "-m", "seesaw_ros.cli", "experiment", str(spec), "--out",
                  str(out_dir)], env=rig_environment(), capture_output=True, text=True,
                 timeout=60, check=False)
             assert second.returncode == 2, second
