@@ -8,10 +8,10 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
 .PHONY: demo test bench bags install clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml setup.py
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[ros,test,bench]'
+	$(BIN)/python -m pip install --quiet -e '.[ros,test,bench,colcon,dev]'
 	$(BIN)/python -c "import seesaw_ros.model.integrator, seesaw_ros.model.simulator as s; s.Simulator(s.ModelParameters(), schedule=__import__('seesaw_ros.wind.schedule', fromlist=['x']).WindSchedule.constant(1.0)).advance(1)"
 	touch $(STAMP)
 
