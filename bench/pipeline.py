@@ -15,10 +15,10 @@ import time
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(random.SystemRandom().randint(102, 200)))
 
-from seesaw_ros.launcher import Rig  # noqa: E402
-from seesaw_ros.model.parameters import preset  # noqa: E402
-from seesaw_ros.model.simulator import Simulator  # noqa: E402
-from seesaw_ros.wind.commands import command_schedule, parse_command  # noqa: E402
+from seesaw_ros.launcher import Rig
+from seesaw_ros.model.parameters import preset
+from seesaw_ros.model.simulator import Simulator
+from seesaw_ros.wind.commands import command_schedule, parse_command
 
 PROFILE = {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
            "kick": 0.001}

@@ -36,7 +36,7 @@ class StateStream:
         if rows.shape[0] == 0:
             return self.finish()
         out: list[Output] = []
-        if not self._open and self._t_last > -math.inf or rows[0, 0] <= self._t_last:
+        if (not self._open and self._t_last > -math.inf) or rows[0, 0] <= self._t_last:
             if self._open:
                 out += self.analyzer.finish()
             self.analyzer = OnlineAnalyzer(self.settings)

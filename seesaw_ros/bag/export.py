@@ -188,7 +188,7 @@ def export_state(
 
 
 def flatten(value: Any, prefix: str = "") -> dict[str, Any]:
-    """Leaf values of a decoded message keyed by dotted path (``position.0``, ``header.stamp.sec``)."""
+    """Leaf values of a decoded message by dotted path (``position.0``, ``header.stamp.sec``)."""
     out: dict[str, Any] = {}
 
     def walk(item: Any, name: str) -> None:

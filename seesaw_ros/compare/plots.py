@@ -15,17 +15,17 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
-from seesaw_ros.compare.compare import (  # noqa: E402
+from seesaw_ros.compare.compare import (
     RunComparison, asymptotic_amplitude, has_absorber, linear_sigma, slow_flow_sigma,
 )
-from seesaw_ros.report.bifurcation_plots import draw_branches  # noqa: E402
-from seesaw_ros.theory import asymptotic  # noqa: E402
-from seesaw_ros.theory.linear import stability_intervals  # noqa: E402
+from seesaw_ros.report.bifurcation_plots import draw_branches
+from seesaw_ros.theory import asymptotic
+from seesaw_ros.theory.linear import stability_intervals
 
 DPI = 110
 SIZE = (8.0, 5.0)
@@ -112,14 +112,14 @@ def amplitude_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
                     mfc=col if sat else "none", alpha=0.85)
         if has_absorber(run.variant):
             ua, a = _from_root(u, c.theory.critical_u,
-                               lambda x: asymptotic_amplitude(run.params, run.variant, x))
+                               lambda x, run=run: asymptotic_amplitude(run.params, run.variant, x))
             ax.plot(ua, a, color=col, lw=1.6, label=f"{run.name}: A(U), slow flow (3.43)")
         # A0 depends on beta1, c1 and c~3 only: one curve per distinct set.
         key = (run.params.beta1, *run.params.cn)
         if key not in drawn_a0:
             who = "" if len(comparisons) == 1 else f" ({run.name} parameters)"
             ua, a0 = _from_root(u, 1.0,
-                                lambda x: asymptotic.amplitude_no_absorber(run.params, x))
+                                lambda x, run=run: asymptotic.amplitude_no_absorber(run.params, x))
             ax.plot(ua, a0, color="k", lw=1.2,
                     ls=("--", ":", "-.")[len(drawn_a0) % 3],
                     label=f"A0(U) without absorber (3.44){who}")

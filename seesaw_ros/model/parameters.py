@@ -63,8 +63,8 @@ def parse_cn(value: Any) -> tuple[float, ...]:
             if power % 2 == 0:
                 if c != 0.0:
                     msg = (
-                        f"parameter 'cn': even term alpha^{power} has coefficient {c!r}; C_N must be"
-                        " odd (symmetric cross-section), allowed powers are 1, 3, 5, ..."
+                        f"parameter 'cn': even term alpha^{power} has coefficient {c!r}; C_N"
+                        " must be odd (symmetric cross-section), allowed powers are 1, 3, 5, ..."
                     )
                     raise ParameterError(msg)
                 continue

@@ -48,7 +48,7 @@ class PhysicalParameters:
     k1: float
     R1: float
     d: float
-    l: float
+    l: float  # noqa: E741 - the paper's symbol for the length
     b1: float
     b2: float
     g: float = 9.81

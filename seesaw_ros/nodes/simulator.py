@@ -38,7 +38,8 @@ class SimulatorNode(Node):
     """Integrates along the wind schedule from ``wind/schedule`` and publishes the state.
 
     It waits (publishing ``/clock`` at its current time) until the schedule covers the
-    next sample, and marks the end of a schedule with an empty state block, so a run is a pure function of parameters, initial state and schedule.
+    next sample, and marks the end of a schedule with an empty state block, so a run is a
+    pure function of parameters, initial state and schedule.
     ``real_time_factor`` 0 runs as fast as possible; 1.0 is real time. A reset puts the
     state back to the initial state but keeps time running, so ``/clock`` never goes back.
     """
@@ -76,7 +77,8 @@ class SimulatorNode(Node):
         self.pub_u = self.create_publisher(Float64, "wind/applied", topic_qos("wind/applied"))
         self.pub_status = self.create_publisher(String, "simulator/status",
                                                 topic_qos("simulator/status"))
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", topic_qos("/diagnostics"))
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
+                                              topic_qos("/diagnostics"))
         self.inputs = Inputs(self)
         self.inputs.subscribe(String, "wind/schedule", self._on_schedule,
                               lambda m: wind_schedule(m.data))
@@ -135,7 +137,7 @@ class SimulatorNode(Node):
                 if key in values:
                     self.min_subscribers[topic] = int(values[key])
                     self._matched = False
-            for name in _NUMERIC + ("preset", "params_file", "initial"):
+            for name in (*_NUMERIC, "preset", "params_file", "initial"):
                 if name in values:
                     raise ParameterError(f"parameter {name!r} can only be set at start-up")
         except (SeesawError, TypeError, ValueError) as exc:

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -270,7 +271,7 @@ def hopf_curves(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1.0
     for u in samples[0][1]:
         chains.append([(samples[0][0], float(u))])
         active.append(len(chains) - 1)
-    for (qa, ra), (qb, rb) in zip(samples[:-1], samples[1:]):
+    for (qa, ra), (qb, rb) in itertools.pairwise(samples):
         if rb.size == ra.size + 2 and ra.size >= 0:
             k = _match(ra, rb) if ra.size else 0
             u_guess = 0.5 * (rb[k] + rb[k + 1])

@@ -18,6 +18,7 @@ location is solved to 1e-7 in arclength, so to about 1e-7 in U or better.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -102,7 +103,7 @@ def _segments(branch: Branch) -> list[tuple[float, float, float, float]]:
     """Stable pieces (u_a, amp_a, u_b, amp_b) of a branch, special points included."""
     nodes = branch_nodes(branch)
     out = []
-    for (ua, aa, sa), (ub, ab, sb) in zip(nodes[:-1], nodes[1:]):
+    for (ua, aa, sa), (ub, ab, sb) in itertools.pairwise(nodes):
         if sa is False or sb is False or (sa is None and sb is None):
             continue
         out.append((ua, aa, ub, ab))

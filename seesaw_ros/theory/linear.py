@@ -21,6 +21,7 @@ eigenvalues, is positive, so the trivial state is unstable for every U >= U_boun
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import NamedTuple
 
@@ -292,7 +293,7 @@ def stability_intervals(p: ModelParameters, *, u_max: float, u_lo: float = 1e-3,
     unstable_now = growth_rate(p, u_lo, variant=variant).sigma >= 0.0
     stable: list[tuple[float, float]] = []
     unstable: list[tuple[float, float]] = []
-    for a, b in zip(edges[:-1], edges[1:]):
+    for a, b in itertools.pairwise(edges):
         (unstable if unstable_now else stable).append((a, b))
         unstable_now = not unstable_now
     last_unstable = not unstable_now

@@ -10,7 +10,8 @@ U_c is not smooth. Near its maximum, raising Q makes a small unstable interval (
 appear far below the current first instability, so U_c drops abruptly (for the paper's
 values from about 8.4 to about 5) across a curve in the (Q, beta2) plane; the maximum
 sits on that curve. Along Q (at fixed beta2) U_c still rises up to the drop and falls
-after it, so golden-section search, which only compares values, converges onto the drop. The search is nested:
+after it, so golden-section search, which only compares values, converges onto the drop.
+The search is nested:
 golden section in beta2 over the best inner value, golden section in Q inside, each
 started from a coarse grid. It is deterministic.
 """

@@ -25,8 +25,13 @@ def test_a_fifo_is_refused_without_blocking(tmp_path):
     fifo = tmp_path / "fifo"
     os.mkfifo(fifo)
     result: list[BaseException] = []
-    t = threading.Thread(target=lambda: result.append(pytest.raises(ParameterFileError,
-                                                                    _read, fifo).value))
+
+    def read_fifo() -> None:
+        with pytest.raises(ParameterFileError) as caught:
+            _read(fifo)
+        result.append(caught.value)
+
+    t = threading.Thread(target=read_fifo)
     t.start()
     t.join(20.0)
     blocked = t.is_alive()

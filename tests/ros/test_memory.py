@@ -15,6 +15,7 @@ intervals, at random, which the smallest growth ignores.
 
 from __future__ import annotations
 
+import itertools
 import math
 import statistics
 
@@ -67,7 +68,7 @@ def test_rss_stays_flat_under_an_endless_constant_wind(tmp_path) -> None:
         est = client.estimate
         assert est is not None and est["amplitude"] > 0.01, est
     period = 2 * math.pi / est["frequency"]
-    steps = list(zip(readings, readings[1:]))
+    steps = list(itertools.pairwise(readings))
     cycles = statistics.median((b[0] - a[0]) / period for a, b in steps)
     growth = {n: [b[1][n] - a[1][n] for a, b in steps] for n in nodes}
     print(f"tau {readings[0][0]:.4g} -> {readings[-1][0]:.4g}, median {cycles:.0f} cycles "

@@ -136,7 +136,7 @@ def test_sigkill_leaves_a_bag_that_recover_restores_up_to_the_last_flush(tmp_pat
     out = tmp_path / "recovered"
     assert cli_main(["bag", "recover", str(bag), str(out)]) == 0
     assert "recovered" in capsys.readouterr().out
-    counts, topics = _read(out)
+    counts, _topics = _read(out)
     total = sum(counts.values())
     assert total >= last["flushed"] > 0, (total, last)
     rel = {_relative(t, ns): n for t, n in counts.items()}

@@ -82,7 +82,7 @@ def test_replay_gives_the_same_analysis(live, tmp_path):
 
 def test_bag_cli_info_export_and_errors(live, tmp_path, capsys):
     """bag info lists the state topic; export writes every sample; a missing bag is exit 2."""
-    _, bag, status, _, _ = live
+    _, bag, _status, _, _ = live
     assert cli_main(["bag", "info", str(bag)]) == 0
     assert "state" in capsys.readouterr().out
     out = tmp_path / "state.npz"

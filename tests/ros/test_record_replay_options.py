@@ -89,8 +89,8 @@ def test_start_offset_skips_the_first_plateaus(recorded, tmp_path):
     """Offset into plateau 2: only blocks stamped from there on play, no U=0.6 report.
 
     The offset is the record stamp of the first block starting past the middle of
-    plateau 2 (start_offset counts record time, not sample time; see `_restamped`). The replayed analysis
-    equals the core analysis of exactly the bag's blocks stamped at or after
+    plateau 2 (start_offset counts record time, not sample time; see `_restamped`). The
+    replayed analysis equals the core analysis of exactly the bag's blocks stamped at or after
     ``start + offset``, and its last plateau (U=1.4, wholly after the offset) equals the
     full-bag analysis of that plateau in U, t0, t1, amplitude and growth rate (exact:
     the same samples in the same order).

@@ -19,7 +19,7 @@ def boundaries(client, kind, direction):
 
 
 def test_no_absorber_onset_and_galloping_amplitudes(tmp_path):
-    """Staircase 0.5 -> 2.0: onset within 0.05 of U = 1 and galloping amplitudes within 2 % of A0."""
+    """Staircase 0.5 -> 2.0: onset within 0.05 of U = 1, galloping amplitudes within 2 % of A0."""
     with running_rig(tmp_path, parameters={"simulator": {"variant": "no_absorber"}}) as (_, c):
         run_experiment(c, {"type": "staircase", "u_start": 0.5, "u_stop": 2.0, "step": 0.1,
                            "dwell": 4000, "kick": 0.001})

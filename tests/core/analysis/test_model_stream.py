@@ -37,7 +37,7 @@ def integrate(eps: float, plateaus: list[tuple[float, float]], kick: float = 1e-
     for u, dwell in plateaus:
         n = round(dwell / DT)
         tk = (k0 + np.arange(n + 1)) * DT
-        y = y + (0.0, kick)
+        y = y + np.array((0.0, kick))
         sol = solve_ivp(rhs(u), (tk[0], tk[-1]), y, method="DOP853", rtol=1e-10, atol=1e-13,
                         t_eval=tk)
         parts.append((tk[:-1], sol.y[:, :-1], np.full(n, u)))

@@ -41,7 +41,7 @@ def messages() -> list[Written]:
 
 
 def _plain(value: Any, msgtype: str) -> Any:
-    """Field values as plain Python, walked by the typestore's field list (same for both decoders)."""
+    """Field values as plain Python, walked by the typestore's field list (both decoders)."""
     store = typestore()
     out = {}
     for name, (kind, spec) in store.fielddefs[msgtype][1]:

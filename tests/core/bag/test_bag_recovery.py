@@ -266,7 +266,7 @@ def test_recovery_errors(tmp_path: Path, messages: list[Written]) -> None:
     with pytest.raises(BagError, match=r"no \.mcap or \.db3 storage files"):
         recover_bag(empty, tmp_path / "out2")
     (empty / "x_0.mcap").write_bytes(b"\x89MCAP0\r\n\x01\x00")
-    with pytest.raises(BagError, match="nothing to recover.*truncated record header"):
+    with pytest.raises(BagError, match=r"nothing to recover.*truncated record header"):
         recover_bag(empty, tmp_path / "out3")
     assert not (tmp_path / "out3").exists()
 

@@ -67,7 +67,7 @@ def test_up_set_is_typed_checked_and_shares_the_model_names():
     with pytest.raises(ParameterError, match=r"unknown parameter 'beta_2' \(known: eps, .*Q=q"
                                              r".*simulator settings: preset, variant"):
         simulator_parameters(["beta_2:=0.5"])
-    with pytest.raises(ParameterError, match="'q' is already set by 'Q:=1.1'"):
+    with pytest.raises(ParameterError, match=r"'q' is already set by 'Q:=1\.1'"):
         simulator_parameters(["Q:=1.1", "q:=1.2"])
     with pytest.raises(ParameterError, match="max_step"):
         simulator_parameters(["max_step:=0"])

@@ -89,7 +89,8 @@ def test_file_errors_name_the_file_and_key(tmp_path):
     f.write_text("- 1\n- 2\n")
     with pytest.raises(ParameterFileError, match=r"must hold a mapping"):
         load_parameters(f)
-    with pytest.raises(ParameterFileError, match=r"parameter file .*nope.json. cannot be read: No such file"):
+    with pytest.raises(ParameterFileError,
+                       match=r"parameter file .*nope.json. cannot be read: No such file"):
         load_parameters(tmp_path / "nope.json")
 
 

@@ -14,7 +14,7 @@ RIG = dict(a=0.8, m=0.05, kappa=40.0, k1=80.0, R1=0.4, d=0.05, l=0.6, b1=0.02, b
 def test_each_definition_matches_a_hand_computation():
     """Each group follows the paper's definition (values computed by hand below)."""
     r = PhysicalParameters(**RIG)
-    a, m, kap, k1, R1, d, l, b1, b2, g, l0, rho = (RIG[k] for k in (
+    a, m, kap, k1, R1, d, l, b1, b2, g, l0, rho = (RIG[k] for k in (  # noqa: E741
         "a", "m", "kappa", "k1", "R1", "d", "l", "b1", "b2", "g", "l0", "rho"))
     R = R1 + l0
     a0 = a + m**3 * g**2 / k1**2

@@ -193,7 +193,7 @@ def test_settings_are_checked():
 def test_table_column_names_the_missing_header():
     """Asking a Table for an unknown column names it and lists the known ones."""
     t = Table(("a",), (np.zeros(2),))
-    with pytest.raises(KeyError, match="'b'.*columns: a"):
+    with pytest.raises(KeyError, match=r"'b'.*columns: a"):
         t.column("b")
 
 

@@ -124,7 +124,7 @@ def test_higher_cn_terms_are_rejected():
 
 def test_singular_inputs_raise_typed_errors():
     """D0 = 0 (Q = 1, beta2 = 0) and U <= 0 raise TheoryError naming the value."""
-    with pytest.raises(TheoryError, match="beta2 = 0.0"):
+    with pytest.raises(TheoryError, match=r"beta2 = 0\.0"):
         critical_u(PAPER.replace(beta2=0.0))
-    with pytest.raises(TheoryError, match="0.0"):
+    with pytest.raises(TheoryError, match=r"0\.0"):
         amplitude(PAPER, np.array([1.0, 0.0]))

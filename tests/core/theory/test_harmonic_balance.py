@@ -107,7 +107,7 @@ def test_bad_inputs_raise_typed_errors():
     """Bad omega_range, u_max or variant raise TheoryError naming the value."""
     with pytest.raises(TheoryError, match="omega_range"):
         harmonic_balance_boundaries(P1022, u_max=12.0, omega_range=(2.0, 0.5))
-    with pytest.raises(TheoryError, match="u_max = -1.0"):
+    with pytest.raises(TheoryError, match=r"u_max = -1\.0"):
         harmonic_balance_boundaries(P1022, u_max=-1.0)
     with pytest.raises(TheoryError, match="'nope'"):
         harmonic_balance_boundaries(P1022, u_max=12.0, variant="nope")

@@ -194,9 +194,9 @@ def test_bad_inputs_raise_typed_errors():
     """Unknown variants, bad ranges and negative winds raise TheoryError naming the value."""
     with pytest.raises(TheoryError, match="'bogus'"):
         growth_rate(P1022, 1.0, variant="bogus")
-    with pytest.raises(TheoryError, match="u_max = 0.0"):
+    with pytest.raises(TheoryError, match=r"u_max = 0\.0"):
         stability_boundaries(P1022, u_max=0.0)
     with pytest.raises(TheoryError, match="n_scan = 2"):
         stability_boundaries(P1022, u_max=5.0, n_scan=2)
-    with pytest.raises(TheoryError, match="-1.0"):
+    with pytest.raises(TheoryError, match=r"-1\.0"):
         growth_rates(P1022, np.array([1.0, -1.0]))

@@ -223,7 +223,7 @@ def test_grid_against_decimal_reference_for_awkward_steps() -> None:
     """Levels equal float(Decimal(start) + i*Decimal(step)) for non-terminating binaries."""
     st = Staircase.from_range(0.07, 9.97, 0.33, 1.0)
     ref = tuple(float(Decimal("0.07") + i * Decimal("0.33")) for i in range(31))
-    assert st.levels == ref[:-1] + (9.97,)
+    assert st.levels == (*ref[:-1], 9.97)
     assert st.levels[-1] == ref[-1]
 
 

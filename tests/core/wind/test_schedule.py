@@ -111,5 +111,5 @@ def test_splice_keeps_the_past_and_takes_the_new_future() -> None:
     assert s.horizon == math.inf and old.with_horizon(90.0).horizon == 90.0
     rolling = old.with_horizon(90.0, final=False)
     assert WindSchedule.from_dict(rolling.to_dict()) == rolling and not rolling.final
-    with pytest.raises(WindSpecError, match="must start at 45.0, starts at 50.0"):
+    with pytest.raises(WindSpecError, match=r"must start at 45\.0, starts at 50\.0"):
         old.splice(new, 45.0)
