@@ -16,7 +16,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from figures_out import print_figures
-from seesaw_ros.cli.simulate import steady_oscillation
+from seesaw_ros.analysis.oscillation import steady_oscillation
 from seesaw_ros.model.parameters import preset
 from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.wind.schedule import WindSchedule

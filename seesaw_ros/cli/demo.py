@@ -16,7 +16,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the demo and print what it found."""
-    from seesaw_ros.cli.simulate import steady_oscillation
+    from seesaw_ros.analysis.oscillation import steady_oscillation
     from seesaw_ros.model.parameters import preset
     from seesaw_ros.model.simulator import Simulator
     from seesaw_ros.theory.summary import format_summary, theory_summary

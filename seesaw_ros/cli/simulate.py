@@ -14,6 +14,7 @@ from seesaw_ros.cli.options import (
     add_model_arguments, finite_float, model_parameters, number, positive_float,
     writable_location,
 )
+from seesaw_ros.analysis.oscillation import steady_oscillation
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.model.integrator import COLUMNS
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
@@ -58,19 +59,6 @@ def wind_schedule(args: argparse.Namespace) -> WindSchedule:
             raise ParameterError(msg) from None
         return WindSchedule((0.0, args.duration), (u0, u1))
     return WindSchedule.constant(2.0 if args.wind is None else args.wind)
-
-
-def steady_oscillation(t: np.ndarray, psi: np.ndarray) -> tuple[float, float]:
-    """(amplitude, angular frequency) over the samples: half peak-to-peak of the interpolated
-    extrema and the mean spacing of the maxima; (0, nan) without a full cycle."""
-    from seesaw_ros.analysis.extrema import ExtremumDetector
-
-    ex = ExtremumDetector().push(t, psi)
-    top, bottom = ex.value[ex.kind > 0], ex.value[ex.kind < 0]
-    if top.size < 2 or bottom.size < 1:
-        return 0.0, math.nan
-    t_max = ex.t[ex.kind > 0]
-    return 0.5 * (top.mean() - bottom.mean()), 2 * math.pi / float(np.diff(t_max).mean())
 
 
 def write_samples(path: str, samples: np.ndarray) -> None:

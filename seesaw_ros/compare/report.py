@@ -19,7 +19,6 @@ from seesaw_ros.compare.compare import (
     THEORIES, RunComparison, Tolerances, Verdict, compare_run, overall_verdict,
 )
 from seesaw_ros.compare.load import RunData, load_run
-from seesaw_ros.compare.plots import write_plots
 from seesaw_ros.errors import BagError
 
 REPORT_FILE = "report.md"
@@ -262,6 +261,9 @@ def compare_bags(paths: Sequence[Path | str], *, out_dir: Path | str,
     comparisons = [compare_run(r, tolerances=tol) for r in runs]
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    # matplotlib only here: importing seesaw_ros.compare does not load it.
+    from seesaw_ros.compare.plots import write_plots
+
     plots = write_plots(comparisons, out)
     report = out / REPORT_FILE
     report.write_text(markdown_report(comparisons, tolerances=tol, plots=plots, out_dir=out),

@@ -39,7 +39,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from seesaw_ros.cli.simulate import steady_oscillation
+from seesaw_ros.analysis.oscillation import steady_oscillation
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.model.parameters import ModelParameters, preset
 from seesaw_ros.model.simulator import Simulator
