@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 # Localhost-only DDS discovery for everything make starts (README, "Network").
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
-.PHONY: demo test bench bags install clean
+.PHONY: demo test bench bags install clean lint test-jazzy
 
 $(STAMP): pyproject.toml setup.py
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -23,6 +23,23 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest tests
 
+# Code-health gates (the dev extra pins both): ruff's rules and plain mypy, as pyproject sets.
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/mypy
+
+# The live-rig tests against the Jazzy (LTS) wheels, in a venv of their own (not part of CI).
+JAZZY_VENV  ?= .venv-jazzy
+JAZZY_STAMP := $(JAZZY_VENV)/.installed
+$(JAZZY_STAMP): pyproject.toml setup.py
+	test -x $(JAZZY_VENV)/bin/python || $(PYTHON) -m venv $(JAZZY_VENV)
+	$(JAZZY_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(JAZZY_VENV)/bin/python -m pip install --quiet -e '.[jazzy,test]'
+	touch $(JAZZY_STAMP)
+
+test-jazzy: $(JAZZY_STAMP)
+	$(JAZZY_VENV)/bin/python -m pytest tests/ros
+
 bench: $(STAMP)
 	$(BIN)/python bench/sim_core.py
 	$(BIN)/python bench/pipeline.py
@@ -35,4 +52,4 @@ bags: $(STAMP)
 	$(BIN)/seesaw-rig bag make-examples --out bags
 
 clean:
-	rm -rf $(VENV) .pytest_cache
+	rm -rf $(VENV) $(JAZZY_VENV) .pytest_cache .ruff_cache .mypy_cache

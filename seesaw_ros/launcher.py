@@ -18,10 +18,10 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Mapping, MutableMapping, Sequence
+from collections.abc import Iterable, Mapping, MutableMapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO
+from typing import IO, cast
 
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.topics import recorded_topics
@@ -215,8 +215,8 @@ class Rig:
         if "recorder" in order and "simulator" in order:
             rec = self.parameters.get("recorder") or {}
             recorded = {t.name for t in recorded_topics(
-                rec.get("topics"), regex=str(rec.get("regex", "")),
-                exclude=rec.get("exclude") or ())}
+                cast("Sequence[str] | None", rec.get("topics")), regex=str(rec.get("regex", "")),
+                exclude=cast("Iterable[str]", rec.get("exclude") or ()))}
             for topic in counts:
                 counts[topic] += topic in recorded
         return counts

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
@@ -42,6 +42,8 @@ JSON_FIELDS: dict[str, dict[str, str]] = {
     "analysis/plateaus": {"type": "string", "u": _NUMBER},
     "recorder/status": {"received": "object"},
 }
+
+_T = TypeVar("_T")
 
 
 def _show(text: str, limit: int = 60) -> str:
@@ -107,7 +109,7 @@ def wind_schedule(text: Any) -> WindSchedule:
     return _payload("wind/schedule", _schedule, _fields("wind/schedule", text))
 
 
-def _payload(topic: str, check: Callable[[dict[str, Any]], Any], data: dict[str, Any]) -> Any:
+def _payload(topic: str, check: Callable[[dict[str, Any]], _T], data: dict[str, Any]) -> _T:
     try:
         return check(data)
     except (SeesawError, ValueError, TypeError) as exc:

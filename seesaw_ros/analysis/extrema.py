@@ -31,7 +31,7 @@ class Extrema(NamedTuple):
         kind: +1 for a maximum, -1 for a minimum.
     """
 
-    index: np.ndarray
+    index: np.ndarray  # type: ignore[assignment]  # shadows tuple.index, as the data's name
     t: np.ndarray
     value: np.ndarray
     kind: np.ndarray

@@ -135,7 +135,7 @@ class OnlineAnalyzer:
             self._close_run(out, self._last_t)
         return out
 
-    def _validate(self, cols: tuple) -> list[np.ndarray]:
+    def _validate(self, cols: tuple[np.ndarray, ...]) -> list[np.ndarray]:
         arrays = []
         for name, c in zip(COLUMNS, cols, strict=True):
             try:

@@ -90,7 +90,7 @@ class PlateauCycles:
     def columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Copies of the t_mid, amplitude and period of the newest ``limit`` cycles."""
         return tuple(np.frombuffer(col, dtype=np.float64)[-self.limit:].copy()
-                     for col in self._cols)  # type: ignore[return-value]
+                     for col in self._cols)
 
 
 def plateau_report(*, u: float, t0: float, t1: float, leg: str,

@@ -14,7 +14,9 @@ from seesaw_ros.errors import BagError
 # zstd's fast level: 2x the speed of the default level 3 on float blocks, ~10 % larger
 ZSTD_LEVEL = 1
 
-Compressor = Callable[[bytes], bytes]
+Compressor = Callable[[bytes | bytearray], bytes]
+_decompress: Callable[[bytes], bytes]
+_errors: tuple[type[Exception], ...]
 
 try:
     if sys.version_info >= (3, 14):
@@ -29,7 +31,7 @@ except ImportError:  # rosbags before 0.11 pulled in zstandard instead of backpo
         return _zstandard.ZstdCompressor(level=ZSTD_LEVEL, write_content_size=True).compress
 
     _decompress = _zstandard.ZstdDecompressor().decompress
-    _errors: tuple[type[Exception], ...] = (_zstandard.ZstdError,)
+    _errors = (_zstandard.ZstdError,)
 else:
 
     def zstd_compressor() -> Compressor:
@@ -37,15 +39,18 @@ else:
         ctx = _zstd.ZstdCompressor(level=ZSTD_LEVEL)
         flush = _zstd.ZstdCompressor.FLUSH_FRAME
 
-        def compress(data: bytes) -> bytes:
+        def compress(data: bytes | bytearray) -> bytes:
             # a reused context is 20x faster than one-shot compress() on small messages
             ctx.set_pledged_input_size(len(data))
-            return ctx.compress(data, mode=flush)
+            return bytes(ctx.compress(data, mode=flush))
 
         return compress
 
     _decompress = _zstd.decompress
     _errors = (_zstd.ZstdError,)
+
+
+_corrupt: tuple[type[Exception], ...] = (*_errors, ValueError)
 
 
 def zstd_decompress(data: bytes | memoryview, *, what: str) -> bytes:
@@ -57,6 +62,6 @@ def zstd_decompress(data: bytes | memoryview, *, what: str) -> bytes:
     """
     try:
         return _decompress(bytes(data))
-    except (*_errors, ValueError) as exc:
+    except _corrupt as exc:
         msg = f"{what}: zstd data is corrupt ({exc})"
         raise BagError(msg) from None

@@ -112,7 +112,7 @@ def last_sample_time(cdr: bytes | bytearray | memoryview) -> float | None:
         pos += -(pos - 4) % 4
         (value,) = struct.unpack_from("<I", buf, pos)
         pos += 4
-        return value
+        return int(value)
 
     try:
         sizes = []
@@ -129,7 +129,7 @@ def last_sample_time(cdr: bytes | bytearray | memoryview) -> float | None:
         (t,) = struct.unpack_from("<d", buf, pos + 8 * (offset + (n - 1) * k))
     except struct.error:
         return None
-    return t
+    return float(t)
 
 
 def _write_csv(out: Path, columns: tuple[str, ...], table: np.ndarray) -> None:
@@ -179,7 +179,8 @@ def export_state(
         else:
             with out.open("wb") as fh:
                 np.savez(
-                    fh, **{c: np.ascontiguousarray(table[:, i]) for i, c in enumerate(columns)}
+                    fh, allow_pickle=False,
+                    **{c: np.ascontiguousarray(table[:, i]) for i, c in enumerate(columns)},
                 )
     except OSError as exc:
         msg = f"{out}: cannot write export: {exc.strerror}"
@@ -259,7 +260,7 @@ def export_topic(
                 dtype = np.int64 if c == "timestamp_ns" else np.float64
                 arrays[c] = np.asarray(values, dtype=dtype)
             with out.open("wb") as fh:
-                np.savez(fh, **arrays)
+                np.savez(fh, allow_pickle=False, **arrays)
     except OSError as exc:
         msg = f"{out}: cannot write export: {exc.strerror}"
         raise BagError(msg) from None

@@ -401,13 +401,13 @@ class _Body:
         return out
 
     def u16(self) -> int:
-        return _U16.unpack(self.take(2))[0]
+        return int(_U16.unpack(self.take(2))[0])
 
     def u32(self) -> int:
-        return _U32.unpack(self.take(4))[0]
+        return int(_U32.unpack(self.take(4))[0])
 
     def u64(self) -> int:
-        return _U64.unpack(self.take(8))[0]
+        return int(_U64.unpack(self.take(8))[0])
 
     def string(self) -> str:
         try:
@@ -452,7 +452,7 @@ def _decompress(compression: str, data: bytes, size: int, where: str) -> bytes:
             msg = f"{where}: lz4 chunk compression needs the lz4 package"
             raise BagError(msg) from None
         try:
-            return lz4.frame.decompress(data)
+            return bytes(lz4.frame.decompress(data))
         except RuntimeError as exc:
             msg = f"{where}: lz4 data is corrupt ({exc})"
             raise BagError(msg) from None

@@ -99,7 +99,8 @@ def normalize_qos(qos: QosInput, *, topic: str) -> tuple[Qos, ...]:
     if all(isinstance(x, Qos) for x in items):
         return tuple(items)
     try:
-        return tuple(parse_qos(qos if isinstance(qos, str) else [dict(x) for x in items]))
+        dicts: list[Any] = [] if isinstance(qos, str) else [dict(x) for x in items]
+        return tuple(parse_qos(qos if isinstance(qos, str) else dicts))
     except (ReaderError, KeyError, TypeError, ValueError) as exc:
         msg = f"offered QoS of topic {topic!r} is not a rosbag2 QoS profile list: {exc!r}"
         raise BagError(msg) from None

@@ -16,7 +16,7 @@ import sqlite3
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from seesaw_ros.bag.codec import zstd_compressor
 from seesaw_ros.bag.mcap_stream import SkippedRange
@@ -101,7 +101,7 @@ class Sqlite3FileWriter:
         self._size = self._db_size()
 
     def _db_size(self) -> int:
-        return int(self._conn.execute("PRAGMA page_count").fetchone()[0]) * self._page_size
+        return int(self._conn.execute("PRAGMA page_count").fetchone()[0]) * int(self._page_size)
 
     @property
     def pending_bytes(self) -> int:
@@ -397,7 +397,7 @@ class Sqlite3Snapshot:
         self._note(f"{self.path}: malformed message row ({tid!r}, {ts!r}); read stopped")
         return False
 
-    def _row(self, rid: int) -> tuple[bool, tuple[int, object, object, object] | None]:
+    def _row(self, rid: int) -> tuple[bool, tuple[int, Any, Any, Any] | None]:
         """(whether it reads, the row) of the first row with id >= `rid` (None: none)."""
         assert self._conn is not None
         try:

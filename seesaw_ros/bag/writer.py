@@ -447,7 +447,7 @@ class BagWriter:
             raise BagError(msg)
         with self._lock:
             self._check_open()
-            if self._handles.get(getattr(handle, "topic", None)) != handle:
+            if self._handles.get(str(getattr(handle, "topic", ""))) != handle:
                 msg = f"{handle!r} was not returned by add_topic of this writer ({self.path})"
                 raise BagError(msg)
             try:

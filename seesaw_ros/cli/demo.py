@@ -16,6 +16,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the demo and print what it found."""
+    import numpy as np
+
     from seesaw_ros.analysis.oscillation import steady_oscillation
     from seesaw_ros.model.parameters import preset
     from seesaw_ros.model.simulator import Simulator
@@ -27,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     summary = theory_summary(p, u_max=12.0, optimum=True)
     print(format_summary(summary))
     print("\n== Core simulation: full model at U = 9 (above U3), 40 000 tau ==")
-    sim = Simulator(p, schedule=WindSchedule.constant(9.0), initial=[0.01, 0, 0, 0])
+    sim = Simulator(p, schedule=WindSchedule.constant(9.0), initial=np.array([0.01, 0, 0, 0]))
     sim.advance(1)
     sim.reset()
     t0 = time.perf_counter()

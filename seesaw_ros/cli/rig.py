@@ -8,6 +8,7 @@ import os
 import sys
 import time
 from collections.abc import Callable
+from typing import Any, cast
 
 from seesaw_ros.cli.options import (
     check_bag_output, finite_float, non_negative_float, number, positive_float, ros_namespace,
@@ -154,7 +155,7 @@ def simulator_parameters(overrides: list[str], *, preset_name: str | None = None
         except (argparse.ArgumentTypeError, ValueError) as exc:
             msg = f"--set {key}:={text}: {exc}"
             raise ParameterError(msg) from None
-    SimulatorOptions(**{k: params[k] for k in ("sample_rate", "max_step", "psi_max")
+    SimulatorOptions(**{k: cast(Any, params[k]) for k in ("sample_rate", "max_step", "psi_max")
                         if k in params})
     # The node's base: the preset, then the params file over it.
     base = preset(str(params.get("preset", "paper")))

@@ -65,7 +65,7 @@ def write_samples(path: str, samples: np.ndarray) -> None:
     """Samples to .csv (header row) or .npz (one array per column)."""
     suffix = Path(path).suffix.lower()
     if suffix == ".npz":
-        np.savez(path, **{c: samples[:, i] for i, c in enumerate(COLUMNS)})
+        np.savez(path, allow_pickle=False, **{c: samples[:, i] for i, c in enumerate(COLUMNS)})
     elif suffix == ".csv":
         np.savetxt(path, samples, delimiter=",", header=",".join(COLUMNS), comments="",
                    fmt="%.17g")
@@ -92,14 +92,15 @@ def run(args: argparse.Namespace) -> int:
         writable_location(args.out, what="--out", probe=True)
     params = model_parameters(args)
     y0 = parse_state(args.initial)
-    sim = Simulator(params, variant=args.variant, schedule=wind_schedule(args), initial=y0,
+    schedule = wind_schedule(args)
+    sim = Simulator(params, variant=args.variant, schedule=schedule, initial=y0,
                     options=SimulatorOptions(sample_rate=args.sample_rate))
     sim.advance(1)  # compiled code is loaded (or built) outside the timed run
     sim.reset()
     start = time.perf_counter()
     chunk = sim.run(args.duration)
     wall = time.perf_counter() - start
-    samples = np.vstack([np.array([[0.0, *y0, sim.schedule.at(0.0)]]), chunk.samples])
+    samples = np.vstack([np.array([[0.0, *y0, schedule.at(0.0)]]), chunk.samples])
     final = samples[samples[:, 0] >= samples[-1, 0] - args.window]
     amp, freq = steady_oscillation(final[:, 0], final[:, 1])
     if args.out:

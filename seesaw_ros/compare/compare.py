@@ -399,7 +399,7 @@ def linear_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boundary
             s += (f" (largest |dU| of the interpolated ones {abs(worst_b.diff_linear):.3g} at "
                   f"U={worst_b.u:.4f} vs {worst_b.linear_u:.4f})")
         parts.append(s)
-    if rows_g:
+    if rows_g and worst_g is not None:
         ok = sum(r.agrees_linear for r in rows_g)
         parts.append(f"{ok} of {len(rows_g)} linear growth rates agree (largest |dsigma| "
                      f"{abs(worst_g.diff_linear):.2g} /tau at U={worst_g.u:g})")
@@ -463,23 +463,23 @@ def asymptotic_verdict(run: RunData, theory: TheoryCurves, rows_b: Sequence[Boun
     if compared:
         checked += len(compared)
         label = "A(U) (3.43)" if has_absorber(run.variant) else "A0(U) (3.44)"
-        bad = [r for r in compared if not r.agrees]
-        none = [r for r in bad if not math.isfinite(r.theory)]
-        off = [r for r in bad if math.isfinite(r.theory)]
+        bad_amp = [r for r in compared if not r.agrees]
+        none = [r for r in bad_amp if not math.isfinite(r.theory)]
+        off = [r for r in bad_amp if math.isfinite(r.theory)]
         if none:
             fails.append(f"the simulation saturates at U={', '.join(f'{r.u:g}' for r in none)} "
                          f"where {label} has no limit cycle")
         if off:
-            w = max(off, key=lambda r: abs(r.rel_diff))
+            wa = max(off, key=lambda r: abs(r.rel_diff))
             fails.append(f"{len(off)} of {len(compared)} saturated amplitudes differ from "
                          f"{label} by more than {100 * tol.amplitude_rel:g} %; worst at "
-                         f"{_where(w.u, w.leg)}: measured {w.amplitude:.4f}, theory "
-                         f"{w.theory:.4f} ({100 * w.rel_diff:+.1f} %)")
-        if not bad:
-            w = max(compared, key=lambda r: abs(r.rel_diff))
+                         f"{_where(wa.u, wa.leg)}: measured {wa.amplitude:.4f}, theory "
+                         f"{wa.theory:.4f} ({100 * wa.rel_diff:+.1f} %)")
+        if not bad_amp:
+            wa = max(compared, key=lambda r: abs(r.rel_diff))
             parts.append(f"{len(compared)} saturated amplitudes within "
                          f"{100 * tol.amplitude_rel:g} % of {label} (largest "
-                         f"{100 * abs(w.rel_diff):.2f} % at U={w.u:g})")
+                         f"{100 * abs(wa.rel_diff):.2f} % at U={wa.u:g})")
     return _checked_verdict("asymptotic", "asymptotic theory", fails, parts, checked,
                             "nothing in the run's range to compare")
 

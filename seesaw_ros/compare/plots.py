@@ -9,16 +9,20 @@ per unit tau, amplitudes are of the scaled psi of (2.19) (psi_bar = (R/d) psi).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
+from functools import partial
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.patches import Rectangle
 
 from seesaw_ros.compare.compare import (
     RunComparison, asymptotic_amplitude, has_absorber, linear_sigma, slow_flow_sigma,
@@ -33,7 +37,7 @@ _LEG_MARKER = {"up": "^", "down": "v", "flat": "o"}
 _U_LABEL = "wind speed U (dimensionless, (2.19); U = 1: critical wind without absorber)"
 
 
-def _colors(n: int) -> list:
+def _colors(n: int) -> list[str]:
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     return [cycle[i % len(cycle)] for i in range(n)]
 
@@ -63,7 +67,8 @@ def _save(fig: Figure, path: Path) -> Path:
     return path
 
 
-def _groups(items) -> dict[tuple[str, bool], tuple[list[float], list[float]]]:
+def _groups(items: Iterable[tuple[str, bool, float, float]],
+            ) -> dict[tuple[str, bool], tuple[list[float], list[float]]]:
     """(leg, flag, x, y) items gathered into one x list and one y list per (leg, flag)."""
     out: dict[tuple[str, bool], tuple[list[float], list[float]]] = {}
     for leg, flag, x, y in items:
@@ -73,7 +78,8 @@ def _groups(items) -> dict[tuple[str, bool], tuple[list[float], list[float]]]:
     return out
 
 
-def _from_root(u: np.ndarray, root: float, f) -> tuple[np.ndarray, np.ndarray]:
+def _from_root(u: np.ndarray, root: float, f: Callable[[np.ndarray], Any],
+               ) -> tuple[np.ndarray, np.ndarray]:
     """f on ``u`` with the point (root, 0) added: a square-root branch starts at 0 there."""
     if not u[0] < root < u[-1]:
         return u, np.asarray(f(u), dtype=float)
@@ -88,7 +94,7 @@ def _leg_handles() -> list[Line2D]:
             for leg, m in _LEG_MARKER.items()]
 
 
-def _finish_with_legs(fig, ax, path: Path) -> Path:
+def _finish_with_legs(fig: Figure, ax: Axes, path: Path) -> Path:
     """Grid, the legend (plus the up/down leg markers) outside on the right, saved PNG."""
     ax.grid(alpha=0.3)
     handles, _ = ax.get_legend_handles_labels()
@@ -112,14 +118,14 @@ def amplitude_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
                     mfc=col if sat else "none", alpha=0.85)
         if has_absorber(run.variant):
             ua, a = _from_root(u, c.theory.critical_u,
-                               lambda x, run=run: asymptotic_amplitude(run.params, run.variant, x))
+                               partial(asymptotic_amplitude, run.params, run.variant))
             ax.plot(ua, a, color=col, lw=1.6, label=f"{run.name}: A(U), slow flow (3.43)")
         # A0 depends on beta1, c1 and c~3 only: one curve per distinct set.
         key = (run.params.beta1, *run.params.cn)
         if key not in drawn_a0:
             who = "" if len(comparisons) == 1 else f" ({run.name} parameters)"
             ua, a0 = _from_root(u, 1.0,
-                                lambda x, run=run: asymptotic.amplitude_no_absorber(run.params, x))
+                                partial(asymptotic.amplitude_no_absorber, run.params))
             ax.plot(ua, a0, color="k", lw=1.2,
                     ls=("--", ":", "-.")[len(drawn_a0) % 3],
                     label=f"A0(U) without absorber (3.44){who}")
@@ -198,7 +204,7 @@ def boundary_plot(comparisons: Sequence[RunComparison], path: Path) -> Path:
     ax.set_title("Stability boundaries: located vs theory")
     ax.grid(axis="x", alpha=0.3)
     handles = [
-        plt.Rectangle((0, 0), 1, 1, color="tab:red", alpha=0.12,
+        Rectangle((0, 0), 1, 1, color="tab:red", alpha=0.12,
                       label="linear theory: trivial state unstable"),
         Line2D([], [], color="k", lw=1.5, label="linear theory boundary"),
         Line2D([], [], ls="", marker="X", ms=9, color="tab:purple",

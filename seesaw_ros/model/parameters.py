@@ -138,7 +138,7 @@ class ModelParameters:
 
 
 def _check_ranges(p: ModelParameters) -> None:
-    def bad(name: str, value: float, allowed: str) -> None:
+    def bad(name: str, value: object, allowed: str) -> None:
         msg = f"parameter {name!r} = {value!r} is out of range (allowed: {allowed})"
         raise ParameterError(msg)
 
@@ -209,6 +209,7 @@ PRESETS: dict[str, ModelParameters] = {
     # Figure 3(b): the re-stabilizing optimum damping case of section 3.1.
     "paper-q1022": ModelParameters(q=1.022),
 }
+# What the paper leaves open (eta2, eta4-eta7): docs/model.md, "Parameters".
 PRESETS_DOC = {
     "paper": "paper section 3 values at Q = 1 (Figure 5); eta2 = eta4 = eta5 = eta6 = 0 "
              "(not given by the paper), eta7 = eta1/eta3",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -64,7 +64,7 @@ class Chunk(NamedTuple):
         return self.samples[:, COLUMNS.index(name)]
 
 
-def parse_state(text: str | dict | None) -> np.ndarray:
+def parse_state(text: str | dict[str, Any] | None) -> np.ndarray:
     """Initial state from ``'psi=0.5,dpsi=0,w=0,dw=0'`` or a mapping; omitted parts are 0."""
     y = np.zeros(4)
     if not text:
@@ -118,7 +118,8 @@ class Simulator:
         self._variant = variant_code(variant)
         self.variant = variant
         self.params = params
-        self._initial = parse_state(None) if initial is None else np.array(initial, float)
+        self._initial: np.ndarray = (parse_state(None) if initial is None
+                                     else np.array(initial, float))
         self._schedule: WindSchedule | None = None
         self.reset(self._initial)
         if schedule is not None:
@@ -157,7 +158,7 @@ class Simulator:
                      default=0.0)
         size = math.ceil(window * rate) + 1 if window else 0
         if size != self._hist.shape[0]:
-            self._hist = np.full((size, 2), np.nan)
+            self._hist: np.ndarray = np.full((size, 2), np.nan)
             self._hist_n = 0
 
     @property
@@ -185,7 +186,7 @@ class Simulator:
     @property
     def state(self) -> np.ndarray:
         """Copy of (psi, psi', w, w')."""
-        return self._y.copy()
+        return np.array(self._y)
 
     @property
     def time(self) -> float:

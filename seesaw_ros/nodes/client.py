@@ -260,12 +260,15 @@ class RigClient:
         if not self.spin_until(lambda: (self.sim_status or {}).get("state") == "idle", timeout):
             msg = f"the simulator did not go idle within {timeout:g} s: {self.sim_status}"
             raise RigClientError(msg)
-        first = self.sim_status["sent"]["simulator/status"]
-        if not self.spin_until(
-                lambda: self.sim_status["sent"]["simulator/status"] >= first + 2, 10.0):
+        first = self._sent_status()
+        if not self.spin_until(lambda: self._sent_status() >= first + 2, 10.0):
             msg = "the simulator sent no status after going idle"
             raise RigClientError(msg)
-        return dict(self.sim_status)
+        return dict(self.sim_status or {})
+
+    def _sent_status(self) -> int:
+        """How many status messages the simulator says it has sent (its last status)."""
+        return int((self.sim_status or {})["sent"]["simulator/status"])
 
     def node_names(self) -> list[tuple[str, str]]:
         """(namespace, name) of every node in the graph."""

@@ -209,7 +209,7 @@ def use_sim_time(node: Node, inputs: Inputs,
         if on_clock is not None:
             on_clock(t)
 
-    source.clock_callback = checked
+    source.clock_callback = checked  # type: ignore[method-assign]  # the wrap above
     if source._clock_sub is not None:  # made with the unchecked callback
         node.destroy_subscription(source._clock_sub)
         source._clock_sub = None

@@ -21,9 +21,9 @@ def declare_model_parameters(node: Node) -> ModelParameters:
     overrides one value on top. Raises :class:`~seesaw_ros.errors.ParameterError` on a bad
     value, naming it.
     """
-    name = node.declare_parameter("preset", "paper",
+    name: str = node.declare_parameter("preset", "paper",
                                   ParameterDescriptor(description="model preset")).value
-    path = node.declare_parameter(
+    path: str = node.declare_parameter(
         "params_file", "", ParameterDescriptor(description="YAML/JSON model parameter file")
     ).value
     base = preset(name)

@@ -19,6 +19,7 @@ from __future__ import annotations
 import sys
 import time
 from collections.abc import Iterator
+from typing import Any
 
 import rclpy
 from rclpy.clock import Clock as RosClock
@@ -69,12 +70,13 @@ class ReplayNode(Node):
         self.bag: Bag | None = None
         path = str(self.declare_parameter("bag", "").value)
         self.rate = float(self.declare_parameter("rate", 1.0).value)
-        wanted = list(self.declare_parameter("topics", Parameter.Type.STRING_ARRAY).value or ())
+        wanted: list[str] = list(
+            self.declare_parameter("topics", Parameter.Type.STRING_ARRAY).value or ())
         remaps = parse_remaps(list(
             self.declare_parameter("remap", Parameter.Type.STRING_ARRAY).value or ()))
         offset = float(self.declare_parameter("start_offset", 0.0).value)
         self.loop = bool(self.declare_parameter("loop", False).value)
-        self.wait_for = list(self.declare_parameter(
+        self.wait_for: list[str] = list(self.declare_parameter(
             "wait_for_subscribers", Parameter.Type.STRING_ARRAY).value or ())
         self.min_subscribers = int(self.declare_parameter("min_subscribers", 1).value)
         progress = float(self.declare_parameter("progress", 0.0).value)
@@ -93,7 +95,7 @@ class ReplayNode(Node):
         self.bag = open_bag(path)
         namespace = self.bag.custom_metadata.get("seesaw/namespace", "/")
         specs = {t.name: t.qos for t in TOPICS}
-        self.pubs = {}
+        self.pubs: dict[str, Any] = {}
         self.names: dict[str, str] = {}
         for name, info in self.bag.topics.items():
             rel = relative_name(name, namespace)

@@ -47,9 +47,10 @@ class SimulatorNode(Node):
     def __init__(self) -> None:
         super().__init__("seesaw_simulator")
         self.params = declare_model_parameters(self)
-        variant = self.declare_parameter("variant", "full").value
-        opts = {k: self.declare_parameter(k, float(getattr(SimulatorOptions(), k))).value
-                for k in _NUMERIC}
+        variant: str = self.declare_parameter("variant", "full").value
+        opts: dict[str, float] = {
+            k: self.declare_parameter(k, float(getattr(SimulatorOptions(), k))).value
+            for k in _NUMERIC}
         self.batch = int(self.declare_parameter("batch_size", 8192).value)
         self.rtf = float(self.declare_parameter("real_time_factor", 0.0).value)
         self.js_period = 1.0 / float(self.declare_parameter("joint_state_rate", 30.0).value)
@@ -320,11 +321,11 @@ class SimulatorNode(Node):
         self.sent["/diagnostics"] += 1
         st["sent"] = dict(self.sent)
         self.pub_status.publish(json_message(st))
-        state = state[0]
-        level = {"diverged": ERROR_LEVEL, "waiting": WARN_LEVEL}.get(state, OK_LEVEL)
+        run_state = state[0]
+        level = {"diverged": ERROR_LEVEL, "waiting": WARN_LEVEL}.get(run_state, OK_LEVEL)
         text = {"diverged": f"diverged at tau = {self.sim.time:g}; call simulator/reset",
-                "waiting": f"waiting for {st['waiting_for']}"}.get(state, state)
-        values = {"state": state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",
+                "waiting": f"waiting for {st['waiting_for']}"}.get(run_state, run_state)
+        values = {"state": run_state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",
                   "variant": self.sim.variant,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}

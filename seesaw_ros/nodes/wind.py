@@ -53,7 +53,7 @@ class WindNode(Node):
         self.inputs = Inputs(self)
         # The node clock, and _advance_clock, follow each valid /clock message.
         use_sim_time(self, self.inputs, lambda t: self._advance_clock(t))
-        startup = self.declare_parameter("experiment", "").value
+        startup: str = self.declare_parameter("experiment", "").value
         self.lookahead_wall = float(self.declare_parameter("lookahead_wall", 0.5).value)
         self.lookahead_min = float(self.declare_parameter("lookahead_min", 2.0).value)
         # The only directory csv paths of commands may name files in (default: the cwd).
@@ -161,6 +161,7 @@ class WindNode(Node):
         self._progress()
 
     def _publish_schedule(self) -> None:
+        assert self.schedule is not None  # every caller has set one
         # Look about lookahead_wall seconds of the simulator's own speed ahead: a fast run
         # seldom waits for schedule, and a paced one takes a new command within that time.
         wall = time.monotonic()

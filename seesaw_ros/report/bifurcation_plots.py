@@ -60,8 +60,8 @@ def draw_branches(ax: Axes, branches: BranchSet, *, params: ModelParameters | No
                             linestyle="-" if stable else "--", lw=1.2,
                             label=None if i else f"trivial, {'stable' if stable else 'unstable'}")
         seen: set[str] = set()
-        for b in branches.branches:
-            for stable, us, amps in stability_runs(b):
+        for branch in branches.branches:
+            for stable, us, amps in stability_runs(branch):
                 name = None
                 if label is not None:
                     name = f"{label}, {'stable' if stable else 'unstable'}"
@@ -70,8 +70,8 @@ def draw_branches(ax: Axes, branches: BranchSet, *, params: ModelParameters | No
                 ax.plot(us, amps, color=color, linestyle="-" if stable else "--", label=name)
         if markers:
             done: set[str] = set()
-            for b in branches.branches:
-                for s in b.special:
+            for branch in branches.branches:
+                for s in branch.special:
                     m, text = MARKERS[s.type]
                     ax.plot([s.u], [s.amplitude], linestyle="none", marker=m, ms=6,
                             mfc="white", mec="black", zorder=5,

@@ -99,7 +99,7 @@ def _draw_scan(ax: Any, name: str, scan: dict[str, Any]) -> None:
     n = len(scan["values"])
     for k, row in enumerate(scan["values"]):
         color = sequential(k, n)
-        label = f"{name} = {row['value']:.4g}"
+        label: str | None = f"{name} = {row['value']:.4g}"
         for b in row["branches"]:
             pts = b["points"]
             us = np.array([p["u"] for p in pts])

@@ -800,7 +800,8 @@ def stability_map(p: ModelParameters, *, q_range: tuple[float, float] = (0.98, 1
     qs = map_q_grid(hopf, int(n_q))
     us = np.linspace(u_lo, u_hi, int(n_u))
     folds: list[list[tuple[float, float]]] = []
-    regions, safe, firsts, failures = [], [], [], []
+    regions, firsts, failures = [], [], []
+    safe: list[float | None] = []
     for q in qs:
         pq = _tuned(p, q)
         trivial_stable = ~trivial_unstable(p, np.array([q]), us, variant=variant)[0]

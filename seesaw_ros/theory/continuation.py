@@ -21,6 +21,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -216,7 +217,7 @@ class _Tracer:
         rhs = np.zeros(self.n + 1)
         rhs[-1] = 1.0
         t = np.linalg.solve(a, rhs)
-        return t / np.linalg.norm(t)
+        return np.asarray(t / np.linalg.norm(t))
 
     def correct(self, base: np.ndarray, direction: np.ndarray, ds: float,
                 max_iter: int = 10) -> tuple[_Point, int] | None:
@@ -293,7 +294,8 @@ class _Continuation:
         self.first_step = first_step
         self.max_points = max_points
 
-    def _locate(self, prev: _Point, ds: float, g) -> tuple[_Point, float] | None:
+    def _locate(self, prev: _Point, ds: float, g: Callable[[_Point], float],
+                ) -> tuple[_Point, float] | None:
         """The point on the arc from ``prev`` (0 < s <= ds) where g(point) = 0, and its s."""
         cache: dict[float, _Point] = {}
 
@@ -381,6 +383,7 @@ class _Continuation:
                     break
             if not ok:
                 break
+            assert r is not None  # ok says so
             new, iters = r
             if new.x[0] <= 0.0:
                 landing = self._landing(cur)
@@ -397,7 +400,11 @@ class _Continuation:
                 break
             if not lo <= new.orbit.u <= hi:
                 edge = hi if new.orbit.u > hi else lo
-                located = self._locate(cur, ds, lambda q, e=edge: q.orbit.u - e)
+
+                def past_edge(q: _Point, e: float = edge) -> float:
+                    return q.orbit.u - e
+
+                located = self._locate(cur, ds, past_edge)
                 if located is not None:
                     special += self._special_between(cur, located[0], located[1],
                                                      len(points) - 1)

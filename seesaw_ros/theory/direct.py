@@ -26,7 +26,7 @@ class SettledAmplitude(NamedTuple):
     amplitude: float
     previous: float
     status: str
-    state: tuple[float, float, float, float] = (math.nan,) * 4
+    state: tuple[float, ...] = (math.nan,) * 4
 
     @property
     def drift(self) -> float:
@@ -39,7 +39,7 @@ def _refined(psi: np.ndarray, idx: np.ndarray) -> np.ndarray:
     den = a - 2.0 * b + c
     with np.errstate(divide="ignore", invalid="ignore"):
         corr = np.where(den != 0.0, 0.125 * (a - c) ** 2 / den, 0.0)
-    return b - corr
+    return np.asarray(b - corr)
 
 
 def window_amplitude(psi: np.ndarray) -> float:

@@ -24,6 +24,7 @@ left half-plane.
 from __future__ import annotations
 
 import math
+from typing import Any, cast
 
 import numpy as np
 from scipy.optimize import brentq
@@ -38,14 +39,15 @@ from seesaw_ros.theory.linear import (
 )
 
 
-def _d(p: ModelParameters, s):
+def _d(p: ModelParameters, s: Any) -> Any:
+    """D of (3.27) at s = Omega^2 (a float or an array)."""
     return (p.q**2 - s) ** 2 + p.beta2**2 * s
 
 
 def wind_speed(p: ModelParameters, omega: float | np.ndarray) -> float | np.ndarray:
     """Wind U of (3.27) at which the linearization has a periodic solution of frequency omega."""
     s = np.asarray(omega, dtype=float) ** 2
-    return 1.0 + p.beta2 * p.eta3 * s**2 / (p.beta1 * _d(p, s))
+    return cast("float | np.ndarray", 1.0 + p.beta2 * p.eta3 * s**2 / (p.beta1 * _d(p, s)))
 
 
 def frequency_residual(p: ModelParameters, omega: float | np.ndarray) -> float | np.ndarray:
@@ -53,16 +55,16 @@ def frequency_residual(p: ModelParameters, omega: float | np.ndarray) -> float |
     s = np.asarray(omega, dtype=float) ** 2
     d = _d(p, s)
     u = 1.0 + p.beta2 * p.eta3 * s**2 / (p.beta1 * d)
-    return ((1.0 - s) - p.eps * p.beta1**2 * u**2 / p.c1) * d \
-        - p.eps * p.eta3 * s**2 * (p.q**2 - s)
+    return cast("float | np.ndarray", ((1.0 - s) - p.eps * p.beta1**2 * u**2 / p.c1) * d
+                - p.eps * p.eta3 * s**2 * (p.q**2 - s))
 
 
 def _cleared(p: ModelParameters, s: float) -> float:
     """(3.28) times D: finite for every s, a quintic in s."""
     d = _d(p, s)
     kappa = p.beta2 * p.eta3 / p.beta1
-    return (1.0 - s) * d * d - p.eps * p.beta1**2 / p.c1 * (d + kappa * s * s) ** 2 \
-        - p.eps * p.eta3 * s * s * (p.q**2 - s) * d
+    return float((1.0 - s) * d * d - p.eps * p.beta1**2 / p.c1 * (d + kappa * s * s) ** 2
+                 - p.eps * p.eta3 * s * s * (p.q**2 - s) * d)
 
 
 def cleared_coefficients(p: ModelParameters) -> np.ndarray:

@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
@@ -45,8 +46,9 @@ class LinearMode(NamedTuple):
     Both are per unit nondimensional time tau; arrays when computed over an array of U.
     """
 
-    sigma: float
-    omega: float
+    # float for one U, an array shaped like U for an array (growth_rates)
+    sigma: Any
+    omega: Any
 
 
 class Boundary(NamedTuple):
@@ -140,7 +142,7 @@ def state_matrix(p: ModelParameters, u: float, *, variant: str = "full") -> np.n
     Returns:
         A (4, 4) array, or (2, 2) for y = (psi, psi') with ``variant="no_absorber"``.
     """
-    return _state_matrices(p, _winds(u)[:1], variant)[0]
+    return np.asarray(_state_matrices(p, _winds(u)[:1], variant)[0])
 
 
 def growth_rates(p: ModelParameters, u: float | np.ndarray, *, variant: str = "full"
@@ -199,11 +201,12 @@ def hurwitz_coefficients(p: ModelParameters, *, variant: str = "full") -> np.nda
     return d
 
 
-def _sigma(p: ModelParameters, variant: str):
+def _sigma(p: ModelParameters, variant: str) -> Callable[[float], float]:
     return lambda u: growth_rate(p, u, variant=variant).sigma
 
 
-def _scan_brackets(f, u: np.ndarray, s: np.ndarray) -> list[tuple[float, float]]:
+def _scan_brackets(f: Callable[[float], float], u: np.ndarray, s: np.ndarray,
+                   ) -> list[tuple[float, float]]:
     """Brackets [a, b] with f(a), f(b) of opposite sign, one per root of f on the grid.
 
     A sign change between neighbours gives one bracket. A pair of roots closer than the
@@ -299,7 +302,7 @@ def stability_intervals(p: ModelParameters, *, u_max: float, u_lo: float = 1e-3,
     last_unstable = not unstable_now
     if last_unstable:
         bound = instability_bound(p, variant=variant)
-        beyond = ()
+        beyond: tuple[Boundary, ...] = ()
         if bound > u_max:
             n_more = max(3, math.ceil(n_scan * (bound - u_max) / (u_max - u_lo)))
             beyond = stability_boundaries(p, u_max=bound, u_lo=u_max, n_scan=n_more,

@@ -85,7 +85,7 @@ def first_instability(p: ModelParameters, *, u_max: float = math.inf,
     half = min(1e-6 * max(1.0, root), 0.5 * gap)
 
     def sigma(u: float) -> float:
-        return growth_rate(p, u, variant=variant).sigma
+        return float(growth_rate(p, u, variant=variant).sigma)
 
     a, b = root - half, root + half
     if sigma(a) < 0.0 <= sigma(b):

@@ -30,6 +30,7 @@ taking the eigenvalues of the Poincare map of the section psi' = 0, whose Jacobi
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -223,7 +224,7 @@ class Orbit:
 
     u: float
     period: float
-    state0: tuple[float, float, float, float]
+    state0: tuple[float, ...]
     amplitude: float
     amplitude_w: float
     multipliers: tuple[complex, ...]
@@ -249,7 +250,7 @@ def make_orbit(model: Model, x0: np.ndarray, period: float, u: float, shot: Shot
 
 
 def periodic_orbit(params: ModelParameters, u: float, *, variant: str = "full",
-                   state0: np.ndarray | list[float], period: float = 2.0 * math.pi,
+                   state0: np.ndarray | Sequence[float], period: float = 2.0 * math.pi,
                    tol: float = 1e-11, max_iter: int = 30, n_steps: int = N_STEPS) -> Orbit:
     """The periodic orbit at fixed wind ``u`` by Newton's method from a guess.
 
@@ -303,7 +304,7 @@ def _rhs_columns(code, y, u, p, cn):  # pragma: no cover - compiled
 
 
 def collocation_orbit(params: ModelParameters, u: float, *, variant: str = "full",
-                      state0: np.ndarray | list[float], period: float = 2.0 * math.pi,
+                      state0: np.ndarray | Sequence[float], period: float = 2.0 * math.pi,
                       tol: float = 1e-8, nodes: int = 64) -> Orbit:
     """The same orbit by collocation (``scipy.integrate.solve_bvp``), the independent route.
 

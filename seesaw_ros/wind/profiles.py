@@ -695,7 +695,7 @@ class CsvProfile:
         except _FieldError as exc:
             if exc.row is None:
                 raise
-            msg = f"{where} line {lines[exc.row]}: {exc.key.split('.')[-1]} {exc.problem}"
+            msg = f"{where} line {lines[exc.row]}: {(exc.key or '').split('.')[-1]} {exc.problem}"
             raise WindSpecError(msg) from None
 
     @staticmethod
@@ -848,7 +848,7 @@ def _build(kind: str, a: dict[str, Any], where: str, base_dir: str | Path | None
                    "(give either levels or u_start, u_stop and step)")
             raise WindSpecError(msg)
         if "levels" in a:
-            return Staircase(_sequence(kind, "levels", a["levels"]), a["dwell"], **opts)
+            return Staircase(tuple(_sequence(kind, "levels", a["levels"])), a["dwell"], **opts)
         missing = [k for k in _RANGE_KEYS if k not in a]
         if missing:
             msg = (f"{_path(where, missing[0])} is required for a 'staircase' profile "

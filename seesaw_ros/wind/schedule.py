@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -139,7 +140,7 @@ class WindSchedule:
         out = u0 + frac * (u1 - u0)
         return float(out) if np.ndim(out) == 0 else out
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready form; :meth:`from_dict` inverts it."""
         return {
             "times": list(self.times),
@@ -154,7 +155,7 @@ class WindSchedule:
         }
 
     @classmethod
-    def from_dict(cls, d: dict) -> WindSchedule:
+    def from_dict(cls, d: dict[str, Any]) -> WindSchedule:
         """Inverse of :meth:`to_dict`."""
         try:
             horizon = d.get("horizon")
@@ -162,7 +163,8 @@ class WindSchedule:
                 tuple(d["times"]), tuple(d["values"]),
                 kicks=tuple(Kick(float(t), float(v)) for t, v in d.get("kicks", ())),
                 plateaus=tuple(_plateau(*row) for row in d.get("plateaus", ())),
-                states=tuple(StateSet(float(row[0]), tuple(float(x) for x in row[1:5]))
+                states=tuple(StateSet(float(row[0]), (float(row[1]), float(row[2]),
+                                                       float(row[3]), float(row[4])))
                              for row in d.get("states", ())),
                 horizon=math.inf if horizon is None else float(horizon),
                 final=bool(d.get("final", True)),
@@ -218,7 +220,7 @@ class WindSchedule:
                             horizon=horizon, final=final, states=self.states)
 
 
-def _plateau(t0: float, t1: float | None, u: float, leg: str, settle: dict | None = None
+def _plateau(t0: float, t1: float | None, u: float, leg: str, settle: dict[str, Any] | None = None
              ) -> Plateau:
     rule = None if settle is None else settle_from_dict(settle, where="plateau settle")
     return Plateau(float(t0), math.inf if t1 is None else float(t1), float(u), str(leg), rule)
