@@ -58,6 +58,17 @@ setup(
             "ros-diagnostic-msgs",
             "ros-std-srvs",
         ],
+        # The same interfaces as the Jazzy (LTS) wheels, for `make test-jazzy`; install instead
+        # of `ros`, in a venv of its own.
+        "jazzy": [
+            "ros-jazzy-rclpy",
+            "ros-jazzy-rmw-fastrtps-cpp",
+            "ros-jazzy-std-msgs",
+            "ros-jazzy-sensor-msgs",
+            "ros-jazzy-rosgraph-msgs",
+            "ros-jazzy-diagnostic-msgs",
+            "ros-jazzy-std-srvs",
+        ],
         "test": [
             "pytest>=7",
             "mcap>=1.1",

@@ -1,8 +1,11 @@
 """Message definitions and (de)serialization of the rig's standard messages.
 
-The rig runs Kilted-era rclpy; rosbags' Kilted store carries the same std_msgs,
-sensor_msgs, rosgraph_msgs and diagnostic_msgs definitions, with the same
-RIHS01 type hashes as the installed ``share/<pkg>/msg/<Type>.json`` files.
+rosbags' Kilted store carries the same std_msgs, sensor_msgs, rosgraph_msgs,
+diagnostic_msgs, geometry_msgs and builtin_interfaces definitions, with the same RIHS01
+type hashes, as its Jazzy store and the installed ``share/<pkg>/msg/<Type>.json`` files
+of either distribution, so one store serves both. A bag records the distribution that
+recorded it (the recorder detects it, :func:`seesaw_ros.distro.running_distro`);
+:data:`ROS_DISTRO` is only the default of a writer that is not told.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from rosbags.typesys.store import Typestore
 
 from seesaw_ros.errors import BagError
 
+#: The store's distribution; what a BagWriter records when its caller gives none.
 ROS_DISTRO = "kilted"
 STORE = Stores.ROS2_KILTED
 

@@ -34,6 +34,7 @@ from std_msgs.msg import String
 from seesaw_ros import __version__
 from seesaw_ros.bag import BagWriter, TopicHandle
 from seesaw_ros.bag.export import last_sample_time
+from seesaw_ros.distro import running_distro
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.nodes.common import (
     OK_LEVEL, Inputs, diagnostic, json_message, qos, run_node, topic_qos, use_sim_time,
@@ -136,9 +137,11 @@ class RecorderNode(Node):
         storage = str(self.declare_parameter("storage", "mcap").value)
         version = int(self.declare_parameter("version", 9).value)
         compression = str(self.declare_parameter("compression", "").value)
-        names = list(self.declare_parameter("topics", Parameter.Type.STRING_ARRAY).value or ())
+        names: list[str] = list(
+            self.declare_parameter("topics", Parameter.Type.STRING_ARRAY).value or ())
         regex = str(self.declare_parameter("regex", "").value)
-        exclude = set(self.declare_parameter("exclude", Parameter.Type.STRING_ARRAY).value or ())
+        exclude: set[str] = set(
+            self.declare_parameter("exclude", Parameter.Type.STRING_ARRAY).value or ())
         split_bytes = int(self.declare_parameter("split_max_bytes", 0).value)
         split_tau = float(self.declare_parameter("split_max_duration", 0.0).value)
         overwrite = bool(self.declare_parameter("overwrite", False).value)
@@ -157,6 +160,7 @@ class RecorderNode(Node):
             output, storage=storage, version=version, compression=compression or None,
             split_max_bytes=split_bytes or None,
             split_max_duration_ns=int(round(split_tau * 1e9)) or None, overwrite=overwrite,
+            ros_distro=running_distro(),
             custom_metadata={"seesaw/namespace": self.namespace,
                              "seesaw/recorder_version": __version__,
                              **({"seesaw/command": command} if command else {})})

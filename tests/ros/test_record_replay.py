@@ -6,8 +6,10 @@ import json
 
 import numpy as np
 import pytest
+import yaml
 
 from seesaw_ros.cli import main as cli_main
+from seesaw_ros.distro import running_distro
 
 from .rig import STAIRCASE, run_experiment, running_rig
 
@@ -81,8 +83,12 @@ def test_replay_gives_the_same_analysis(live, tmp_path):
 
 
 def test_bag_cli_info_export_and_errors(live, tmp_path, capsys):
-    """bag info lists the state topic; export writes every sample; a missing bag is exit 2."""
+    """bag info lists the state topic; export writes every sample; a missing bag is exit 2.
+
+    The bag records the distribution the recorder runs on."""
     _, bag, _status, _, _ = live
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text(encoding="utf-8"))
+    assert meta["rosbag2_bagfile_information"]["ros_distro"] == running_distro() != ""
     assert cli_main(["bag", "info", str(bag)]) == 0
     assert "state" in capsys.readouterr().out
     out = tmp_path / "state.npz"
