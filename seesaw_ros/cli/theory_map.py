@@ -1,7 +1,8 @@
 """``seesaw-rig theory`` options of the two-parameter picture.
 
 ``--map`` (the (Q, U) stability map), ``--eta-scan`` (sensitivity to the couplings the
-paper does not give), and the safe-wind, robust and cliff parts of ``--optimum``.
+paper does not give: docs/model.md, "Parameters"), and the safe-wind, robust and cliff
+parts of ``--optimum``.
 """
 
 from __future__ import annotations

@@ -2,7 +2,8 @@
 
 All four variants come from one function, :func:`accelerations`:
 
-- ``full``: (2.19)-(2.20) as printed (the garbled (2.17)-(2.18) are not used);
+- ``full``: (2.19)-(2.20) as printed (the garbled (2.17)-(2.18) are not used: docs/model.md,
+  erratum 1);
 - ``reduced``: (3.29)-(3.30), the w-equation without its nonlinear right-hand side;
 - ``linear``: (3.21)-(3.22), the linear terms only;
 - ``no_absorber``: eta1 = eta2 = eta3 = eta4 = 0 and no absorber: w = w' = 0 for ever,
@@ -12,10 +13,10 @@ The aerodynamic load is eps mu^2 C_N(alpha) with alpha = psi - psi'/mu and
 mu = -beta1 U / c1, for any odd polynomial C_N (coefficients ``cn``). For the cubic
 C_N this expands to exactly the bracket of (2.19).
 
-Low-wind rule: mu^2 C_N(alpha) contains (c1/(beta1 U)) psi'^3, singular as U -> 0, and
-quasi-steady theory is invalid at very low wind. For U < ``u_min`` the aerodynamic load
-is therefore zero (wind off): only structural damping, stiffness and the absorber act.
-Nothing is extrapolated below the floor.
+Low-wind rule (docs/model.md, erratum 3): mu^2 C_N(alpha) contains (c1/(beta1 U)) psi'^3,
+singular as U -> 0, and quasi-steady theory is invalid at very low wind. For U < ``u_min``
+the aerodynamic load is therefore zero (wind off): only structural damping, stiffness and the
+absorber act. Nothing is extrapolated below the floor.
 
 Both equations contain psi'' and w''; they are linear in the accelerations, so each
 evaluation solves the 2x2 system ``M(w) [psi'', w'']^T = r``.
