@@ -6,12 +6,12 @@ STAMP  := $(VENV)/.installed
 # Localhost-only DDS discovery for everything make starts (README, "Network").
 export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
 
-.PHONY: demo test bench bags install clean schema
+.PHONY: demo test bench bags install clean schema lint test-jazzy
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml setup.py
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[ros,test,bench]'
+	$(BIN)/python -m pip install --quiet -e '.[ros,test,bench,colcon,dev]'
 	$(BIN)/python -c "import seesaw_ros.model.integrator, seesaw_ros.model.simulator as s; s.Simulator(s.ModelParameters(), schedule=__import__('seesaw_ros.wind.schedule', fromlist=['x']).WindSchedule.constant(1.0)).advance(1)"
 	touch $(STAMP)
 
@@ -26,6 +26,23 @@ test: $(STAMP)
 # The wind command's JSON Schema and key tables in msgs_docs, from the key declarations.
 schema: $(STAMP)
 	$(BIN)/python -m seesaw_ros.wind.schema --write
+
+# Code-health gates (the dev extra pins both): ruff's rules and plain mypy, as pyproject sets.
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/mypy
+
+# The live-rig tests against the Jazzy (LTS) wheels, in a venv of their own (not part of CI).
+JAZZY_VENV  ?= .venv-jazzy
+JAZZY_STAMP := $(JAZZY_VENV)/.installed
+$(JAZZY_STAMP): pyproject.toml setup.py
+	test -x $(JAZZY_VENV)/bin/python || $(PYTHON) -m venv $(JAZZY_VENV)
+	$(JAZZY_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(JAZZY_VENV)/bin/python -m pip install --quiet -e '.[jazzy,test]'
+	touch $(JAZZY_STAMP)
+
+test-jazzy: $(JAZZY_STAMP)
+	$(JAZZY_VENV)/bin/python -m pytest tests/ros
 
 bench: $(STAMP)
 	$(BIN)/python bench/sim_core.py
@@ -42,4 +59,4 @@ bags: $(STAMP)
 	$(BIN)/seesaw-rig bag make-examples --out bags
 
 clean:
-	rm -rf $(VENV) .pytest_cache
+	rm -rf $(VENV) $(JAZZY_VENV) .pytest_cache .ruff_cache .mypy_cache

@@ -23,8 +23,8 @@ from pathlib import Path
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_DOMAIN_ID", str(random.SystemRandom().randint(102, 200)))
 
-from seesaw_ros.bag import open_bag  # noqa: E402
-from seesaw_ros.testing.netns import Lab, lab_unavailable  # noqa: E402
+from seesaw_ros.bag import open_bag
+from seesaw_ros.testing.netns import Lab, lab_unavailable
 
 SPEC = """\
 description: the paper's sweep, for the split-rig benchmark

@@ -173,7 +173,7 @@ def main() -> None:
 
     ns: dict = {}
     t0 = time.perf_counter()
-    exec(compile(PROTOTYPE, "prototype", "exec", dont_inherit=True), ns)  # noqa: S102 - our own text
+    exec(compile(PROTOTYPE, "prototype", "exec", dont_inherit=True), ns)
     build = time.perf_counter() - t0
     model = ns["Command"]
 

@@ -63,7 +63,7 @@ class Progress:
         self.count += 1
         self._last = what
         now = time.monotonic()
-        if self.total is not None and self.count >= self.total or now - self._drawn >= MIN_INTERVAL:
+        if (self.total is not None and self.count >= self.total) or now - self._drawn >= MIN_INTERVAL:
             self._draw(what, now)
 
     def _draw(self, what: str, now: float) -> None:

@@ -119,7 +119,7 @@ def sample_time(cdr: bytes | bytearray | memoryview, *, last: bool) -> float | N
         pos += -(pos - 4) % 4
         (value,) = struct.unpack_from("<I", buf, pos)
         pos += 4
-        return value
+        return int(value)
 
     try:
         sizes = []
@@ -190,7 +190,8 @@ def export_state(
         else:
             with out.open("wb") as fh:
                 np.savez(
-                    fh, **{c: np.ascontiguousarray(table[:, i]) for i, c in enumerate(columns)}
+                    fh, allow_pickle=False,
+                    **{c: np.ascontiguousarray(table[:, i]) for i, c in enumerate(columns)},
                 )
     except BrokenPipeError:
         raise  # a closed pipe (--out /dev/stdout | head): the CLI ends quietly
@@ -201,7 +202,7 @@ def export_state(
 
 
 def flatten(value: Any, prefix: str = "") -> dict[str, Any]:
-    """Leaf values of a decoded message keyed by dotted path (``position.0``, ``header.stamp.sec``)."""
+    """Leaf values of a decoded message by dotted path (``position.0``, ``header.stamp.sec``)."""
     out: dict[str, Any] = {}
 
     def walk(item: Any, name: str) -> None:

@@ -14,6 +14,7 @@ from seesaw_ros.cli.options import (
     add_model_arguments, finite_float, model_parameters, number, positive_float,
     writable_location,
 )
+from seesaw_ros.analysis.oscillation import steady_oscillation
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.model.integrator import COLUMNS
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
@@ -60,24 +61,11 @@ def wind_schedule(args: argparse.Namespace) -> WindSchedule:
     return WindSchedule.constant(2.0 if args.wind is None else args.wind)
 
 
-def steady_oscillation(t: np.ndarray, psi: np.ndarray) -> tuple[float, float]:
-    """(amplitude, angular frequency) over the samples: half peak-to-peak of the interpolated
-    extrema and the mean spacing of the maxima; (0, nan) without a full cycle."""
-    from seesaw_ros.analysis.extrema import ExtremumDetector
-
-    ex = ExtremumDetector().push(t, psi)
-    top, bottom = ex.value[ex.kind > 0], ex.value[ex.kind < 0]
-    if top.size < 2 or bottom.size < 1:
-        return 0.0, math.nan
-    t_max = ex.t[ex.kind > 0]
-    return 0.5 * (top.mean() - bottom.mean()), 2 * math.pi / float(np.diff(t_max).mean())
-
-
 def write_samples(path: str, samples: np.ndarray) -> None:
     """Samples to .csv (header row) or .npz (one array per column)."""
     suffix = Path(path).suffix.lower()
     if suffix == ".npz":
-        np.savez(path, **{c: samples[:, i] for i, c in enumerate(COLUMNS)})
+        np.savez(path, allow_pickle=False, **{c: samples[:, i] for i, c in enumerate(COLUMNS)})
     elif suffix == ".csv":
         np.savetxt(path, samples, delimiter=",", header=",".join(COLUMNS), comments="",
                    fmt="%.17g")
@@ -104,14 +92,15 @@ def run(args: argparse.Namespace) -> int:
         writable_location(args.out, what="--out", probe=True)
     params = model_parameters(args)
     y0 = parse_state(args.initial)
-    sim = Simulator(params, variant=args.variant, schedule=wind_schedule(args), initial=y0,
+    schedule = wind_schedule(args)
+    sim = Simulator(params, variant=args.variant, schedule=schedule, initial=y0,
                     options=SimulatorOptions(sample_rate=args.sample_rate))
     sim.advance(1)  # compiled code is loaded (or built) outside the timed run
     sim.reset()
     start = time.perf_counter()
     chunk = sim.run(args.duration)
     wall = time.perf_counter() - start
-    samples = np.vstack([np.array([[0.0, *y0, sim.schedule.at(0.0)]]), chunk.samples])
+    samples = np.vstack([np.array([[0.0, *y0, schedule.at(0.0)]]), chunk.samples])
     final = samples[samples[:, 0] >= samples[-1, 0] - args.window]
     amp, freq = steady_oscillation(final[:, 0], final[:, 1])
     if args.out:

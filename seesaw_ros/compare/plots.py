@@ -10,25 +10,27 @@ per unit tau, amplitudes are of the scaled psi of (2.19) (psi_bar = (R/d) psi).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
+from functools import partial
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Rectangle
 
-from seesaw_ros.compare.compare import (  # noqa: E402
+from seesaw_ros.compare.compare import (
     RunComparison, asymptotic_amplitude, has_absorber, linear_sigma, slow_flow_sigma,
 )
-from seesaw_ros.report.bifurcation_plots import draw_branches  # noqa: E402
-from seesaw_ros.report.plotting import save_all  # noqa: E402
-from seesaw_ros.theory import asymptotic  # noqa: E402
-from seesaw_ros.theory.linear import stability_intervals  # noqa: E402
+from seesaw_ros.report.bifurcation_plots import draw_branches
+from seesaw_ros.report.plotting import save_all
+from seesaw_ros.theory import asymptotic
+from seesaw_ros.theory.linear import stability_intervals
 
 DPI = 110
 SIZE = (8.0, 5.0)
@@ -36,7 +38,7 @@ _LEG_MARKER = {"up": "^", "down": "v", "flat": "o"}
 _U_LABEL = "wind speed U (dimensionless, (2.19); U = 1: critical wind without absorber)"
 
 
-def _colors(n: int) -> list:
+def _colors(n: int) -> list[str]:
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     return [cycle[i % len(cycle)] for i in range(n)]
 
@@ -93,7 +95,8 @@ def _empty(comparisons: Sequence[RunComparison], title: str, path: Path,
     return _save(fig, path, formats)
 
 
-def _groups(items) -> dict[tuple[str, bool], tuple[list[float], list[float]]]:
+def _groups(items: Iterable[tuple[str, bool, float, float]],
+            ) -> dict[tuple[str, bool], tuple[list[float], list[float]]]:
     """(leg, flag, x, y) items gathered into one x list and one y list per (leg, flag)."""
     out: dict[tuple[str, bool], tuple[list[float], list[float]]] = {}
     for leg, flag, x, y in items:
@@ -103,7 +106,8 @@ def _groups(items) -> dict[tuple[str, bool], tuple[list[float], list[float]]]:
     return out
 
 
-def _from_root(u: np.ndarray, root: float, f) -> tuple[np.ndarray, np.ndarray]:
+def _from_root(u: np.ndarray, root: float, f: Callable[[np.ndarray], Any],
+               ) -> tuple[np.ndarray, np.ndarray]:
     """f on ``u`` with the point (root, 0) added: a square-root branch starts at 0 there."""
     if not u[0] < root < u[-1]:
         return u, np.asarray(f(u), dtype=float)
@@ -162,14 +166,14 @@ def amplitude_plot(comparisons: Sequence[RunComparison], path: Path,
             fills.add(sat)
         if has_absorber(run.variant):
             ua, a = _from_root(u, c.theory.critical_u,
-                               lambda x: asymptotic_amplitude(run.params, run.variant, x))
+                               partial(asymptotic_amplitude, run.params, run.variant))
             ax.plot(ua, a, color=col, lw=1.6, label=f"{run.name}: A(U), slow flow (3.43)")
         # A0 depends on beta1, c1 and c~3 only: one curve per distinct set.
         key = (run.params.beta1, *run.params.cn)
         if key not in drawn_a0:
             who = "" if len(comparisons) == 1 else f" ({run.name} parameters)"
             ua, a0 = _from_root(u, 1.0,
-                                lambda x: asymptotic.amplitude_no_absorber(run.params, x))
+                                partial(asymptotic.amplitude_no_absorber, run.params))
             ax.plot(ua, a0, color="k", lw=1.2,
                     ls=("--", ":", "-.")[len(drawn_a0) % 3],
                     label=f"A0(U) without absorber (3.44){who}")
@@ -268,7 +272,7 @@ def boundary_plot(comparisons: Sequence[RunComparison], path: Path,
     ax.set_title("Stability boundaries: located vs theory")
     ax.grid(axis="x", alpha=0.3)
     handles = [
-        plt.Rectangle((0, 0), 1, 1, color="tab:red", alpha=0.12,
+        Rectangle((0, 0), 1, 1, color="tab:red", alpha=0.12,
                       label="linear theory: trivial state unstable"),
         Line2D([], [], color="k", lw=1.5, label="linear theory boundary"),
         Line2D([], [], ls="", marker="X", ms=9, color="tab:purple",

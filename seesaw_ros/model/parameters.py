@@ -95,8 +95,8 @@ def parse_cn(value: Any) -> tuple[float, ...]:
             if power % 2 == 0:
                 if c != 0.0:
                     msg = (
-                        f"parameter 'cn': even term alpha^{power} has coefficient {c!r}; C_N must be"
-                        " odd (symmetric cross-section), allowed powers are 1, 3, 5, ..."
+                        f"parameter 'cn': even term alpha^{power} has coefficient {c!r}; C_N"
+                        " must be odd (symmetric cross-section), allowed powers are 1, 3, 5, ..."
                     )
                     raise ParameterError(msg)
                 continue
@@ -239,6 +239,7 @@ PRESETS: dict[str, ModelParameters] = {
     # Figure 3(b): the re-stabilizing optimum damping case of section 3.1.
     "paper-q1022": ModelParameters(q=1.022),
 }
+# What the paper leaves open (eta2, eta4-eta7): docs/model.md, "Parameters".
 PRESETS_DOC = {
     "paper": "paper section 3 values at Q = 1 (Figure 5); eta2 = eta4 = eta5 = eta6 = 0 "
              "(not given by the paper), eta7 = eta1/eta3",

@@ -33,6 +33,7 @@ from std_msgs.msg import String
 from seesaw_ros import __version__
 from seesaw_ros.bag import BagWriter, TopicHandle
 from seesaw_ros.bag.export import last_sample_time
+from seesaw_ros.distro import running_distro
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.nodes.common import (
     OK_LEVEL, Inputs, diagnostic, json_message, qos, run_node, topic_qos, use_sim_time,
@@ -155,6 +156,7 @@ class RecorderNode(Node):
             output, storage=storage, version=version, compression=compression or None,
             split_max_bytes=split_bytes or None,
             split_max_duration_ns=int(round(split_tau * 1e9)) or None, overwrite=overwrite,
+            ros_distro=running_distro(),
             custom_metadata={"seesaw/namespace": self.namespace,
                              "seesaw/recorder_version": __version__,
                              **({"seesaw/command": command} if command else {})})

@@ -19,6 +19,7 @@ from __future__ import annotations
 import sys
 import time
 from collections.abc import Iterator
+from typing import Any
 
 import rclpy
 from rclpy.clock import Clock as RosClock
@@ -84,7 +85,7 @@ class ReplayNode(Node):
         self.bag = open_bag(path)
         namespace = self.bag.custom_metadata.get("seesaw/namespace", "/")
         specs = {t.name: t.qos for t in TOPICS}
-        self.pubs = {}
+        self.pubs: dict[str, Any] = {}
         self.names: dict[str, str] = {}
         for name, info in self.bag.topics.items():
             rel = relative_name(name, namespace)

@@ -42,7 +42,8 @@ class SimulatorNode(Node):
     """Integrates along the wind schedule from ``wind/schedule`` and publishes the state.
 
     It waits (publishing ``/clock`` at its current time) until the schedule covers the
-    next sample, and marks the end of a schedule with an empty state block, so a run is a pure function of parameters, initial state and schedule.
+    next sample, and marks the end of a schedule with an empty state block, so a run is a
+    pure function of parameters, initial state and schedule.
     ``real_time_factor`` 0 runs as fast as possible; 1.0 is real time. A reset puts the
     state back to the initial state but keeps time running, so ``/clock`` never goes back.
     """
@@ -81,7 +82,8 @@ class SimulatorNode(Node):
         self.pub_u = self.create_publisher(Float64, "wind/applied", topic_qos("wind/applied"))
         self.pub_status = self.create_publisher(String, "simulator/status",
                                                 topic_qos("simulator/status"))
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", topic_qos("/diagnostics"))
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
+                                              topic_qos("/diagnostics"))
         self.inputs = Inputs(self)
         self.inputs.subscribe(String, "wind/schedule", self._on_schedule,
                               lambda m: wind_schedule(m.data))
@@ -304,11 +306,11 @@ class SimulatorNode(Node):
         self.sent["/diagnostics"] += 1
         st["sent"] = dict(self.sent)
         self.pub_status.publish(json_message(st))
-        state = state[0]
-        level = {"diverged": ERROR_LEVEL, "waiting": WARN_LEVEL}.get(state, OK_LEVEL)
+        run_state = state[0]
+        level = {"diverged": ERROR_LEVEL, "waiting": WARN_LEVEL}.get(run_state, OK_LEVEL)
         text = {"diverged": f"diverged at tau = {self.sim.time:g}; call simulator/reset",
-                "waiting": f"waiting for {st['waiting_for']}"}.get(state, state)
-        values = {"state": state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",
+                "waiting": f"waiting for {st['waiting_for']}"}.get(run_state, run_state)
+        values = {"state": run_state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",
                   "variant": self.sim.variant,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}

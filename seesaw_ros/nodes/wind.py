@@ -181,6 +181,7 @@ class WindNode(Node):
         self._progress()
 
     def _publish_schedule(self) -> None:
+        assert self.schedule is not None  # every caller has set one
         # Look about lookahead_wall seconds of the simulator's own speed ahead: a fast run
         # seldom waits for schedule, and a paced one takes a new command within that time.
         wall = time.monotonic()

@@ -18,8 +18,10 @@ location is solved to 1e-7 in arclength, so to about 1e-7 in U or better.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -102,7 +104,7 @@ def _segments(branch: Branch) -> list[tuple[float, float, float, float]]:
     """Stable pieces (u_a, amp_a, u_b, amp_b) of a branch, special points included."""
     nodes = branch_nodes(branch)
     out = []
-    for (ua, aa, sa), (ub, ab, sb) in zip(nodes[:-1], nodes[1:]):
+    for (ua, aa, sa), (ub, ab, sb) in itertools.pairwise(nodes):
         if sa is False or sb is False or (sa is None and sb is None):
             continue
         out.append((ua, aa, ub, ab))
@@ -215,7 +217,7 @@ class _Tracer:
         rhs = np.zeros(self.n + 1)
         rhs[-1] = 1.0
         t = np.linalg.solve(a, rhs)
-        return t / np.linalg.norm(t)
+        return np.asarray(t / np.linalg.norm(t))
 
     def correct(self, base: np.ndarray, direction: np.ndarray, ds: float,
                 max_iter: int = 10) -> tuple[_Point, int] | None:
@@ -292,7 +294,8 @@ class _Continuation:
         self.first_step = first_step
         self.max_points = max_points
 
-    def _locate(self, prev: _Point, ds: float, g) -> tuple[_Point, float] | None:
+    def _locate(self, prev: _Point, ds: float, g: Callable[[_Point], float],
+                ) -> tuple[_Point, float] | None:
         """The point on the arc from ``prev`` (0 < s <= ds) where g(point) = 0, and its s."""
         cache: dict[float, _Point] = {}
 
@@ -380,6 +383,7 @@ class _Continuation:
                     break
             if not ok:
                 break
+            assert r is not None  # ok says so
             new, iters = r
             if new.x[0] <= 0.0:
                 landing = self._landing(cur)
@@ -396,7 +400,11 @@ class _Continuation:
                 break
             if not lo <= new.orbit.u <= hi:
                 edge = hi if new.orbit.u > hi else lo
-                located = self._locate(cur, ds, lambda q, e=edge: q.orbit.u - e)
+
+                def past_edge(q: _Point, e: float = edge) -> float:
+                    return q.orbit.u - e
+
+                located = self._locate(cur, ds, past_edge)
                 if located is not None:
                     special += self._special_between(cur, located[0], located[1],
                                                      len(points) - 1)

@@ -50,7 +50,7 @@ class ProfileBase:
     one_of: ClassVar[tuple[tuple[str, ...], ...]] = ()
 
     @classmethod
-    def from_dict(cls: type[_P], args: Mapping[str, Any], ctx: Context  # noqa: PYI019
+    def from_dict(cls: type[_P], args: Mapping[str, Any], ctx: Context
                   ) -> _P:
         """The profile of ``args`` (the dict without ``type``, keys already checked)."""
         del ctx

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -178,7 +179,7 @@ class WindSchedule:
         out = u0 + frac * (u1 - u0)
         return float(out) if np.ndim(out) == 0 else out
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-ready form; :meth:`from_dict` inverts it."""
         return {
             "times": list(self.times),
@@ -194,7 +195,7 @@ class WindSchedule:
         }
 
     @classmethod
-    def from_dict(cls, d: dict) -> WindSchedule:
+    def from_dict(cls, d: dict[str, Any]) -> WindSchedule:
         """Inverse of :meth:`to_dict`."""
         try:
             horizon = d.get("horizon")
@@ -274,7 +275,7 @@ class WindSchedule:
                             gusts=self.gusts)
 
 
-def _plateau(t0: float, t1: float | None, u: float, leg: str, settle: dict | None = None
+def _plateau(t0: float, t1: float | None, u: float, leg: str, settle: dict[str, Any] | None = None
              ) -> Plateau:
     rule = None if settle is None else settle_from_dict(settle, where="plateau settle")
     return Plateau(float(t0), math.inf if t1 is None else float(t1), float(u), str(leg), rule)

@@ -68,7 +68,7 @@ def test_up_set_is_typed_checked_and_shares_the_model_names():
                                              r"'beta2'.*simulator: preset, params_file, eps, "
                                              r".*Q=q"):
         simulator_parameters(["beta_2:=0.5"])
-    with pytest.raises(ParameterError, match="'q' is already set by 'Q:=1.1'"):
+    with pytest.raises(ParameterError, match=r"'q' is already set by 'Q:=1\.1'"):
         simulator_parameters(["Q:=1.1", "q:=1.2"])
     with pytest.raises(ParameterError, match="max_step"):
         simulator_parameters(["max_step:=0"])
