@@ -63,7 +63,8 @@ class Progress:
         self.count += 1
         self._last = what
         now = time.monotonic()
-        if (self.total is not None and self.count >= self.total) or now - self._drawn >= MIN_INTERVAL:
+        done = self.total is not None and self.count >= self.total
+        if done or now - self._drawn >= MIN_INTERVAL:
             self._draw(what, now)
 
     def _draw(self, what: str, now: float) -> None:

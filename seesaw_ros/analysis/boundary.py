@@ -7,7 +7,8 @@ Never reported here. Two methods are used instead:
 
 ``plateau_sigma_interp``
     Both plateaus have a linear rate (regime 'linear', or 'saturated' after growing from
-    the kick: ``linear_growth``) and the rates have opposite signs. The boundary is where the straight
+    the kick: ``linear_growth``) and the rates have opposite signs. The boundary is where the
+    straight
     line through (u_lo, sigma_lo) and (u_hi, sigma_hi) crosses zero; its standard error
     follows from the two rates' errors. This works on either leg and for both kinds,
     including an onset seen only as growth out of quiet. It is not used when either

@@ -77,7 +77,8 @@ def _encoded(record: McapRecord) -> bytes:
     """A record as the library serializes it."""
     builder = RecordBuilder()
     record.write(builder)
-    return builder.end()
+    data: bytes = builder.end()  # type: ignore[no-untyped-call]
+    return data
 
 
 class _ChunkWriter(Writer):
@@ -92,7 +93,7 @@ class _ChunkWriter(Writer):
         self._Writer__finalize_chunk()  # type: ignore[attr-defined]
 
     def _outside_chunks(self, register: Callable[..., int], *args: Any) -> int:
-        builder = self._Writer__chunk_builder  # type: ignore[attr-defined,has-type]
+        builder = self._Writer__chunk_builder  # type: ignore[has-type]
         self._Writer__chunk_builder = None  # unchunked: the record goes to the stream
         try:
             return register(*args)
@@ -221,7 +222,7 @@ class McapFileWriter:
         """Flush, write the rosbag2 metadata record, summary and footer, and close the file."""
         self.flush(fsync=False)
         self._writer.add_metadata(ROSBAG2_METADATA, {"serialized_metadata": serialized_metadata})
-        self._writer.finish()
+        self._writer.finish()  # type: ignore[no-untyped-call]
         self._sync(fsync)
         self._fh.close()
 
@@ -319,7 +320,8 @@ def _chunk_records(chunk: Chunk, where: str) -> list[McapRecord]:
         msg = "chunk CRC mismatch"
         raise BagError(msg) from None
     except UnsupportedCompressionError:
-        msg = f"{where}: {chunk.compression} chunk compression needs the {chunk.compression} package"
+        msg = (f"{where}: {chunk.compression} chunk compression needs the "
+               f"{chunk.compression} package")
         raise BagError(msg) from None
     except BagError:
         raise

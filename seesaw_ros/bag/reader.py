@@ -296,7 +296,7 @@ def open_bag(path: Path | str, *, allow_empty: bool = False) -> Bag:
     return Bag(Path(path), allow_empty=allow_empty)
 
 
-def recorded_json(path: Path | str, topic: str) -> list[dict]:
+def recorded_json(path: Path | str, topic: str) -> list[dict[str, Any]]:
     """Every JSON payload of a std_msgs/String rig topic in the bag (empty if absent).
 
     ``topic`` is relative to the rig's namespace (``seesaw/namespace`` in the metadata);

@@ -18,7 +18,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "linear and asymptotic theories and with the continued limit cycles "
                     "(saturated amplitudes, collapses against folds), and write report.md, "
                     "compare.json and PNG (or PDF, SVG) figures.")
-    p.add_argument("bags", nargs="+", metavar="BAG", type=non_empty, help="rig bag directory or storage file")
+    p.add_argument("bags", nargs="+", metavar="BAG", type=non_empty,
+                   help="rig bag directory or storage file")
     p.add_argument("--out", metavar="DIR",
                    help="output directory (default: ./compare-<first bag name>)")
     p.add_argument("--state-topic", metavar="TOPIC",

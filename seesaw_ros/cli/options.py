@@ -11,6 +11,7 @@ import argparse
 import math
 import os
 import re
+from typing import Any
 from collections.abc import Callable
 from pathlib import Path
 
@@ -231,7 +232,7 @@ def turbulence_option(text: str) -> dict:
                 msg = (f"{part!r} is not key=value; give e.g. "
                        "intensity=0.05,time_scale=10,seed=1")
                 raise argparse.ArgumentTypeError(msg)
-            target = data
+            target: dict[str, Any] = data
             *outer, leaf = key.strip().split(".")
             for name in outer:
                 target = target.setdefault(name, {})

@@ -19,7 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "runs the study's base experiment once per grid point on a pool of rigs "
                     "(--local-rigs started here, each in its own namespace, plus, with "
                     "--discover, rigs found on the ROS graph: with --network too, rigs on other "
-                    "hosts, e.g. 'seesaw-rig up --namespace lab2 --network'), records each run to DIR/runs/<id>/bag "
+                    "hosts, e.g. 'seesaw-rig up --namespace lab2 --network'), records each "
+                    "run to DIR/runs/<id>/bag "
                     "and writes DIR/table.csv, DIR/table.json and DIR/stability_map.png. "
                     "Interrupted, the same command resumes: finished runs are kept.")
     p.add_argument("target", metavar="list|NAME|FILE",

@@ -132,8 +132,9 @@ def render(history: History, *, size: tuple[int, int], color: bool) -> str:
     plt.subplots(3, 1)
     plt.plotsize(cols, max(12, rows - 2 - len(history.events)))
     plots: Sequence[tuple[str, list[tuple[list[float], list[float], str]]]] = (
-        ("psi (blocks) and w (dots)", [([r["t"] for r in history.state], [r[k] for r in history.state], k)
-                       for k in ("psi", "w")]),
+        ("psi (blocks) and w (dots)",
+         [([r["t"] for r in history.state], [r[k] for r in history.state], k)
+          for k in ("psi", "w")]),
         ("wind U", [([t for t, _ in history.wind], [u for _, u in history.wind], "U")]),
         ("amplitude envelope", [(
             [e["t"] for e in history.estimates if e["amplitude"] is not None],

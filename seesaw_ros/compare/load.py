@@ -191,7 +191,7 @@ def _payload_defaults(kind: object) -> dict[str, Any]:
     """The field defaults of the record type whose payload ``type`` is ``kind``."""
     for cls, name in RECORD_TYPES.items():
         if name == kind:
-            return dict(cls._field_defaults)
+            return dict(getattr(cls, "_field_defaults", {}))
     return {}
 
 

@@ -75,7 +75,7 @@ def _save(fig: Figure, path: Path, formats: Sequence[str] = ("png",)) -> Path:
         plt.close(fig)
 
 
-def _no_plateaus_note(ax, comparisons: Sequence[RunComparison]) -> None:
+def _no_plateaus_note(ax: Any, comparisons: Sequence[RunComparison]) -> None:
     """Say which runs have no plateau (nothing of theirs is drawn)."""
     empty = [c.run.name for c in comparisons if not c.run.plateaus]
     if empty:
@@ -128,7 +128,7 @@ def _run_handle(color: str, label: str) -> Rectangle:
     return Rectangle((0, 0), 1, 1, color=color, label=label)
 
 
-def _finish_with_legs(fig, ax, path: Path, legs: set[str], extra: Sequence = (),
+def _finish_with_legs(fig: Any, ax: Any, path: Path, legs: set[str], extra: Sequence[Any] = (),
                       formats: Sequence[str] = ("png",)) -> Path:
     """Grid, the legend (plus the drawn legs' markers and ``extra`` handles) outside on
     the right, saved."""

@@ -166,7 +166,7 @@ class Simulator:
                      default=0.0)
         size = math.ceil(window * rate) + 1 if window else 0
         if size != self._hist.shape[0]:
-            self._hist: np.ndarray = np.full((size, 2), np.nan)
+            self._hist = np.full((size, 2), np.nan)
             self._hist_n = 0
 
     @property

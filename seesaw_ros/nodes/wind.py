@@ -22,7 +22,7 @@ from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.validate import finite_number, ns_to_tau
 from seesaw_ros.wind.envelope import Envelope, EnvelopeLoop
 from seesaw_ros.wind.commands import command_id, command_schedule, describe, parse_command
-from seesaw_ros.wind.profiles import U_MAX
+from seesaw_ros.wind.fields import U_MAX
 from seesaw_ros.wind.profiles import after_settled
 from seesaw_ros.wind.schedule import WindSchedule
 

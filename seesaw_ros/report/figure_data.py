@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from functools import partial
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -216,6 +217,10 @@ def _first_u(p: ModelParameters) -> float:
     return first.u
 
 
+def _first_u_tuned(p: ModelParameters, beta2: float, q: float) -> float:
+    return _first_u(_tuned(p, q, beta2))
+
+
 def critical_wind_vs_tuning(p: ModelParameters, *, beta2s: Sequence[float],
                             q_grid: np.ndarray, u_max: float = 60.0) -> TuningBranches:
     """Figure 2(a): for each beta2 and Q, all boundaries of (3.27)-(3.28) and the first one.
@@ -256,8 +261,8 @@ def optimum_projection(p: ModelParameters, *, beta2_grid: np.ndarray,
     """
     rows = []
     for b in beta2_grid:
-        u_best, q_best = grid_then_bounded_max(lambda q, b=b: _first_u(_tuned(p, q, b)), *q_range,
-                                     int(n_q), q_xtol)
+        u_best, q_best = grid_then_bounded_max(partial(_first_u_tuned, p, b), *q_range,
+                                               int(n_q), q_xtol)
         f = first_instability(_tuned(p, q_best, b))
         assert f is not None
         rows.append((float(b), q_best, u_best, f.omega))
@@ -385,7 +390,7 @@ def amplitude_comparison(p: ModelParameters, *, u_grid: np.ndarray, winds: Seque
     sim = simulated_amplitudes(p, winds=winds, duration=duration, window=window,
                                initial=initial)
     return AmplitudeComparison(theory, sim, onset_evidence(p, sim), duration, window,
-                               tuple(initial))
+                               (initial[0], initial[1], initial[2], initial[3]))
 
 
 class MapCase(NamedTuple):

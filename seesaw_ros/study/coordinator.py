@@ -659,7 +659,8 @@ class _RigDriver:
         if spec.compression:
             values["compression"] = spec.compression
         node = RecorderNode(
-            quiet=True, context=self.c._context, namespace=self.rig.namespace,  # the client's context
+            # the client's context
+            quiet=True, context=self.c._context, namespace=self.rig.namespace,
             parameter_overrides=[Parameter(k, value=v) for k, v in values.items()],
             cli_args=["--ros-args", "-r", f"/clock:={self.ns}/clock"],
             use_global_arguments=False, start_parameter_services=False)

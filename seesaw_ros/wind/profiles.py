@@ -489,8 +489,8 @@ def profile_from_dict(d: Any, *, where: str = "profile", base_dir: str | Path | 
         raise WindSpecError(msg) from None
 
 # Registered after the five above, so the type list reads in their order.
-from seesaw_ros.wind.csv_profile import CsvProfile, confined_path
-from seesaw_ros.wind.envelope import Envelope
+from seesaw_ros.wind.csv_profile import CsvProfile, confined_path  # noqa: E402 - see above
+from seesaw_ros.wind.envelope import Envelope  # noqa: E402 - see above
 
 __all__ = ["PROFILE_TYPES", "Constant", "Context", "CsvProfile", "Envelope", "Profile",
            "ProfileBase",

@@ -44,7 +44,7 @@ class GustSegment:
     origin: float
     time_scale: float = 0.0
 
-    def to_list(self) -> list:
+    def to_list(self) -> list[Any]:
         """JSON-ready form: [t, spec or null, origin, time_scale]."""
         return [self.t, None if self.spec is None else self.spec.to_dict(), self.origin,
                 self.time_scale]
@@ -54,7 +54,7 @@ def _state(t: float, psi: float, dpsi: float, w: float, dw: float) -> StateSet:
     return StateSet(float(t), (float(psi), float(dpsi), float(w), float(dw)))
 
 
-def _gust(t: float, spec: dict | None, origin: float, time_scale: float) -> GustSegment:
+def _gust(t: float, spec: dict[str, Any] | None, origin: float, time_scale: float) -> GustSegment:
     rule = None if spec is None else turbulence_from_dict(spec, where="gust turbulence")
     return GustSegment(float(t), rule, float(origin), float(time_scale))
 

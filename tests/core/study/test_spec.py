@@ -129,5 +129,5 @@ def test_bad_study_files_name_the_file_run_and_key(tmp_path, body, message):
 def test_a_missing_study_file_and_a_shipped_name():
     with pytest.raises(StudyError, match="does not exist"):
         load_study("no/such/study.yaml")
-    with pytest.raises(StudyError, match="unknown study 'nope' .shipped: .*tuning-map"):
+    with pytest.raises(StudyError, match=r"unknown study 'nope' .shipped: .*tuning-map"):
         load_study("nope")

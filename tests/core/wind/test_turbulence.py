@@ -149,7 +149,8 @@ def test_an_experiment_may_rely_on_turbulence_instead_of_a_kick(tmp_path) -> Non
 
 
 def test_the_wind_cli_option_takes_key_values_or_json_and_checks_them() -> None:
-    """``seesaw-rig wind --turbulence`` builds the profile key; bad values fail as argparse types."""
+    """``seesaw-rig wind --turbulence`` builds the profile key; bad values fail as argparse
+    types."""
     import argparse
 
     from seesaw_ros.cli.options import turbulence_option
