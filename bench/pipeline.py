@@ -4,9 +4,10 @@ Q = 1.022, beta2 = 0.028, sweep 3 -> 10 -> 3 step 0.25, dwell 2000 tau, kick 0.0
 Reports wall time, simulated tau per wall second end to end, delivered state samples
 per second, and the ratio against the simulation core alone on the same schedule.
 
-``--turbulence`` runs it twice: in smooth wind with the analysis's identification off
-(the baseline), then with 5 % von Karman gusts (T_L = 10 tau) and identification on, and
-prints the throughput ratio of the second to the first (the target is >= 0.8).
+``--turbulence`` runs the same sweep in 5 % von Karman gusts (T_L = 10 tau, seed 1).
+``--throughput`` runs it twice: in smooth wind with the analysis's identification off
+(the baseline), then in those gusts with identification on, and prints the throughput
+ratio of the second to the first (the target is >= 0.8).
 """
 
 from __future__ import annotations
@@ -107,9 +108,13 @@ def _print(out: dict) -> None:
 
 
 def main() -> None:
-    """Print the figures (``--turbulence``: smooth baseline, then gusts + identification)."""
-    if "--turbulence" not in sys.argv[1:]:
-        _print(figures())
+    """Print the figures (``--throughput``: smooth baseline, then gusts + identification)."""
+    if "--throughput" not in sys.argv[1:]:
+        profile = {**PROFILE, "turbulence": TURBULENCE} if "--turbulence" in sys.argv[1:] \
+            else PROFILE
+        out = figures(profile)
+        out["turbulence"] = json.dumps(profile.get("turbulence"))
+        _print(out)
         return
     smooth = figures(identification=False)
     gusty = figures({**PROFILE, "turbulence": TURBULENCE}, identification=True)
