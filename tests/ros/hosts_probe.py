@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import time
 
 from seesaw_ros.launcher import use_rig_environment
 from seesaw_ros.network import NetworkOptions, comma_list
@@ -42,9 +43,20 @@ def main() -> int:
                     answer = c.send(cmd, timeout=args.seconds)
                 except RigClientError as exc:
                     answer = {"error": str(exc)}
-            nodes = sorted(f"{a.rstrip('/')}/{b}" for a, b in c.node_names()
-                           if a == "/" + ns.strip("/") and not b.startswith("seesaw_rig_"))
-            out[ns] = {"nodes": nodes, "wind_listens": listens, "answer": answer}
+
+            def nodes(c: RigClient = c, ns: str = ns) -> list[str]:
+                return sorted(f"{a.rstrip('/')}/{b}" for a, b in c.node_names()
+                              if a == "/" + ns.strip("/") and not b.startswith("seesaw_rig_"))
+
+            # The graph can trail the answer: take it once it stopped changing for 1 s.
+            seen, since = nodes(), time.monotonic()
+            deadline = since + args.seconds
+            while time.monotonic() < deadline and time.monotonic() - since < 1.0:
+                c.spin_until(lambda: False, 0.1)
+                now = nodes()
+                if now != seen:
+                    seen, since = now, time.monotonic()
+            out[ns] = {"nodes": seen, "wind_listens": listens, "answer": answer}
     print(json.dumps(out))
     return 0
 
