@@ -289,7 +289,9 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
     use_rig_environment(network=network)
     from seesaw_ros.nodes.client import END_EVENTS, RigClient, RigClientError
 
-    heard = {"count": 0, "at": time.monotonic()}
+    # Armed once the rig is up (the recorder's status publisher matched): from then on a
+    # recorder/status is due every second, the first one included.
+    heard: dict[str, Any] = {"count": 0, "at": time.monotonic(), "armed": False}
 
     def alive() -> None:
         _check_interrupted(spec, interrupted, bag)
@@ -301,8 +303,8 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         now = time.monotonic()
         if len(recorder) != heard["count"]:
             heard.update(count=len(recorder), at=now)
-        elif recorder and now - heard["at"] > RECORDER_SILENCE:
-            got = recorder[-1].get("received", {})
+        elif heard["armed"] and now - heard["at"] > RECORDER_SILENCE:
+            got = recorder[-1].get("received", {}) if recorder else {}
             msg = (f"{spec.name}: no recorder/status for {RECORDER_SILENCE:g} s (the "
                    f"recorder sends one every second): the recorder's host is unreachable "
                    f"or the node hangs; the bag holds what it received until then "
@@ -331,6 +333,7 @@ def _drive(spec: ExperimentSpec, rig: Rig, namespace: str, *,
         except RigClientError as exc:
             raise ExperimentError(f"{spec.name}: {exc}") from None
         timings["startup"] = time.perf_counter() - t_start
+        heard.update(count=len(recorder), at=time.monotonic(), armed=True)
 
         t_exp = time.perf_counter()
         try:
