@@ -180,7 +180,8 @@ def _hankel(seq: np.ndarray, r: int, c: int) -> np.ndarray:
     """Block Hankel matrix H[i, j] = seq[i + j] of r x c blocks."""
     _, l, m = seq.shape
     idx = np.arange(r)[:, None] + np.arange(c)[None, :]
-    return seq[idx].transpose(0, 2, 1, 3).reshape(r * l, c * m)
+    out: np.ndarray = seq[idx].transpose(0, 2, 1, 3).reshape(r * l, c * m)
+    return out
 
 
 def _left_svd(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

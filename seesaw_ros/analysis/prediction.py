@@ -130,7 +130,8 @@ def _margin(coeffs: np.ndarray) -> np.ndarray:
     if coeffs.shape[-1] == 2:
         return coeffs[..., 0]
     a3, a2, a1, a0 = np.moveaxis(coeffs, -1, 0)
-    return (a1 * a2 * a3 - a1**2 - a0 * a3**2) / a3**2
+    out: np.ndarray = (a1 * a2 * a3 - a1**2 - a0 * a3**2) / a3**2
+    return out
 
 
 def _horner(polys: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -205,7 +206,8 @@ def _conv_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _weights(sd: np.ndarray) -> np.ndarray:
     """Fit weights 1/sd, with sd floored at a tenth of the median (no plateau dominates)."""
     floor = max(0.1 * float(np.median(sd)), 1e-15)
-    return 1.0 / np.maximum(sd, floor)
+    out: np.ndarray = 1.0 / np.maximum(sd, floor)
+    return out
 
 
 def _method(method: str, rows: list[PlateauModes], n_modes: int, rng: np.random.Generator

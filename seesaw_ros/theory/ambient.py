@@ -67,4 +67,5 @@ def ambient_response(p: ModelParameters, u: float, *, duration: float, dt: float
     g = np.linalg.solve(vec, w.T)
     z = np.vstack([lfilter([1.0], [1.0, -m], g[i]) for i, m in enumerate(mu)])
     x = (vec @ z).real.T[burn:]
-    return x[:, :k].copy()
+    out: np.ndarray = x[:, :k].copy()
+    return out

@@ -139,16 +139,19 @@ class Envelope(ProfileBase):
     @property
     def levels(self) -> tuple[float, ...]:
         """Every level the envelope may reach."""
-        return self._stairs.levels  # type: ignore[attr-defined]
+        levels: tuple[float, ...] = self._stairs.levels  # type: ignore[attr-defined]
+        return levels
 
     @property
     def duration(self) -> float:
         """Duration with every level cleared (a stop ends it earlier, or ``hold`` later)."""
-        return self._stairs.duration  # type: ignore[attr-defined]
+        duration: float = self._stairs.duration  # type: ignore[attr-defined]
+        return duration
 
     def schedule(self, t0: float, u_now: float) -> WindSchedule:
         """Every level, as if all were cleared; the wind node gates it (:class:`EnvelopeLoop`)."""
-        return self._stairs.schedule(t0, u_now)  # type: ignore[attr-defined]
+        schedule: WindSchedule = self._stairs.schedule(t0, u_now)  # type: ignore[attr-defined]
+        return schedule
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form; :func:`~seesaw_ros.wind.profiles.profile_from_dict` inverts it."""
