@@ -201,6 +201,9 @@ def _analysis_specs() -> tuple[ParamSpec, ...]:
         else:
             specs.append(ParamSpec(key, "double", value, doc[key], low=0.0, high=_INF,
                                    low_open=key in POSITIVE))
+    specs.append(ParamSpec("identification", "bool", True,
+                           "identify modes per plateau and publish analysis/prediction",
+                           read_only=True))
     return tuple(specs)
 
 

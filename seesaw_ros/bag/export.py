@@ -276,7 +276,7 @@ def export_topic(
                 dtype = np.int64 if c == "timestamp_ns" else np.float64
                 arrays[c] = np.asarray(values, dtype=dtype)
             with out.open("wb") as fh:
-                np.savez(fh, **arrays)  # type: ignore[arg-type]
+                np.savez(fh, allow_pickle=False, **arrays)
     except BrokenPipeError:
         raise  # a closed pipe (--out /dev/stdout | head): the CLI ends quietly
     except OSError as exc:

@@ -19,7 +19,6 @@ from seesaw_ros.compare.compare import (
     THEORIES, RunComparison, Tolerances, Verdict, compare_run, overall_verdict,
 )
 from seesaw_ros.compare.load import RunData, load_run
-from seesaw_ros.compare.plots import write_plots
 from seesaw_ros.compare.prediction import onset_prediction, prediction_lines
 from seesaw_ros.errors import BagError
 from seesaw_ros.progress import Report, silent
@@ -281,6 +280,9 @@ def compare_bags(paths: Sequence[Path | str], *, out_dir: Path | str,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     progress("plots")
+    # matplotlib only here: importing seesaw_ros.compare does not load it.
+    from seesaw_ros.compare.plots import write_plots
+
     plots = write_plots(comparisons, out, formats=formats)
     progress("report")
     report = out / REPORT_FILE

@@ -40,10 +40,11 @@ class AnalysisNode(Node):
         super().__init__("seesaw_analysis")
         self.inputs = Inputs(self)
         use_sim_time(self, self.inputs)
-        self.settings = AnalysisSettings.from_dict(declare_node_parameters(self, "analysis"))
-        self.stream = StateStream(self.settings)
+        values = declare_node_parameters(self, "analysis")
         # Modal identification per plateau and the onset prediction (analysis/prediction).
-        self.identification = bool(self.declare_parameter("identification", True).value)
+        self.identification = bool(values.pop("identification"))
+        self.settings = AnalysisSettings.from_dict(values)
+        self.stream = StateStream(self.settings)
         self.modal = ModalTracker()
         # The compiled envelope fit (0.3 s from numba's cache) loads now, not mid-run.
         load_compiled()

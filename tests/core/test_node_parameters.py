@@ -22,7 +22,9 @@ def test_every_parameter_is_described_typed_and_its_default_is_valid():
             assert spec.description and spec.type in TYPES, spec
             if spec.default is not None and spec.validate is None:
                 assert convert(spec, spec.default) == spec.default, spec
-    assert {s.name for s in NODE_PARAMETERS["analysis"]} == set(AnalysisSettings().to_dict())
+    # The analysis node: its AnalysisSettings, plus the switch of the modal identification.
+    assert ({s.name for s in NODE_PARAMETERS["analysis"]}
+            == {*AnalysisSettings().to_dict(), "identification"})
 
 
 def test_model_ranges_come_from_the_model_and_agree_with_it():
