@@ -20,8 +20,15 @@ install: $(STAMP)
 demo: $(STAMP)
 	$(BIN)/seesaw-rig experiment restabilization --out out/restabilization --overwrite
 
+# The pure core on both cores (pytest-xdist), then the live-rig tests one at a time (they
+# time real processes against each other); both run, and either one failing fails the target.
+TEST_WORKERS ?= 2
 test: $(STAMP)
-	$(BIN)/python -m pytest tests
+	@status=0; \
+	$(BIN)/python -m pytest -n $(TEST_WORKERS) tests/core || status=$$?; \
+	$(BIN)/python -m pytest tests/ros || status=$$?; \
+	if [ $$status -eq 5 ]; then echo "make test: no tests were collected" >&2; fi; \
+	exit $$status
 
 # The wind command's JSON Schema and key tables in msgs_docs, from the key declarations.
 schema: $(STAMP)

@@ -77,6 +77,7 @@ setup(
         "live": ["foxglove-sdk>=0.30", "plotext>=5.2,<6"],
         "test": [
             "pytest>=7",
+            "pytest-xdist>=3",
             "foxglove-sdk>=0.30",
             "plotext>=5.2,<6",
             "websockets>=12",
