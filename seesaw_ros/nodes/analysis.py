@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -20,7 +20,7 @@ from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.nodes.common import (
-    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, estimate_message, json_message, run_node,
+    Inputs, diagnostic, estimate_message, json_message, run_node,
     state_samples, topic_qos, use_sim_time,
 )
 
@@ -142,8 +142,8 @@ class AnalysisNode(Node):
         state = self.analyzer.state
         lt = self.analyzer.latest
         galloping = state in (OnsetState.GALLOPING, OnsetState.GROWING)
-        level = {OnsetState.DIVERGED: ERROR_LEVEL, OnsetState.GALLOPING: WARN_LEVEL}.get(
-            state, OK_LEVEL)
+        level = {OnsetState.DIVERGED: DiagnosticStatus.ERROR,
+                 OnsetState.GALLOPING: DiagnosticStatus.WARN}.get(state, DiagnosticStatus.OK)
         self.sent["/diagnostics"] += 1
         values = {"state": state.value, "galloping": str(state == OnsetState.GALLOPING).lower(),
                   "amplitude": f"{lt.amplitude:.6g}", "frequency": f"{lt.frequency:.6g}",

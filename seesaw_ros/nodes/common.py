@@ -136,10 +136,6 @@ def diagnostic(node: Node, *, level: bytes, message: str, values: dict[str, Any]
     return arr
 
 
-#: The levels of a status (the message's own constants, one byte each).
-OK_LEVEL, WARN_LEVEL, ERROR_LEVEL = (DiagnosticStatus.OK, DiagnosticStatus.WARN,
-                                     DiagnosticStatus.ERROR)
-
 _REJECTED = object()
 
 

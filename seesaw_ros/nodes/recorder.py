@@ -36,7 +36,7 @@ from seesaw_ros.bag.export import last_sample_time
 from seesaw_ros.distro import running_distro
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.nodes.common import (
-    OK_LEVEL, Inputs, diagnostic, json_message, qos, run_node, topic_qos, use_sim_time,
+    Inputs, diagnostic, json_message, qos, run_node, topic_qos, use_sim_time,
 )
 from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.topics import TOPICS, QosSpec, TopicSpec, recorded_topics
@@ -249,7 +249,8 @@ class RecorderNode(Node):
         if self.writer is not None and not self.writer.closed:
             st = self.status()
             self.pub_status.publish(json_message(st))
-            self.pub_diag.publish(diagnostic(self, level=OK_LEVEL, message="recording",
+            ok = diagnostic_msgs.msg.DiagnosticStatus.OK
+            self.pub_diag.publish(diagnostic(self, level=ok, message="recording",
                                               values={"written": st["written"],
                                                       "held": st["held"],
                                                       **self.inputs.diagnostic_values()}))

@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -20,7 +20,7 @@ from seesaw_ros.errors import SeesawError
 from seesaw_ros.model.gust import unit_series
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
 from seesaw_ros.nodes.common import (
-    ERROR_LEVEL, OK_LEVEL, WARN_LEVEL, Inputs, diagnostic, json_message, run_node,
+    Inputs, diagnostic, json_message, run_node,
     state_message, topic_qos,
 )
 from seesaw_ros.validate import wind_schedule
@@ -307,7 +307,8 @@ class SimulatorNode(Node):
         st["sent"] = dict(self.sent)
         self.pub_status.publish(json_message(st))
         run_state = state[0]
-        level = {"diverged": ERROR_LEVEL, "waiting": WARN_LEVEL}.get(run_state, OK_LEVEL)
+        level = {"diverged": DiagnosticStatus.ERROR,
+                 "waiting": DiagnosticStatus.WARN}.get(run_state, DiagnosticStatus.OK)
         text = {"diverged": f"diverged at tau = {self.sim.time:g}; call simulator/reset",
                 "waiting": f"waiting for {st['waiting_for']}"}.get(run_state, run_state)
         values = {"state": run_state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",

@@ -10,13 +10,13 @@ import uuid
 from pathlib import Path
 
 from rclpy.node import Node
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.clock import Clock, ClockType
 from std_msgs.msg import Float64, String
 
 from seesaw_ros.errors import ParameterError, WindSpecError
 from seesaw_ros.nodes.common import (
-    OK_LEVEL, Inputs, diagnostic, json_data, json_message, run_node, topic_qos, use_sim_time,
+    Inputs, diagnostic, json_data, json_message, run_node, topic_qos, use_sim_time,
 )
 from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.validate import finite_number, ns_to_tau
@@ -242,7 +242,8 @@ class WindNode(Node):
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}
         text = f"running {self.name or '(unnamed)'}" if running else "idle"
-        self.pub_diag.publish(diagnostic(self, level=OK_LEVEL, message=text, values=values))
+        self.pub_diag.publish(diagnostic(self, level=DiagnosticStatus.OK, message=text,
+                                         values=values))
 
     def _progress(self) -> None:
         # Driven by /clock and simulator/status as they come, not by a sim-time timer:
