@@ -140,21 +140,18 @@ def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_pa
         names = {node: f"{ns}/{node}" for node in ("seesaw_simulator", "seesaw_wind",
                                                    "seesaw_analysis", "seesaw_recorder")}
 
-        def counted() -> bool:
-            d = {k: diags.get(v, {}) for k, v in names.items()}
-            return (d["seesaw_simulator"].get("rejected/wind/schedule") == str(
-                        sent["wind/schedule"])
-                    and d["seesaw_analysis"].get("rejected/state") == str(sent["state"])
-                    and d["seesaw_wind"].get("rejected/wind/applied") == str(
-                        sent["wind/applied"])
-                    and d["seesaw_wind"].get("rejected/wind/command") == str(
-                        len(BAD_COMMANDS) + fences)
-                    and d["seesaw_recorder"].get("rejected/wind/schedule") == str(
-                        sent["wind/schedule"]))
+        expected = {("seesaw_simulator", "wind/schedule"): sent["wind/schedule"],
+                    ("seesaw_analysis", "state"): sent["state"],
+                    ("seesaw_wind", "wind/applied"): sent["wind/applied"],
+                    ("seesaw_wind", "wind/command"): len(BAD_COMMANDS) + fences,
+                    ("seesaw_recorder", "wind/schedule"): sent["wind/schedule"]}
 
-        assert c.spin_until(counted, 10.0), (sent, {
-            k: {a: b for a, b in diags.get(v, {}).items() if a.startswith("rejected")}
-            for k, v in names.items()})
+        def miscounted() -> dict[tuple[str, str], tuple[str | None, int]]:
+            """(node, topic): (counted, sent) where the two differ."""
+            got = {k: diags.get(names[k[0]], {}).get(f"rejected/{k[1]}") for k in expected}
+            return {k: (got[k], n) for k, n in expected.items() if got[k] != str(n)}
+
+        assert c.spin_until(lambda: not miscounted(), 10.0), miscounted()
         # Keep-last-1 and best-effort topics may lose any one message on the way (on a loaded
         # machine, every one of a burst): send one more bad message at a time until each node
         # has counted one, so that the count, not the delivery, is what is tested.
