@@ -46,6 +46,9 @@ CLOCK_QOS = QosSpec(reliable=False, depth=10)
 #: Column order of a state block (std_msgs/Float64MultiArray, rows of samples).
 STATE_COLUMNS = ("t", "psi", "dpsi", "w", "dw", "u")
 STATE_LABELS = ("samples", ",".join(STATE_COLUMNS))
+#: Column order of a ``simulator/wind`` block: the wind applied at each state sample.
+WIND_COLUMNS = ("t", "u")
+WIND_LABELS = ("samples", ",".join(WIND_COLUMNS))
 #: Column order of an analysis estimate (std_msgs/Float64MultiArray, one row).
 ESTIMATE_COLUMNS = ("t", "u", "amplitude", "frequency", "growth_rate", "state")
 #: ``layout.dim[0].label`` of an estimate (bags before it have an empty layout).
@@ -58,6 +61,8 @@ REPLAY = "seesaw_replay"
 TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec("/clock", "rosgraph_msgs/msg/Clock", CLOCK_QOS, SIMULATOR),
     TopicSpec("state", "std_msgs/msg/Float64MultiArray", STATE_QOS, SIMULATOR),
+    # With every state block: the wind applied at its samples (the gust included).
+    TopicSpec("simulator/wind", "std_msgs/msg/Float64MultiArray", STATE_QOS, SIMULATOR),
     TopicSpec("joint_states", "sensor_msgs/msg/JointState", QosSpec(reliable=False), SIMULATOR),
     TopicSpec("wind/applied", "std_msgs/msg/Float64", QosSpec(reliable=True, depth=10000),
               SIMULATOR),

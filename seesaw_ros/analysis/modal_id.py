@@ -330,11 +330,12 @@ def identify(y: np.ndarray, dt: float, *, method: str = "ssi_cov", span: float =
                                                rows=rows, decaying=ambient))
             except AnalysisError:
                 found.append([])
-        modes = [_with_segment_errors(md, found) for md in modes]
+        modes = [with_segment_errors(md, found) for md in modes]
     return ModalFit(method, tuple(modes), float(dt), int(a.shape[0]))
 
 
-def _with_segment_errors(md: Mode, found: list[list[Mode]]) -> Mode:
+def with_segment_errors(md: Mode, found: list[list[Mode]]) -> Mode:
+    """``md`` with the standard errors of its match (by frequency) in each segment's modes."""
     om, sg = [], []
     for seg in found:
         near = [m for m in seg if abs(m.omega - md.omega) < 4 * FREQ_TOL * md.omega]

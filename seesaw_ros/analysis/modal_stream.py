@@ -29,6 +29,7 @@ from seesaw_ros.analysis.prediction import (
     Prediction,
     predict,
 )
+from seesaw_ros.analysis.state_fit import StateAccumulator, StateFit
 from seesaw_ros.errors import AnalysisError
 
 #: Relative singular value under which the raw-record Hankel counts as rank-deficient.
@@ -50,6 +51,8 @@ class PlateauIdentification(NamedTuple):
         variance: variance of psi over the identified record.
         peak: largest |psi| in it.
         autocorrelation: autocorrelation of psi at one period of the least-damped mode.
+        state: the state matrix fitted to the full-rate state and measured wind (its modes
+            are also in ``fits`` as 'state_regression'), or None.
     """
 
     u: float
@@ -60,6 +63,7 @@ class PlateauIdentification(NamedTuple):
     variance: float
     peak: float
     autocorrelation: float
+    state: StateFit | None = None
 
 
 def _autocorrelation(x: np.ndarray, lag: int) -> float:
@@ -81,14 +85,20 @@ def is_free_decay(y: np.ndarray, *, order: int, rows: int = 20) -> bool:
 
 
 def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float,
-                     settle: int, span: float = 60.0) -> PlateauIdentification | None:
-    """Identify one plateau's record ``y`` (samples, channels); None if it is too short."""
+                     settle: int, span: float = 60.0, state: StateFit | None = None
+                     ) -> PlateauIdentification | None:
+    """Identify one plateau's record ``y`` (samples, channels); None if it is too short.
+
+    ``state``, the plateau's state-matrix fit, joins the fits (last); it is the primary one
+    only where the output-only methods find no mode.
+    """
     keep = [c for c in range(y.shape[1]) if np.any(y[:, c] != 0.0)]
     if not keep or y.shape[0] < 4 * int(span / dt) + 8:
         return None
     y = y[:, keep]
     order = 2 * y.shape[1]
     fits: list[ModalFit] = []
+    rec = y
     try:
         if is_free_decay(y[1:], order=order):
             rec = y[1:]
@@ -98,16 +108,20 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
             for method in ("ssi_cov", "random_decrement"):
                 fits.append(identify(rec, dt, method=method, span=span))
     except AnalysisError:
-        return None
-    if not fits or not fits[0].modes:
+        fits = []
+    if fits and not fits[0].modes:
+        fits = []
+    if state is not None and state.fit.modes:
+        fits.append(state.fit)
+    if not fits:
         return None
     psi = rec[:, 0]
     period = 2 * math.pi / fits[0].modes[0].omega
     peak = float(np.max(np.abs(psi)))
     return PlateauIdentification(u=u, t0=t0, t1=t1, method=fits[0].method,
                                  fits=tuple(fits), variance=float(np.var(psi)), peak=peak,
-                                 autocorrelation=_autocorrelation(psi,
-                                                                  round(period / dt)))
+                                 autocorrelation=_autocorrelation(psi, round(period / dt)),
+                                 state=state)
 
 
 class ModalTracker:
@@ -140,11 +154,16 @@ class ModalTracker:
         self._chunks: list[np.ndarray] = []
         self._kept = 0
         self._dt = math.nan
+        self._state: StateAccumulator | None = None
         self.plateaus: list[PlateauIdentification] = []
         self.predictions: list[Prediction] = []
 
-    def feed(self, rows: np.ndarray) -> list[PlateauIdentification | Prediction]:
+    def feed(self, rows: np.ndarray, wind: np.ndarray | None = None
+             ) -> list[PlateauIdentification | Prediction]:
         """Take a block of rows (t, psi, psi', w, w', U); return what it completes.
+
+        ``wind``: the wind the simulator applied at each row (``simulator/wind``), where the
+        source publishes it; without it, the rows' mean wind U (exact in smooth wind).
 
         Runs as in :class:`~seesaw_ros.analysis.stream.StateStream`: an empty block (the
         end-of-schedule marker) closes the run's last plateau; the next block, or one whose
@@ -152,6 +171,9 @@ class ModalTracker:
         """
         out: list[PlateauIdentification | Prediction] = []
         n = rows.shape[0]
+        if wind is not None and wind.shape != (n,):
+            msg = f"wind holds {wind.shape} values for {n} state rows: it must hold one per row"
+            raise AnalysisError(msg)
         if not n:
             out = self._close()
             self._ended = True
@@ -172,9 +194,13 @@ class ModalTracker:
                 out += self._close()
                 self._u, self._t0 = float(u[a]), float(rows[a, 0])
             sel = rows[a:b][g[a:b] % self.decimate == 0]
+            if math.isnan(self._dt) and n > 1 and b - a > 1:
+                self._dt = float(rows[a + 1, 0] - rows[a, 0]) * self.decimate
+            if self._state is None and not math.isnan(self._dt):
+                self._state = StateAccumulator(self._u, self._dt / self.decimate)
+            if self._state is not None:
+                self._state.feed(rows[a:b, 1:5], rows[a:b, 5] if wind is None else wind[a:b])
             if sel.shape[0]:
-                if math.isnan(self._dt) and n > 1 and b - a > 1:
-                    self._dt = float(rows[a + 1, 0] - rows[a, 0]) * self.decimate
                 self._chunks.append(sel[:, [1, 3]].copy())
                 self._kept += sel.shape[0]
             self._t_last = float(rows[b - 1, 0])
@@ -186,17 +212,19 @@ class ModalTracker:
 
     def _close(self) -> list[PlateauIdentification | Prediction]:
         chunks, self._chunks, self._kept = self._chunks, [], 0
+        acc, self._state = self._state, None
         if not chunks or math.isnan(self._dt) or \
                 self._t_last - self._t0 < self.min_plateau_tau:
             return []
         y = np.concatenate(chunks)
         y = y[-max(1, int(self.max_tau / self._dt)):]
         ident = identify_plateau(y, self._dt, u=self._u, t0=self._t0, t1=self._t_last,
-                                 settle=int(self.settle_tau / self._dt))
+                                 settle=int(self.settle_tau / self._dt),
+                                 state=acc.close() if acc is not None else None)
         if ident is None:
             return []
         self.plateaus.append(ident)
-        rows = [PlateauModes(p.u, p.t1, p.fits[0], p.variance, p.autocorrelation)
+        rows = [PlateauModes(p.u, p.t1, p.fits[0], p.variance, p.autocorrelation, p.state)
                 for p in self.plateaus]
         pred = predict(rows)
         if pred.status == "ok" and any(p.peak > LINEAR_PEAK for p in self.plateaus):

@@ -1,8 +1,17 @@
 """Onset prediction from the modes identified on plateaus below it.
 
-Three extrapolations of what the plateaus so far show to the wind where the trivial state
-loses stability, each with an interval from the modes' uncertainties (Monte Carlo over
-``DRAWS`` draws with a fixed seed, so the same plateaus always give the same numbers):
+Four extrapolations of what the plateaus so far show to the wind where the trivial state
+loses stability, each with an interval:
+
+- ``state_matrix``: the linearized state matrix fitted to the measured state and wind,
+  pooled over the plateaus with U at its quasi-steady places (U^2 psi, U psi'), and the
+  first wind where it has an eigenvalue with Re >= 0 (:mod:`seesaw_ros.analysis.state_fit`;
+  interval: Student's t over the plateaus' segments). It uses only plateaus the measured
+  inputs explain (no unseen input such as buffeting).
+
+The other three extrapolate the identified modes; their intervals come from the modes'
+uncertainties (Monte Carlo over ``DRAWS`` draws with a fixed seed, so the same plateaus
+always give the same numbers):
 
 - ``damping_trend``: the least-damped mode's growth rate sigma(U), fitted by a line (one
   mode) or a quadratic (two modes), extrapolated to sigma = 0.
@@ -21,10 +30,11 @@ Early warning (critical slowing down) is a third, model-free signal: the respons
 variance and its autocorrelation at one period (exp(sigma*T) for a lightly damped mode)
 per plateau, each with Kendall's tau over the plateaus; a rising trend of both warns.
 
-The primary prediction is ``margin_polynomial`` where its fit has enough plateaus and
-crosses, ``damping_trend`` otherwise. A prediction whose extrapolation never reaches instability
-below ``REACH`` times the last plateau's wind is reported with status 'no_crossing' and
-no number.
+The primary prediction is ``state_matrix`` where it has enough plateaus (crossing or
+not: it is exact for the linear model), else ``margin_polynomial`` where its fit has
+enough plateaus and crosses, else ``damping_trend``. A prediction whose extrapolation
+never reaches instability below ``REACH`` times the last plateau's wind is reported with
+status 'no_crossing' and no number.
 """
 
 from __future__ import annotations
@@ -37,8 +47,9 @@ import numpy as np
 from scipy.stats import kendalltau
 
 from seesaw_ros.analysis.modal_id import ModalFit
+from seesaw_ros.analysis.state_fit import StateFit, state_crossing
 
-PREDICTION_METHODS = ("margin_polynomial", "flutter_margin", "damping_trend")
+PREDICTION_METHODS = ("state_matrix", "margin_polynomial", "flutter_margin", "damping_trend")
 #: Monte Carlo draws for the interval.
 DRAWS = 64
 #: An extrapolation is searched up to this multiple of the last plateau's wind.
@@ -60,6 +71,7 @@ class PlateauModes(NamedTuple):
         fit: the identified modes.
         variance: variance of psi over the identified record.
         autocorrelation: autocorrelation of psi at one period of the least-damped mode.
+        state: the plateau's state-matrix fit, or None.
     """
 
     u: float
@@ -67,6 +79,7 @@ class PlateauModes(NamedTuple):
     fit: ModalFit
     variance: float
     autocorrelation: float
+    state: StateFit | None = None
 
 
 class MethodPrediction(NamedTuple):
@@ -210,8 +223,19 @@ def _weights(sd: np.ndarray) -> np.ndarray:
     return out
 
 
+def _state_method(rows: list[PlateauModes]) -> MethodPrediction:
+    use = [r for r in rows if r.state is not None and r.state.explained]
+    us = tuple(float(r.u) for r in use)
+    if len(use) < MIN_PLATEAUS:
+        return MethodPrediction("state_matrix", math.nan, math.nan, math.nan, us)
+    c = state_crossing([r.state for r in use if r.state is not None], us[-1], REACH * us[-1])
+    return MethodPrediction("state_matrix", c.u, c.low, c.high, us)
+
+
 def _method(method: str, rows: list[PlateauModes], n_modes: int, rng: np.random.Generator
             ) -> MethodPrediction:
+    if method == "state_matrix":
+        return _state_method(rows)
     use = [r for r in rows if len(r.fit.modes) >= n_modes]
     us = np.array([r.u for r in use])
     if len(use) < MIN_PLATEAUS:
@@ -244,12 +268,16 @@ def _trend(values: list[float]) -> float:
 
 
 def _primary(methods: tuple[MethodPrediction, ...]) -> MethodPrediction:
-    """margin_polynomial where it has its plateaus and crosses, else damping_trend.
+    """state_matrix where it has its plateaus; else margin_polynomial where it has its
+    plateaus and crosses; else damping_trend.
 
     Not the narrowest interval: the intervals hold the modes' statistical errors only,
     and the simpler fits' model error (exact modes, yet 1-4 % off at two modes) is not
     in them.
     """
+    state = next(m for m in methods if m.method == "state_matrix")
+    if len(state.plateaus) >= MIN_PLATEAUS:
+        return state
     poly = next(m for m in methods if m.method == "margin_polynomial")
     if len(poly.plateaus) >= MIN_PLATEAUS and math.isfinite(poly.u):
         return poly

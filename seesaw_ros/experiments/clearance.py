@@ -64,7 +64,7 @@ def run_envelope(params: ModelParameters, profile: Envelope, *, variant: str = "
         if n <= 0:
             break
         chunk = sim.advance(n)
-        take(tracker.feed(chunk.samples))
+        take(tracker.feed(chunk.samples, chunk.wind))
         if chunk.status == "diverged":
             break
     take(tracker.feed(np.empty((0, 6))))

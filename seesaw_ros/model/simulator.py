@@ -56,10 +56,15 @@ class SimulatorOptions:
 
 
 class Chunk(NamedTuple):
-    """Samples from one advance: rows of (t, psi, psi', w, w', U) and the run status."""
+    """Samples from one advance: rows of (t, psi, psi', w, w', U) and the run status.
+
+    ``wind`` is the wind applied at each sample: U (1 + I_u xi) with the gust, what an
+    anemometer reads; the rows' U column is the schedule's mean wind.
+    """
 
     samples: np.ndarray
     status: str
+    wind: np.ndarray
 
     def column(self, name: str) -> np.ndarray:
         """One named column (see :data:`seesaw_ros.model.integrator.COLUMNS`)."""
@@ -254,8 +259,9 @@ class Simulator:
                    f"{self._schedule.horizon}), {n_samples} requested")
             raise SimulationError(msg)
         out = np.empty((n_samples, len(COLUMNS)), dtype=np.float64)
+        wind = np.empty(n_samples)
         if self.status == "diverged":
-            return Chunk(out[:0], self.status)
+            return Chunk(out[:0], self.status, wind[:0])
         rate = self.options.sample_rate
         k = self.options.steps_per_sample
         h = self.options.step
@@ -278,7 +284,11 @@ class Simulator:
             written, status = integrate(self._y, self._step, h, k, todo, self._variant,
                                         self._p, self._cn, self._tb, self._ub,
                                         self.options.psi_max, out[done:done + todo], gu, gb)
-            self._remember(out[done:done + written])
+            rows = out[done:done + written]
+            # Sample i ends local step (i + 1) k: its wind is the last stage's (index 2 k (i+1)).
+            wind[done:done + written] = (rows[:, 5] * (1.0 + gu[2 * k:2 * k * (written + 1):2 * k])
+                                         if gu.shape[0] else rows[:, 5])
+            self._remember(rows)
             done += written
             self._sample += written
             self._step = self._sample * k
@@ -287,7 +297,7 @@ class Simulator:
                 break
             if self._check_settled():
                 break
-        return Chunk(out[:done], self.status)
+        return Chunk(out[:done], self.status, wind[:done])
 
     def _remember(self, rows: np.ndarray) -> None:
         """Keep the last samples (t, psi) a settle check can look at."""

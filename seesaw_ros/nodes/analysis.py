@@ -17,11 +17,12 @@ from seesaw_ros.analysis.envelope import load_compiled
 from seesaw_ros.analysis.modal_stream import ModalTracker, modal_payload, prediction_text
 from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
+from seesaw_ros.analysis.wind_join import WindJoin
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.nodes.common import (
     Inputs, diagnostic, estimate_message, json_message, run_node,
-    state_samples, topic_qos, use_sim_time,
+    state_samples, topic_qos, use_sim_time, wind_samples,
 )
 
 #: Numeric codes of the onset states in ``analysis/estimate`` (column ``state``).
@@ -46,6 +47,7 @@ class AnalysisNode(Node):
         self.settings = AnalysisSettings.from_dict(values)
         self.stream = StateStream(self.settings)
         self.modal = ModalTracker()
+        self.join = WindJoin()
         # The compiled envelope fit (0.3 s from numba's cache) loads now, not mid-run.
         load_compiled()
         self.pub_est = self.create_publisher(Float64MultiArray, "analysis/estimate",
@@ -58,6 +60,8 @@ class AnalysisNode(Node):
                                                     topic_qos("analysis/prediction"))
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics",
                                               topic_qos("/diagnostics"))
+        # The wind first, so that it is matched by the time the simulator sees 'state' matched.
+        self.inputs.subscribe(Float64MultiArray, "simulator/wind", self._on_wind, wind_samples)
         self.inputs.subscribe(Float64MultiArray, "state", self._on_state, state_samples)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.received = 0
@@ -86,6 +90,7 @@ class AnalysisNode(Node):
         self.settings = new
         self.stream = StateStream(new)
         self.modal = ModalTracker()
+        self.join = WindJoin()
         self.get_logger().info("analysis settings changed: analysis restarted")
         return SetParametersResult(successful=True)
 
@@ -94,7 +99,7 @@ class AnalysisNode(Node):
         self.samples += len(s)
         self._publish(self.stream.feed(s))
         if self.identification:
-            self._publish_modal(self.modal.feed(s))
+            self._feed_modal(self.join.state(s))
         if not len(s):
             return
         lt = self.analyzer.latest
@@ -119,6 +124,14 @@ class AnalysisNode(Node):
                 else:
                     self.get_logger().info(f"{rec.kind} boundary U = {rec.u:.4f} "
                                            f"({rec.method}, {rec.direction} leg)")
+
+    def _on_wind(self, w) -> None:
+        if self.identification:
+            self._feed_modal(self.join.wind(w))
+
+    def _feed_modal(self, pairs) -> None:
+        for rows, wind in pairs:
+            self._publish_modal(self.modal.feed(rows, wind))
 
     def _publish_modal(self, outputs) -> None:
         for rec in outputs:
@@ -151,6 +164,7 @@ class AnalysisNode(Node):
                   "t": f"{lt.t:.6g}", "received/state": self.received,
                   "prediction": prediction_text(self._prediction),
                   "received/samples": self.samples,
+                  "unmatched/simulator/wind": self.join.unmatched,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}
         text = f"{state.value}" + (" (oscillation growing or galloping)" if galloping else "")

@@ -44,6 +44,8 @@ from seesaw_ros.topics import (  # noqa: E402
     ESTIMATE_COLUMNS,
     ESTIMATE_LABEL,
     STATE_LABELS,
+    WIND_COLUMNS,
+    WIND_LABELS,
     QosSpec,
     topic,
 )
@@ -66,19 +68,34 @@ def topic_qos(name: str) -> QoSProfile:
     return qos(topic(name).qos)
 
 
-def state_message(samples: np.ndarray) -> Float64MultiArray:
+def state_message(samples: np.ndarray, labels: tuple[str, str] = STATE_LABELS
+                  ) -> Float64MultiArray:
     """A state block: rows of (t, psi, psi', w, w', U), row-major."""
     n, m = samples.shape
     msg = Float64MultiArray()
     msg.layout.dim = [
-        MultiArrayDimension(label=STATE_LABELS[0], size=n, stride=n * m),
-        MultiArrayDimension(label=STATE_LABELS[1], size=m, stride=m),
+        MultiArrayDimension(label=labels[0], size=n, stride=n * m),
+        MultiArrayDimension(label=labels[1], size=m, stride=m),
     ]
     # array.array from raw bytes: rclpy's setter would otherwise convert element by element.
     data = array.array("d")
     data.frombytes(np.ascontiguousarray(samples, dtype=np.float64).tobytes())
     msg.data = data
     return msg
+
+
+def wind_message(t: np.ndarray, u: np.ndarray) -> Float64MultiArray:
+    """A ``simulator/wind`` block: rows of (t, U), the wind applied at each state sample."""
+    return state_message(np.column_stack((t, u)), labels=WIND_LABELS)
+
+
+def wind_samples(msg: Float64MultiArray) -> np.ndarray:
+    """Rows of (t, U) from a ``simulator/wind`` block (checked as a state block is)."""
+    raw = msg.data
+    data = (np.frombuffer(raw, dtype=np.float64) if isinstance(raw, array.array)
+            else np.asarray(raw, dtype=np.float64))
+    return state_rows("simulator/wind", data, [d.size for d in msg.layout.dim],
+                      columns=len(WIND_COLUMNS))
 
 
 def estimate_message(values: Sequence[float]) -> Float64MultiArray:

@@ -21,7 +21,7 @@ from seesaw_ros.model.gust import unit_series
 from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
 from seesaw_ros.nodes.common import (
     Inputs, diagnostic, json_message, run_node,
-    state_message, topic_qos,
+    state_message, topic_qos, wind_message,
 )
 from seesaw_ros.validate import wind_schedule
 from seesaw_ros.nodes.parameters import (
@@ -73,10 +73,13 @@ class SimulatorNode(Node):
         unit_series(Turbulence(0.01, 0, time_scale=1.0, buffeting=Buffeting(0.01)), 2,
                     half_step=0.5 * self.sim.options.step)
         self.paused = False
-        self.sent = {"state": 0, "/clock": 0, "joint_states": 0, "wind/applied": 0,
+        self.sent = {"state": 0, "simulator/wind": 0, "/clock": 0, "joint_states": 0,
+                     "wind/applied": 0,
                      "simulator/status": 0, "/diagnostics": 0}
 
         self.pub_state = self.create_publisher(Float64MultiArray, "state", topic_qos("state"))
+        self.pub_wind = self.create_publisher(Float64MultiArray, "simulator/wind",
+                                              topic_qos("simulator/wind"))
         self.pub_clock = self.create_publisher(Clock, "/clock", topic_qos("/clock"))
         self.pub_js = self.create_publisher(JointState, "joint_states", topic_qos("joint_states"))
         self.pub_u = self.create_publisher(Float64, "wind/applied", topic_qos("wind/applied"))
@@ -233,6 +236,9 @@ class SimulatorNode(Node):
         chunk = self.sim.advance(n)
         if len(chunk.samples):
             self._end_marked = False
+            # The wind first: the analysis holds a state block until its wind is there.
+            self.pub_wind.publish(wind_message(chunk.samples[:, 0], chunk.wind))
+            self.sent["simulator/wind"] += 1
             self.pub_state.publish(state_message(chunk.samples))
             self.sent["state"] += 1
             self.pub_u.publish(Float64(data=float(chunk.samples[-1, 5])))

@@ -15,14 +15,23 @@ def assert_plain_types(records: Sequence[tuple]) -> None:
             assert not isinstance(v, np.generic), f"{type(r).__name__}.{name} is {type(v)}"
 
 
+def _same(x: object, y: object) -> bool:
+    """Bit-for-bit equality through tuples, named tuples and arrays (NaN equals NaN)."""
+    if isinstance(x, float) and isinstance(y, float):
+        return struct.pack("<d", x) == struct.pack("<d", y)
+    if isinstance(x, np.ndarray) and isinstance(y, np.ndarray):
+        return x.shape == y.shape and x.dtype == y.dtype and x.tobytes() == y.tobytes()
+    if isinstance(x, tuple) and isinstance(y, tuple):
+        return (type(x) is type(y) and len(x) == len(y)
+                and all(_same(a, b) for a, b in zip(x, y)))
+    return type(x) is type(y) and bool(x == y)
+
+
 def assert_identical(a: Sequence[tuple], b: Sequence[tuple]) -> None:
-    """Same record types in the same order, every float equal bit for bit (NaN too)."""
+    """Same record types in the same order, every float equal bit for bit (NaN too), also
+    inside nested records and arrays."""
     assert len(a) == len(b), f"{len(a)} records vs {len(b)}"
     for k, (x, y) in enumerate(zip(a, b)):
         assert type(x) is type(y), f"record {k}: {type(x).__name__} vs {type(y).__name__}"
         for name, fx, fy in zip(x._fields, x, y):
-            if isinstance(fx, float):
-                same = struct.pack("<d", fx) == struct.pack("<d", fy)
-            else:
-                same = fx == fy
-            assert same, f"record {k} {type(x).__name__}.{name}: {fx!r} vs {fy!r}"
+            assert _same(fx, fy), f"record {k} {type(x).__name__}.{name}: {fx!r} vs {fy!r}"

@@ -12,10 +12,11 @@ from seesaw_ros.analysis.modal_id import ModalFit, Mode
 from seesaw_ros.analysis.modal_stream import ModalTracker, PlateauIdentification
 from seesaw_ros.analysis.prediction import PlateauModes, Prediction, predict
 from seesaw_ros.model.parameters import ModelParameters
-from seesaw_ros.model.simulator import Simulator
+from seesaw_ros.model.simulator import Chunk, Simulator
 from seesaw_ros.theory.linear import stability_boundaries
 from seesaw_ros.theory.optimum import optimal_tuning
 from seesaw_ros.wind.profiles import Staircase
+from seesaw_ros.wind.turbulence import Buffeting, Turbulence
 from tests.core.analysis.helpers import assert_identical
 
 
@@ -30,15 +31,21 @@ CASES = {"no_absorber": lambda: (ModelParameters(), "no_absorber"),
          "optimum": lambda: (_optimum(), "full")}
 
 
-def _kicked_rows(p: ModelParameters, variant: str, uc: float) -> np.ndarray:
+def _kicked_run(p: ModelParameters, variant: str, uc: float,
+                turbulence: Turbulence | None = None) -> Chunk:
     levels = tuple(round(x, 4) for x in np.linspace(0.5 * uc, 0.89 * uc, 6))
-    sch = Staircase(levels, 500.0, kick=0.001).schedule(0.0, levels[0])
-    return Simulator(p, variant=variant, schedule=sch).run(6 * 500.0).samples
+    sch = Staircase(levels, 500.0, kick=0.001, turbulence=turbulence).schedule(0.0, levels[0])
+    return Simulator(p, variant=variant, schedule=sch).run(6 * 500.0)
+
+
+def _kicked_rows(p: ModelParameters, variant: str, uc: float) -> np.ndarray:
+    return _kicked_run(p, variant, uc).samples
 
 
 @pytest.mark.parametrize("case", list(CASES))
 def test_kicks_in_smooth_wind_predict_the_onset_within_2_percent(case):
-    """Six plateaus of 500 tau at 50-89 % of the onset call it within 2 % (0.02 % seen)."""
+    """Six plateaus of 500 tau at 50-89 % of the onset call it within 2 % (0.001 % seen),
+    and so does the mode-based margin polynomial alone (0.02 %)."""
     p, variant = CASES[case]()
     uc = stability_boundaries(p, u_max=12.0, variant=variant)[0].u
     tr = ModalTracker()
@@ -46,29 +53,67 @@ def test_kicks_in_smooth_wind_predict_the_onset_within_2_percent(case):
     preds = [o for o in out if isinstance(o, Prediction)]
     assert [p.status for p in preds] == ["insufficient"] * 3 + ["ok"] * 3
     last = preds[-1]
-    assert last.method == "margin_polynomial"
+    assert last.method == "state_matrix"
     assert max(last.plateaus) < 0.9 * uc
     assert last.predicted_u == pytest.approx(uc, rel=0.02)
+    poly = next(m for m in last.methods if m.method == "margin_polynomial")
+    assert poly.u == pytest.approx(uc, rel=0.02)
     assert last.low <= last.predicted_u <= last.high
     assert last.margin == pytest.approx(1 - last.after_u / last.predicted_u)
     assert all(pl.method == "free_decay" for pl in tr.plateaus)
 
 
-def test_tracker_output_does_not_depend_on_block_splits():
+@pytest.mark.parametrize("case", list(CASES))
+@pytest.mark.parametrize("seed", [1, 2])
+def test_gusts_with_the_measured_wind_predict_the_onset_within_2_percent(case, seed):
+    """5 % von Karman gusts (T_L = 10 tau), the same six kicked plateaus, the wind the
+    simulator applied given with the state: the state-matrix fit calls the onset within 2 %
+    (0.02-0.11 % measured over seeds 1-3), from plateaus below 90 % of it."""
+    p, variant = CASES[case]()
+    uc = stability_boundaries(p, u_max=12.0, variant=variant)[0].u
+    run = _kicked_run(p, variant, uc, Turbulence(0.05, seed, time_scale=10.0))
+    tr = ModalTracker()
+    out = tr.feed(run.samples, run.wind) + tr.finish()
+    last = [o for o in out if isinstance(o, Prediction)][-1]
+    assert (last.status, last.method) == ("ok", "state_matrix")
+    assert max(last.plateaus) < 0.9 * uc
+    assert last.predicted_u == pytest.approx(uc, rel=0.02)
+    assert last.low <= last.predicted_u <= last.high
+    assert all(pl.state is not None and pl.state.explained for pl in tr.plateaus)
+
+
+def test_an_unseen_input_keeps_the_state_matrix_out_of_the_prediction():
+    """Buffeting is a load the rig does not measure: it stays in the residual (3e-2 to
+    0.14 here), so no plateau is used for ``state_matrix`` and another method is primary."""
     p = ModelParameters(q=1.022)
-    rows = _kicked_rows(p, "full", 4.048)
+    run = _kicked_run(p, "full", 4.048, Turbulence(0.05, 1, time_scale=10.0,
+                                                   buffeting=Buffeting(0.02)))
+    tr = ModalTracker()
+    out = tr.feed(run.samples, run.wind) + tr.finish()
+    last = [o for o in out if isinstance(o, Prediction)][-1]
+    assert all(pl.state is not None and not pl.state.explained for pl in tr.plateaus)
+    state = next(m for m in last.methods if m.method == "state_matrix")
+    assert state.plateaus == () and math.isnan(state.u)
+    assert last.method != "state_matrix"
+
+
+@pytest.mark.parametrize("gusts", [False, True])
+def test_tracker_output_does_not_depend_on_block_splits(gusts):
+    p = ModelParameters(q=1.022)
+    run = _kicked_run(p, "full", 4.048, Turbulence(0.05, 3, time_scale=10.0) if gusts else None)
+    rows, wind = run.samples, run.wind if gusts else None
     whole = ModalTracker()
-    a = whole.feed(rows) + whole.finish()
+    a = whole.feed(rows, wind) + whole.finish()
     cut = ModalTracker()
     b = []
-    for block in np.array_split(rows, 37):
-        b += cut.feed(block)
+    for idx in np.array_split(np.arange(len(rows)), 37):
+        b += cut.feed(rows[idx], None if wind is None else wind[idx])
     b += cut.finish()
     assert len(a) == len(b) == 12
     assert_identical([x for x in a if isinstance(x, Prediction)],
                      [x for x in b if isinstance(x, Prediction)])
-    assert [x for x in a if isinstance(x, PlateauIdentification)] == \
-        [x for x in b if isinstance(x, PlateauIdentification)]
+    assert_identical([x for x in a if isinstance(x, PlateauIdentification)],
+                     [x for x in b if isinstance(x, PlateauIdentification)])
 
 
 def _rows(us, sigma) -> list[PlateauModes]:
@@ -85,7 +130,8 @@ def test_one_mode_damping_trend_is_linear_and_exact():
     pred = predict(_rows([0.5, 0.6, 0.7, 0.8], lambda u: -1e-3 * (1.3 - u)))
     assert pred.status == "ok"
     assert pred.predicted_u == pytest.approx(1.3, rel=1e-4)
-    assert {m.method for m in pred.methods} == {"margin_polynomial", "damping_trend"}
+    assert {m.method for m in pred.methods} == {"state_matrix", "margin_polynomial",
+                                                "damping_trend"}
 
 
 def test_too_few_plateaus_and_a_flat_trend_give_no_number():

@@ -104,3 +104,22 @@ def test_simulator_runs_are_a_pure_function_of_the_seed() -> None:
     assert not np.array_equal(one[:, 1], _run(8, 6400)[:, 1])
     # The u column is the mean wind the schedule gives: the plateaus stay exact.
     assert set(np.unique(one[:, 5])) == {4.5, 5.5}
+
+
+def test_the_applied_wind_is_the_mean_times_the_gust_factor_at_each_sample() -> None:
+    """Chunk.wind: U (1 + I_u xi) at the sample's half-step (the last RK4 stage's wind),
+    the same however the run is cut; in smooth wind it is the U column itself."""
+    spec = Turbulence(0.05, 4, time_scale=10.0)
+    sch = profile_from_dict({"type": "staircase", "levels": [2.0, 3.0], "dwell": 100.0,
+                             "turbulence": spec.to_dict()}).schedule(0.0, 2.0)
+    whole = Simulator(preset("paper"), schedule=sch).run(200.0)
+    n = len(whole.samples)
+    fu, _ = GustGenerator(1.0 / 32.0).block(sch.gusts, 0, 4 * n)
+    assert np.array_equal(whole.wind, whole.samples[:, 5] * (1.0 + fu[4::4]))
+    assert np.std(fu) == pytest.approx(0.05, rel=0.5)
+    sim = Simulator(preset("paper"), schedule=sch)
+    cut = np.concatenate([sim.advance(k).wind for k in (1, 250, 799, n - 1050)])
+    assert np.array_equal(cut, whole.wind)
+    smooth = Simulator(preset("paper"), schedule=profile_from_dict(
+        {"type": "staircase", "levels": [2.0], "dwell": 10.0}).schedule(0.0, 2.0)).run(10.0)
+    assert np.array_equal(smooth.wind, smooth.samples[:, 5])

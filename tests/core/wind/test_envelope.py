@@ -14,24 +14,35 @@ from seesaw_ros.theory.linear import growth_rate, stability_boundaries
 from seesaw_ros.theory.optimum import optimal_tuning
 from seesaw_ros.wind.commands import parse_command
 from seesaw_ros.wind.envelope import Envelope, EnvelopeLoop
+from seesaw_ros.wind.turbulence import Turbulence
 
-CASES = {"no_absorber": (ModelParameters(), "no_absorber"),
-         "q1": (ModelParameters(q=1.0), "full"),
-         "q1022": (ModelParameters(q=1.022), "full")}
+def _optimum() -> ModelParameters:
+    o = optimal_tuning(ModelParameters())
+    return dataclasses.replace(ModelParameters(), q=o.q, beta2=o.beta2)
 
 
-def _envelope(uc: float) -> Envelope:
+CASES = {"no_absorber": lambda: (ModelParameters(), "no_absorber"),
+         "q1": lambda: (ModelParameters(q=1.0), "full"),
+         "q1022": lambda: (ModelParameters(q=1.022), "full"),
+         "optimum": lambda: (_optimum(), "full")}
+GUSTS = Turbulence(0.05, 1, time_scale=10.0)
+
+
+def _envelope(uc: float, turbulence: Turbulence | None = None) -> Envelope:
     # Levels every 2 % of the onset from 80 % of it; the cap far above.
     step = round(0.02 * uc, 3)
-    return Envelope(round(0.8 * uc, 3), round(1.5 * uc, 3), step, 500.0, kick=0.001)
+    return Envelope(round(0.8 * uc, 3), round(1.5 * uc, 3), step, 500.0, kick=0.001,
+                    turbulence=turbulence)
 
 
+@pytest.mark.parametrize("gusts", [None, GUSTS], ids=["smooth", "gusts"])
 @pytest.mark.parametrize("case", list(CASES))
-def test_envelope_stops_below_the_onset_within_5_percent(case):
-    """Kicked levels of 500 tau: it stops 3-5 % below the linear onset (4 % measured)."""
-    p, variant = CASES[case]
+def test_envelope_stops_below_the_onset_within_5_percent(case, gusts):
+    """Kicked levels of 500 tau, smooth or in 5 % gusts: it stops 3-5 % below the linear
+    onset (3.98-4.03 % measured)."""
+    p, variant = CASES[case]()
     uc = stability_boundaries(p, u_max=12.0, variant=variant)[0].u
-    run = run_envelope(p, _envelope(uc), variant=variant)
+    run = run_envelope(p, _envelope(uc, gusts), variant=variant)
     assert run.stopped is not None and run.stopped.status == "ok"
     assert run.highest_u < uc
     assert run.highest_u >= 0.95 * uc
@@ -39,20 +50,23 @@ def test_envelope_stops_below_the_onset_within_5_percent(case):
     assert all(d.cleared for d in run.decisions[:-1])
 
 
-def test_at_the_optimum_the_envelope_stops_at_the_cliff_near_5():
-    """Finding: the optimal tuning's margin nearly vanishes near U = 5 (sigma ~ -2e-7 /tau),
-    so four plateaus below it predict a crossing at about 4.98 and the envelope stops
-    before 5, far below the onset 8.413. The prediction after the held last level, closer
-    to the cliff, calls the onset itself."""
-    o = optimal_tuning(ModelParameters())
-    p = dataclasses.replace(ModelParameters(), q=o.q, beta2=o.beta2)
-    run = run_envelope(p, Envelope(4.2, 8.4, 0.168, 500.0, kick=0.001))
-    assert run.stopped is not None
-    assert run.highest_u < 5.0 < o.u
-    assert 4.9 < run.stopped.predicted_u < 5.05
+def test_at_the_optimum_gusts_stop_the_envelope_at_the_cliff_near_5():
+    """Finding: the optimal tuning's margin nearly vanishes near U = 5 (sigma ~ -2e-7 /tau).
+    From 4.2 in smooth wind the state-matrix fit sees past it and clears to 4 % below the
+    onset 8.413; in 5 % gusts the fit's noise exceeds that margin, the predicted crossing
+    falls at the cliff, and the envelope stops there, far below the onset (safe, not
+    within 5 %)."""
+    p = _optimum()
+    uc = 8.413
+    smooth = run_envelope(p, Envelope(4.2, 8.4, 0.168, 500.0, kick=0.001))
+    assert smooth.stopped is not None and smooth.stopped.status == "ok"
+    assert 0.95 * uc <= smooth.highest_u < uc
+    gusty = run_envelope(p, Envelope(4.2, 8.4, 0.168, 500.0, kick=0.001, turbulence=GUSTS))
+    assert gusty.stopped is not None
+    assert gusty.highest_u < 5.0
+    assert 4.9 < gusty.stopped.predicted_u < 5.1
     # There the trivial state is within 2e-6 /tau of instability: the cliff, not an error.
-    assert -2e-6 < growth_rate(p, run.stopped.predicted_u).sigma < 0
-    assert run.predictions[-1]["predicted_u"] == pytest.approx(o.u, rel=0.002)
+    assert -2e-6 < growth_rate(p, gusty.stopped.predicted_u).sigma < 0
 
 
 def test_loop_gates_the_schedule_and_stops_with_a_hold():
