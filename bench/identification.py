@@ -5,7 +5,8 @@ Prints, all measured now (no ROS):
 1. ambient identification (exact linear response to white forcing on psi'', 2e5 tau per
    record, 6 seeds): the least-damped sigma's error against the eigenvalue, per method;
 2. onset prediction from six kicked plateaus at 50-89 % of the onset (dwell 500 tau), in
-   smooth wind and in 5 % von Karman gusts (T_L = 10 tau, 3 seeds), per case and method;
+   smooth wind and in 5 % von Karman gusts (T_L = 10 tau, 3 seeds), per case and method,
+   with the applied wind given to the tracker (as simulator/wind does) and without it;
 3. cost per plateau: identification + prediction of a 2000 tau kicked plateau and of a
    2e5 tau ambient record.
 """
@@ -59,15 +60,16 @@ def ambient_table() -> None:
                   f"{np.sqrt(np.mean(e**2)):5.1f}  max |e| {np.abs(e).max():5.1f}")
 
 
-def _predict(p: ModelParameters, variant: str, uc: float, turbulence: dict | None) -> Prediction:
+def _predict(p: ModelParameters, variant: str, uc: float, turbulence: dict | None, *,
+             measured: bool = True) -> Prediction:
     levels = [round(x, 4) for x in np.linspace(0.5 * uc, 0.89 * uc, 6)]
     d = {"type": "staircase", "levels": levels, "dwell": 500.0, "kick": 0.001}
     if turbulence:
         d["turbulence"] = turbulence
     sch = profile_from_dict(d).schedule(0.0, levels[0])
-    rows = Simulator(p, variant=variant, schedule=sch).run(6 * 500.0).samples
+    run = Simulator(p, variant=variant, schedule=sch).run(6 * 500.0)
     tr = ModalTracker()
-    out = tr.feed(rows) + tr.finish()
+    out = tr.feed(run.samples, run.wind if measured else None) + tr.finish()
     return [o for o in out if isinstance(o, Prediction)][-1]
 
 
@@ -77,12 +79,12 @@ def prediction_table() -> None:
     for name, (p, variant) in cases().items():
         uc = stability_boundaries(p, u_max=12.0, variant=variant)[0].u
         for label, turb in [("smooth", None)] + [
-                (f"gusts 5% seed {s}", {"intensity": 0.05, "time_scale": 10.0, "seed": s})
-                for s in (1, 2, 3)]:
-            pr = _predict(p, variant, uc, turb)
+                (f"gusts 5% seed {s}{tag}", {"intensity": 0.05, "time_scale": 10.0, "seed": s})
+                for tag in ("", " no wind") for s in (1, 2, 3)]:
+            pr = _predict(p, variant, uc, turb, measured="no wind" not in label)
             parts = [f"{m.method} {100 * (m.u / uc - 1):+.2f}" if np.isfinite(m.u)
                      else f"{m.method} none" for m in pr.methods]
-            print(f"  {name:<12} U_c={uc:.4f} {label:<17} primary {pr.status:<12} "
+            print(f"  {name:<12} U_c={uc:.4f} {label:<25} {pr.method} {pr.status:<12} "
                   + ", ".join(parts))
 
 
