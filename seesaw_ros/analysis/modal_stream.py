@@ -89,8 +89,10 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
                      ) -> PlateauIdentification | None:
     """Identify one plateau's record ``y`` (samples, channels); None if it is too short.
 
-    ``state``, the plateau's state-matrix fit, joins the fits (last); it is the primary one
-    only where the output-only methods find no mode.
+    ``state``, the plateau's state-matrix fit, joins the fits (last) where the measured
+    state and wind explain the record (an unmeasured input such as buffeting biases it, to
+    no damping at all); it is the primary one only where the output-only methods find no
+    mode.
     """
     keep = [c for c in range(y.shape[1]) if np.any(y[:, c] != 0.0)]
     if not keep or y.shape[0] < 4 * int(span / dt) + 8:
@@ -111,7 +113,7 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
         fits = []
     if fits and not fits[0].modes:
         fits = []
-    if state is not None and state.fit.modes:
+    if state is not None and state.explained and state.fit.modes:
         fits.append(state.fit)
     if not fits:
         return None
@@ -251,7 +253,8 @@ def modal_payload(rec: PlateauIdentification | Prediction) -> dict[str, Any]:
                 "method": rec.method, "modes": _modes_payload(rec.fits[0]),
                 "other": {f.method: _modes_payload(f) for f in rec.fits[1:]},
                 "variance": _finite(rec.variance), "peak": _finite(rec.peak),
-                "autocorrelation": _finite(rec.autocorrelation)}
+                "autocorrelation": _finite(rec.autocorrelation),
+                "state_residual": _finite(rec.state.residual) if rec.state else None}
     return {"type": "prediction", "t": _finite(rec.t), "after_u": _finite(rec.after_u),
             "predicted_u": _finite(rec.predicted_u), "low": _finite(rec.low),
             "high": _finite(rec.high), "method": rec.method, "status": rec.status,

@@ -36,3 +36,8 @@ def test_live_envelope_makes_the_pure_core_decisions(tmp_path):
     assert decisions[-1]["status"] == "ok"
     assert done["levels"] == len(c.plateaus) < answer["levels"]
     assert max(p["u"] for p in c.plateaus) == core.highest_u < 4.048
+    # The state-matrix prediction, which pairs each state block with its simulator/wind
+    # block (bit-equal to the core's, so the live pairing took every block's wind), stops
+    # it within 5 % of the onset.
+    assert live_preds[-1]["method"] == "state_matrix"
+    assert core.highest_u >= 0.95 * 4.048

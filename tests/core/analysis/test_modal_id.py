@@ -6,12 +6,14 @@ import numpy as np
 import pytest
 
 from seesaw_ros.analysis.modal_id import covariances, identify, random_decrement
+from seesaw_ros.analysis.modal_stream import ModalTracker
 from seesaw_ros.errors import AnalysisError
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.theory.ambient import ambient_response
 from seesaw_ros.theory.linear import state_matrix
 from seesaw_ros.wind.profiles import Staircase
+from seesaw_ros.wind.turbulence import Buffeting, Turbulence
 
 #: (name, parameters, variant, U at about half the first instability).
 CASES = [("no_absorber", ModelParameters(), "no_absorber", 0.5),
@@ -43,6 +45,31 @@ def test_ambient_least_damped_mode_matches_theory(name, p, variant, u, method):
         assert len(fit.modes) == 2
         assert fit.modes[1].omega == pytest.approx(lam[1].imag, rel=0.005)
         assert fit.modes[1].sigma == pytest.approx(lam[1].real, rel=0.25)
+
+
+@pytest.mark.parametrize(("name", "p", "variant", "u"), CASES, ids=[c[0] for c in CASES])
+def test_the_rigs_own_turbulence_gives_the_theory_modes_without_kicks(name, p, variant, u):
+    """The simulator itself, no kick: 2e5 tau of gusts (I_u 2 % without absorber, 5 % with)
+    and the buffeting load (the gusts alone scale the aerodynamic terms, which vanish at
+    rest). SSI-cov's least-damped sigma is within 15 % (-10..+7 % measured over two seeds
+    and both intensities), its frequency within 0.5 % (0.05 %). The state-matrix fit is left
+    out: buffeting is a load the rig does not measure (residual above 1e-3)."""
+    lam = _theory(p, u, variant)
+    intensity = 0.02 if variant == "no_absorber" else 0.05
+    turb = Turbulence(intensity, 1, time_scale=10.0, buffeting=Buffeting(intensity))
+    sch = Staircase((u,), 2e5, turbulence=turb).schedule(0.0, u)
+    run = Simulator(p, variant=variant, schedule=sch).run(2e5)
+    tr = ModalTracker()
+    tr.feed(run.samples, run.wind)
+    tr.finish()
+    (pl,) = tr.plateaus
+    assert pl.method == "ssi_cov"
+    md = pl.fits[0].least_damped
+    assert md is not None
+    assert md.sigma == pytest.approx(lam[0].real, rel=0.15)
+    assert md.omega == pytest.approx(lam[0].imag, rel=0.005)
+    assert pl.state is not None and not pl.state.explained
+    assert [f.method for f in pl.fits] == ["ssi_cov", "random_decrement"]
 
 
 @pytest.mark.parametrize(("name", "p", "variant", "u"), CASES, ids=[c[0] for c in CASES])
