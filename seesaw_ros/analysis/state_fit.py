@@ -53,9 +53,9 @@ MIN_SAMPLES = 64
 #: Regressor columns: psi, w, psi', w', then U^2 psi and U psi'; then the targets.
 N_REG = 6
 PSI, W, DPSI, DW, U2PSI, UDPSI = range(N_REG)
-#: Grid intervals over which the crossing is bracketed, and bisection steps in it.
+#: Grid intervals over which the crossing is bracketed, and regula-falsi steps in it.
 GRID = 300
-BISECT = 40
+REFINE = 12
 
 
 class StateFit(NamedTuple):
@@ -271,14 +271,22 @@ def _crossing(gram: np.ndarray, lo: float, hi: float) -> float:
         return math.nan
     if up[0] == 0:
         return float(lo)
+    # Illinois regula falsi inside the bracket: the growth rate is smooth there.
     a, b = float(grid[up[0] - 1]), float(grid[up[0]])
-    for _ in range(BISECT):
-        m = 0.5 * (a + b)
-        if growth(np.array([m]))[0] >= 0.0:
-            b = m
+    fa, fb = float(g[up[0] - 1]), float(g[up[0]])
+    side = 0
+    for _ in range(REFINE):
+        c = b - fb * (b - a) / (fb - fa)
+        fc = float(growth(np.array([c]))[0])
+        if fc >= 0.0:
+            b, fb = c, fc
+            fa, side = (fa / 2, 1) if side == 1 else (fa, 1)
         else:
-            a = m
-    return 0.5 * (a + b)
+            a, fa = c, fc
+            fb, side = (fb / 2, -1) if side == -1 else (fb, -1)
+        if b - a < 1e-12 * b:
+            break
+    return b
 
 
 def state_crossing(fits: Sequence[StateFit], lo: float, hi: float) -> StateCrossing:
