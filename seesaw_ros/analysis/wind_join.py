@@ -46,6 +46,15 @@ class WindJoin:
                 self._wind.popitem(last=False)
         return self._drain()
 
+    def flush(self) -> list[tuple[np.ndarray, np.ndarray | None]]:
+        """Every waiting state block, with its wind where it came (at shutdown)."""
+        out = self._drain()
+        while self._pending:
+            head = self._pending.popleft()
+            w = self._wind.pop((float(head[0, 0]), len(head)), None) if len(head) else None
+            out.append((head, w[:, 1].copy() if w is not None else None))
+        return out
+
     def _drain(self) -> list[tuple[np.ndarray, np.ndarray | None]]:
         out: list[tuple[np.ndarray, np.ndarray | None]] = []
         while self._pending:

@@ -149,6 +149,7 @@ class AnalysisNode(Node):
         """Publish the last plateau of an unfinished run on shutdown."""
         self._publish(self.stream.finish())
         if self.identification:
+            self._feed_modal(self.join.flush())
             self._publish_modal(self.modal.finish())
 
     def _diagnostics(self) -> None:

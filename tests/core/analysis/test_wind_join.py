@@ -53,3 +53,17 @@ def test_a_missing_wind_block_is_counted_and_does_not_stall_the_rest():
     assert j.unmatched == 1
     assert [(r[0, 0], w is None) for r, w in out] == [(0.0, False), (4.0, True), (8.0, False),
                                                       (12.0, False), (16.0, False)]
+
+
+def test_flush_hands_on_every_waiting_block_in_order():
+    """At shutdown the waiting blocks go on, with their wind where it came."""
+    j = WindJoin()
+    (s1, _), (s2, _), (s3, w3) = _block(0), _block(4), _block(8)
+    for s in (s1, s2, s3):
+        assert j.state(s) == []
+    j.wind(w3)  # s3's wind is there, s1's and s2's are not
+    out = j.flush()
+    assert [r[0, 0] for r, _ in out] == [0.0, 4.0, 8.0]
+    assert out[0][1] is None and out[1][1] is None
+    assert np.array_equal(out[2][1], w3[:, 1])
+    assert j.flush() == []
