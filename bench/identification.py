@@ -24,6 +24,7 @@ import numpy as np
 from seesaw_ros.analysis.modal_id import identify
 from seesaw_ros.analysis.modal_stream import ModalTracker, identify_plateau
 from seesaw_ros.analysis.prediction import PlateauModes, Prediction, predict
+from seesaw_ros.analysis.state_fit import StateAccumulator
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.theory.ambient import ambient_response
@@ -111,6 +112,19 @@ def cost() -> None:
     for _ in range(n):
         predict(rows_p)
     t_pred = (time.perf_counter() - t0) / n
+    gusty = profile_from_dict({"type": "staircase", "levels": [3.0], "dwell": 2000.0,
+                               "kick": 0.001, "turbulence": {"intensity": 0.05,
+                                                             "time_scale": 10.0, "seed": 1}}
+                              ).schedule(0.0, 3.0)
+    run = Simulator(p, schedule=gusty).run(2000.0)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        acc = StateAccumulator(3.0, 0.125)
+        acc.feed(run.samples[:, 1:5], run.wind)
+        acc.close()
+    t_state = (time.perf_counter() - t0) / n
+    print(f"cost: state-matrix fit of a 2000 tau plateau (16 000 samples, streamed) "
+          f"{1e3 * t_state:.1f} ms")
     print(f"cost: identification of a 2000 tau kicked plateau {1e3 * t_kick:.1f} ms "
           f"({ident.method}); of a 2e5 tau ambient record {1e3 * t_amb:.0f} ms "
           f"({ident_amb.method} + random_decrement); prediction from 6 plateaus "
