@@ -5,7 +5,13 @@ from __future__ import annotations
 import struct
 from collections.abc import Sequence
 
+import dataclasses
+from collections.abc import Callable
+
 import numpy as np
+
+from seesaw_ros.model.parameters import ModelParameters
+from seesaw_ros.theory.optimum import optimal_tuning
 
 
 def assert_plain_types(records: Sequence[tuple]) -> None:
@@ -35,3 +41,17 @@ def assert_identical(a: Sequence[tuple], b: Sequence[tuple]) -> None:
         assert type(x) is type(y), f"record {k}: {type(x).__name__} vs {type(y).__name__}"
         for name, fx, fy in zip(x._fields, x, y):
             assert _same(fx, fy), f"record {k} {type(x).__name__}.{name}: {fx!r} vs {fy!r}"
+
+
+def optimum() -> ModelParameters:
+    """The paper's parameters at the theory's optimal tuning (Q, beta2)."""
+    o = optimal_tuning(ModelParameters())
+    return dataclasses.replace(ModelParameters(), q=o.q, beta2=o.beta2)
+
+
+#: The issue's four onset cases: (parameters, variant) by name, built on demand.
+ONSET_CASES: dict[str, Callable[[], tuple[ModelParameters, str]]] = {
+    "no_absorber": lambda: (ModelParameters(), "no_absorber"),
+    "q1": lambda: (ModelParameters(q=1.0), "full"),
+    "q1022": lambda: (ModelParameters(q=1.022), "full"),
+    "optimum": lambda: (optimum(), "full")}

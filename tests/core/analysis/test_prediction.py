@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -14,21 +13,12 @@ from seesaw_ros.analysis.prediction import PlateauModes, Prediction, predict
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.model.simulator import Chunk, Simulator
 from seesaw_ros.theory.linear import stability_boundaries
-from seesaw_ros.theory.optimum import optimal_tuning
 from seesaw_ros.wind.profiles import Staircase
 from seesaw_ros.wind.turbulence import Buffeting, Turbulence
-from tests.core.analysis.helpers import assert_identical
+from tests.core.analysis.helpers import ONSET_CASES, assert_identical
 
 
-def _optimum() -> ModelParameters:
-    o = optimal_tuning(ModelParameters())
-    return dataclasses.replace(ModelParameters(), q=o.q, beta2=o.beta2)
-
-
-CASES = {"no_absorber": lambda: (ModelParameters(), "no_absorber"),
-         "q1": lambda: (ModelParameters(q=1.0), "full"),
-         "q1022": lambda: (ModelParameters(q=1.022), "full"),
-         "optimum": lambda: (_optimum(), "full")}
+CASES = ONSET_CASES
 
 
 def _kicked_run(p: ModelParameters, variant: str, uc: float,

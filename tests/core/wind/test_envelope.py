@@ -2,29 +2,19 @@
 
 from __future__ import annotations
 
-import dataclasses
 import json
 
 import pytest
 
 from seesaw_ros.errors import WindSpecError
 from seesaw_ros.experiments.clearance import run_envelope
-from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.theory.linear import growth_rate, stability_boundaries
-from seesaw_ros.theory.optimum import optimal_tuning
 from seesaw_ros.wind.commands import parse_command
 from seesaw_ros.wind.envelope import Envelope, EnvelopeLoop
 from seesaw_ros.wind.turbulence import Turbulence
+from tests.core.analysis.helpers import ONSET_CASES, optimum
 
-def _optimum() -> ModelParameters:
-    o = optimal_tuning(ModelParameters())
-    return dataclasses.replace(ModelParameters(), q=o.q, beta2=o.beta2)
-
-
-CASES = {"no_absorber": lambda: (ModelParameters(), "no_absorber"),
-         "q1": lambda: (ModelParameters(q=1.0), "full"),
-         "q1022": lambda: (ModelParameters(q=1.022), "full"),
-         "optimum": lambda: (_optimum(), "full")}
+CASES = ONSET_CASES
 GUSTS = Turbulence(0.05, 1, time_scale=10.0)
 
 
@@ -56,7 +46,7 @@ def test_at_the_optimum_gusts_stop_the_envelope_at_the_cliff_near_5():
     onset 8.413; in 5 % gusts the fit's noise exceeds that margin, the predicted crossing
     falls at the cliff, and the envelope stops there, far below the onset (safe, not
     within 5 %)."""
-    p = _optimum()
+    p = optimum()
     uc = 8.413
     smooth = run_envelope(p, Envelope(4.2, 8.4, 0.168, 500.0, kick=0.001))
     assert smooth.stopped is not None and smooth.stopped.status == "ok"
