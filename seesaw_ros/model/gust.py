@@ -7,7 +7,9 @@ turbulence draws its normal variate from a counter-based generator (splitmix64 o
 seed and j - j_origin; Box-Muller, one pair per two half-steps), and the filters below
 run forward from the origin, started a warm-up before it so they are stationary there.
 The value at a half-step is thus fixed by the seed, the origin and the schedule; the
-block size, the machine load and the real-time factor cannot change it.
+block size, the machine load and the real-time factor cannot change it. One function,
+:func:`gust_value`, draws every value: the simulator's RK4 kernel calls it inside its
+loop (:meth:`GustGenerator.prepare`), :meth:`GustGenerator.block` for everything else.
 
 von Karman: the rational fit of :mod:`seesaw_ros.wind.turbulence` (9 poles, 8 zeros in
 omega*T_L) discretized pole by pole and zero by zero (matched z-transform), cut above
@@ -21,6 +23,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -40,6 +43,12 @@ WARMUP = 15.0
 _OFFSET = 1 << 40
 _MASK = (1 << 64) - 1
 _CHUNK = 1 << 16
+#: numba option for kernels that allocate no arrays: no reference counting of the arrays
+#: they pass to the functions they call. In the RK4 kernel it cost 30 % of a smooth run
+#: (40 000 tau: 91 ms of CPU with it, 65 ms without).
+NO_REFCOUNT: dict[str, Any] = {"_nrt": False}
+#: A design as :func:`gust_value` takes it (its first eleven arguments).
+Kernel = tuple[Any, ...]
 
 
 def _mix_py(z: int) -> int:
@@ -69,56 +78,56 @@ def _pair(key, k):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _normals(key, i0, out):  # pragma: no cover - compiled
-    """Unit normals of indices i0, i0 + 1, ...: index i is half of the pair i // 2."""
-    n = out.shape[0]
-    j = 0
-    if i0 % 2 == 1 and n > 0:
-        out[0] = _pair(key, np.uint64(i0 // 2))[1]
-        j = 1
-    while j + 1 < n:
-        c, s = _pair(key, np.uint64((i0 + j) // 2))
-        out[j] = c
-        out[j + 1] = s
-        j += 2
-    if j < n:
-        out[j] = _pair(key, np.uint64((i0 + j) // 2))[0]
+def _normal(key, c, fresh, pending):  # pragma: no cover - compiled
+    """(unit normal of index ``c``, the sine to keep for ``c + 1``): index c is half c % 2
+    of the pair c // 2; ``pending`` is that sine when ``c - 1`` was drawn (not ``fresh``)."""
+    if c % 2 == 0:
+        return _pair(key, np.uint64(c // 2))
+    if fresh:
+        return _pair(key, np.uint64(c // 2))[1], pending
+    return pending, pending
 
 
-@njit(cache=True)
-def fill(fu, fb, i0, kind, a, b, m, gain, iu, cb, sb, ib, key_u, key_b, state
-         ):  # pragma: no cover - compiled
-    """Fill ``fu`` (I_u xi) and ``fb`` (I_b b) for the indices i0, i0 + 1, ... in order.
+@njit(cache=True, inline="always")
+def gust_value(kind, a, b, m, gain, iu, cb, sb, ib, key_u, key_b, state, c, fresh, pu, pb
+               ):  # pragma: no cover - compiled
+    """(I_u xi, I_b b, pu, pb) at counter index ``c``, advancing the filters in ``state``.
 
-    ``state`` holds the section outputs [0, MAXK), their inputs [MAXK, 2 MAXK) and the
-    buffeting value [2 MAXK], and is advanced in place.
+    The first eleven arguments are a design's :attr:`_Design.kernel`; ``state`` holds the
+    section outputs [0, MAXK), their inputs [MAXK, 2 MAXK) and the buffeting value
+    [2 MAXK]. Indices come in order: ``fresh`` for the first of a run, and ``pu``, ``pb``
+    are the sines the previous call returned (the second halves of its Box-Muller pairs).
+    Inlined where it is called: a call passing arrays costs more than the draw.
     """
-    n = fu.shape[0]
-    nb = 2 * a.shape[0]
-    if kind == NONE:
-        fu[:] = 0.0
-    else:
-        _normals(key_u, i0, fu)
+    vu = 0.0
+    if kind != NONE:
+        x, pu = _normal(key_u, c, fresh, pu)
         if kind == VON_KARMAN:
-            for j in range(n):
-                x = fu[j]
-                for s in range(m):
-                    y = a[s] * state[s] + x - b[s] * state[MAXK + s]
-                    state[MAXK + s] = x
-                    state[s] = y
-                    x = y
-                fu[j] = iu * gain * x
+            for s in range(m):
+                y = a[s] * state[s] + x - b[s] * state[MAXK + s]
+                state[MAXK + s] = x
+                state[s] = y
+                x = y
+            vu = iu * gain * x
         else:
-            for j in range(n):
-                fu[j] = iu * fu[j]
-    if ib == 0.0:
-        fb[:] = 0.0
-    else:
-        _normals(key_b, i0, fb)
-        for j in range(n):
-            v = cb * state[nb] + sb * fb[j]
-            state[nb] = v
-            fb[j] = ib * v
+            vu = iu * x
+    vb = 0.0
+    if ib != 0.0:
+        x, pb = _normal(key_b, c, fresh, pb)
+        v = cb * state[2 * MAXK] + sb * x
+        state[2 * MAXK] = v
+        vb = ib * v
+    return vu, vb, pu, pb
+
+
+@njit(cache=True, **NO_REFCOUNT)
+def fill(fu, fb, i0, g, state):  # pragma: no cover - compiled
+    """Fill ``fu`` (I_u xi) and ``fb`` (I_b b) for the indices i0, i0 + 1, ... in order."""
+    kind, a, b, m, gain, iu, cb, sb, ib, key_u, key_b = g
+    pu = pb = 0.0
+    for j in range(fu.shape[0]):
+        fu[j], fb[j], pu, pb = gust_value(kind, a, b, m, gain, iu, cb, sb, ib, key_u, key_b,
+                                          state, i0 + j, j == 0, pu, pb)
 
 
 @dataclass(frozen=True)
@@ -135,6 +144,12 @@ class _Design:
     key_b: np.uint64
     iu: float
     ib: float
+
+    @property
+    def kernel(self) -> Kernel:
+        """The design as :func:`gust_value` takes it (its first eleven arguments)."""
+        return (self.kind, self.a, self.b, self.m, self.gain, self.iu, self.cb, self.sb,
+                self.ib, self.key_u, self.key_b)
 
 
 def vk_sections(time_scale: float, half_step: float) -> tuple[np.ndarray, np.ndarray, float]:
@@ -187,8 +202,13 @@ def _design(spec: Turbulence, time_scale: float, half_step: float) -> _Design:
         wb = spec.buffeting.bandwidth * half_step
         cb, sb, ib = math.exp(-wb), math.sqrt(-math.expm1(-2.0 * wb)), spec.buffeting.intensity
         warm = max(warm, WARMUP / wb)
-    return _Design(kind, a, b, m, gain, cb, sb, math.ceil(warm), key_u, key_b,
-                   spec.intensity, ib)
+    return _Design(kind, a, b, m, float(gain), float(cb), float(sb), math.ceil(warm), key_u,
+                   key_b, float(spec.intensity), float(ib))
+
+
+#: The kernel of no gusts and no buffeting (smooth wind).
+NO_GUST = _Design(NONE, np.zeros(MAXK), np.zeros(MAXK), 0, 0.0, 0.0, 0.0, 0,
+                  np.uint64(0), np.uint64(0), 0.0, 0.0).kernel
 
 
 def _index(t: float, half_step: float) -> int:
@@ -244,12 +264,18 @@ class GustGenerator:
         return origin
 
     def _run(self, d: _Design, fu: np.ndarray, fb: np.ndarray, i0: int) -> None:
-        fill(fu, fb, i0, d.kind, d.a, d.b, d.m, d.gain, d.iu, d.cb, d.sb, d.ib, d.key_u,
-             d.key_b, self._state)
+        fill(fu, fb, i0, d.kernel, self._state)
 
-    def _produce(self, ja: int, jb: int, fu: np.ndarray, fb: np.ndarray) -> None:
-        """Values at ja .. jb - 1 into fu, fb (length jb - ja), advancing the filters."""
-        for start, end, seg in self._pieces(ja, jb):
+    def _produce(self, ja: int, jb: int, fu: np.ndarray, fb: np.ndarray, *,
+                 defer: bool = False) -> tuple[int, _Design, int] | None:
+        """Values at ja .. jb - 1 into fu, fb (length jb - ja), advancing the filters.
+
+        With ``defer`` the last piece, if gusty, is only made ready: its values are left to
+        the caller, and (local start, design, counter index) is returned.
+        """
+        pieces = self._pieces(ja, jb)
+        tail = None
+        for start, end, seg in pieces:
             lo, hi = start - ja, end - ja
             if seg is None or seg.spec is None:
                 fu[lo:hi] = 0.0
@@ -267,8 +293,12 @@ class GustGenerator:
             elif self._next < start:
                 skip_u = np.empty(start - self._next)
                 self._produce(self._next, start, skip_u, np.empty_like(skip_u))
-            self._run(d, fu[lo:hi], fb[lo:hi], _OFFSET + start - origin)
+            if defer and end == jb:
+                tail = (lo, d, _OFFSET + start - origin)
+            else:
+                self._run(d, fu[lo:hi], fb[lo:hi], _OFFSET + start - origin)
             self._next = end
+        return tail
 
     def _first(self, seg: GustSegment) -> GustSegment:
         """The segment ``seg``'s experiment starts with (at its origin)."""
@@ -280,20 +310,51 @@ class GustGenerator:
     def _active(self, j: int) -> GustSegment | None:
         return self._pieces(j, j + 1)[0][2]
 
-    def block(self, segments: tuple[GustSegment, ...], j0: int, n: int
-              ) -> tuple[np.ndarray, np.ndarray]:
-        """(I_u xi, I_b b) at half-steps j0 .. j0 + n (n + 1 values each)."""
+    @property
+    def state(self) -> np.ndarray:
+        """The filter state :func:`gust_value` advances (in place) for :meth:`prepare`."""
+        return self._state
+
+    def prepare(self, segments: tuple[GustSegment, ...], j0: int, n: int
+                ) -> tuple[np.ndarray, np.ndarray, int, Kernel, int]:
+        """Half-steps j0 .. j0 + n, made ready for the caller to finish: ``(fu, fb, lead,
+        kernel, counter)``.
+
+        ``fu[:lead]``, ``fb[:lead]`` hold their values; the rest are :func:`gust_value` of
+        ``kernel`` on :attr:`state` at counters ``counter``, ``counter + 1``, ... (written
+        into fu, fb by :func:`fill`, or by the integrator as it goes, so the values are
+        drawn while the integration runs). Then call :meth:`complete`.
+        """
         self._segments = segments
         fu = np.empty(n + 1)
         fb = np.empty(n + 1)
-        last = self._last
+        last, self._last = self._last, None
         if (last is not None and self._next == j0 + 1 and last[0] == j0
                 and last[1] == self._active(j0)):
             fu[0], fb[0] = last[2], last[3]
-            self._produce(j0 + 1, j0 + n + 1, fu[1:], fb[1:])
+            off, tail = 1, self._produce(j0 + 1, j0 + n + 1, fu[1:], fb[1:], defer=True)
         else:
-            self._produce(j0, j0 + n + 1, fu, fb)
-        self._last = (j0 + n, self._active(j0 + n), float(fu[-1]), float(fb[-1]))
+            off, tail = 0, self._produce(j0, j0 + n + 1, fu, fb, defer=True)
+        if tail is None:
+            return fu, fb, n + 1, NO_GUST, 0
+        lo, design, counter = tail
+        return fu, fb, off + lo, design.kernel, counter
+
+    def complete(self, j0: int, fu: np.ndarray, fb: np.ndarray, *, done: bool = True) -> None:
+        """After :meth:`prepare` (j0, n): every value is in fu, fb (``done``), or not (an
+        integration that stopped early): then the next block recomputes from the origin."""
+        if not done:
+            self._ident = None
+            return
+        end = j0 + fu.shape[0] - 1
+        self._last = (end, self._active(end), float(fu[-1]), float(fb[-1]))
+
+    def block(self, segments: tuple[GustSegment, ...], j0: int, n: int
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """(I_u xi, I_b b) at half-steps j0 .. j0 + n (n + 1 values each)."""
+        fu, fb, lead, kernel, counter = self.prepare(segments, j0, n)
+        fill(fu[lead:], fb[lead:], counter, kernel, self._state)
+        self.complete(j0, fu, fb)
         return fu, fb
 
     _last: tuple[int, GustSegment | None, float, float] | None = None

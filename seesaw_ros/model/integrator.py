@@ -13,6 +13,7 @@ import numpy as np
 from numba import njit
 
 from seesaw_ros.model.equations import forced_accelerations
+from seesaw_ros.model.gust import NO_REFCOUNT, gust_value
 
 #: Columns of a sample row.
 COLUMNS = ("t", "psi", "dpsi", "w", "dw", "u")
@@ -38,9 +39,9 @@ def wind_at(t, tb, ub, seg):  # pragma: no cover - compiled
     return ub[seg] + (t - t0) / (tb[seg + 1] - t0) * (ub[seg + 1] - ub[seg]), seg
 
 
-@njit(cache=True)
-def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out, gu, gb
-              ):  # pragma: no cover
+@njit(cache=True, **NO_REFCOUNT)
+def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out, gu, gb,
+              gust, gust_state, lead, counter):  # pragma: no cover
     """Advance ``y`` in place by ``n_samples`` samples of ``k`` RK4 steps of size ``h``.
 
     Sample i is written to ``out[i] = (t, psi, psi', w, w', U)`` at step ``step0 + (i+1) k``;
@@ -48,6 +49,12 @@ def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out, g
     gust factor I_u xi and the buffeting coefficient I_b b at the half-steps of the run
     (index 0 at step ``step0``): the stage at time t + c h of local step s uses index
     2 s + 2 c, so the wind at every stage is U(t) (1 + gu) and its load gets gb.
+    Only ``gu[:lead]``, ``gb[:lead]`` are given; the later indices are drawn here as the
+    steps need them, :func:`~seesaw_ros.model.gust.gust_value` of the design ``gust`` on
+    ``gust_state`` at counters ``counter``, ``counter + 1``, ... (see
+    :meth:`~seesaw_ros.model.gust.GustGenerator.prepare`), and only the last is written
+    back (the next block starts from it). Drawn inside the loop, the gusts overlap the
+    steps' chains of dependent operations instead of taking a pass of their own.
     Returns ``(samples_written, status)``; on divergence (non-finite state or
     ``|psi| > psi_max``) integration stops before writing the bad sample and ``y`` keeps
     the last good state.
@@ -61,8 +68,16 @@ def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out, g
     half = 0.5 * h
     sixth = h / 6.0
     gusty = gu.shape[0] > 0
-    c0 = cm = c1 = 0.0
+    c0 = cm = c1 = g0 = gm = g1 = 0.0
     j = 0
+    pu = pb = 0.0
+    kind, ga, gbb, m, gain, iu, cb, sb, ib, key_u, key_b = gust
+    if gusty:
+        if lead == 0:
+            gu[0], gb[0], pu, pb = gust_value(kind, ga, gbb, m, gain, iu, cb, sb, ib, key_u,
+                                              key_b, gust_state, counter, True, pu, pb)
+        g1 = gu[0]
+        c1 = gb[0]
     for i in range(n_samples):
         for _ in range(k):
             t = step * h
@@ -70,12 +85,22 @@ def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out, g
             um, seg = wind_at(t + half, tb, ub, seg)
             u1, seg = wind_at((step + 1) * h, tb, ub, seg)
             if gusty:
-                u0 = u0 * (1.0 + gu[j])
-                um = um * (1.0 + gu[j + 1])
-                u1 = u1 * (1.0 + gu[j + 2])
-                c0 = gb[j]
-                cm = gb[j + 1]
-                c1 = gb[j + 2]
+                g0 = g1
+                c0 = c1
+                for q in range(j + 1, j + 3):  # the midpoint's index, then the end's
+                    if q < lead:
+                        vu, vb = gu[q], gb[q]
+                    else:
+                        vu, vb, pu, pb = gust_value(kind, ga, gbb, m, gain, iu, cb, sb, ib,
+                                                    key_u, key_b, gust_state,
+                                                    counter + q - lead, q == lead, pu, pb)
+                    if q == j + 1:
+                        gm, cm = vu, vb
+                    else:
+                        g1, c1 = vu, vb
+                u0 = u0 * (1.0 + g0)
+                um = um * (1.0 + gm)
+                u1 = u1 * (1.0 + g1)
                 j += 2
             a1, b1 = forced_accelerations(variant, y0, y1, y2, y3, u0, c0, p, cn)
             a2, b2 = forced_accelerations(variant, y0 + half * y1, y1 + half * a1,
@@ -112,4 +137,7 @@ def integrate(y, step0, h, k, n_samples, variant, p, cn, tb, ub, psi_max, out, g
         y[1] = y1
         y[2] = y2
         y[3] = y3
+    if gusty and j >= lead:
+        gu[j] = g1  # the last value, which the next block starts from
+        gb[j] = c1
     return n_samples, OK

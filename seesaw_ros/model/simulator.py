@@ -10,14 +10,14 @@ import numpy as np
 
 from seesaw_ros.errors import ParameterError, SimulationError
 from seesaw_ros.model.equations import pack, variant_code
-from seesaw_ros.model.gust import GustGenerator
+from seesaw_ros.model.gust import NO_GUST, GustGenerator
 from seesaw_ros.model.integrator import COLUMNS, DIVERGED, integrate
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.wind.schedule import WindSchedule
 from seesaw_ros.wind.settle import is_settled
 
 STATE_KEYS = ("psi", "dpsi", "w", "dw")
-_SMOOTH = (np.empty(0), np.empty(0))
+_SMOOTH = (np.empty(0), np.empty(0), 0, NO_GUST, 0)
 
 
 @dataclass(frozen=True)
@@ -272,12 +272,17 @@ class Simulator:
                     todo = min(todo, max(1, math.ceil(t_next * rate - 1e-9) - self._sample))
             if self._checks:
                 todo = min(todo, max(1, self._checks[0][0] - self._sample))
-            gu, gb = _SMOOTH
-            if self._schedule.gusts:
-                gu, gb = self._gusts.block(self._schedule.gusts, 2 * self._step, 2 * k * todo)
+            gusts = self._schedule.gusts
+            gu, gb, lead, kernel, counter = _SMOOTH
+            if gusts:
+                gu, gb, lead, kernel, counter = self._gusts.prepare(gusts, 2 * self._step,
+                                                                    2 * k * todo)
             written, status = integrate(self._y, self._step, h, k, todo, self._variant,
                                         self._p, self._cn, self._tb, self._ub,
-                                        self.options.psi_max, out[done:done + todo], gu, gb)
+                                        self.options.psi_max, out[done:done + todo], gu, gb,
+                                        kernel, self._gusts.state, lead, counter)
+            if gusts:
+                self._gusts.complete(2 * self._step, gu, gb, done=written == todo)
             self._remember(out[done:done + written])
             done += written
             self._sample += written

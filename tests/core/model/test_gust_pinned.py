@@ -1,8 +1,9 @@
 """Pinned gust values: the series and the gusty runs must not change when the code does.
 
 The values were taken from the implementation before its speed-up (splitmix64 normals,
-Box-Muller, the von Karman sections run over a precomputed block); any rewrite must give
-them bit for bit, for every seed, model, block cut and schedule. Floats are compared
+Box-Muller, the von Karman sections run over a precomputed block, then the RK4 kernel);
+any rewrite must give them bit for bit, for every seed, model, block cut and schedule,
+and the smooth runs too. Floats are compared
 through ``float.hex`` and a SHA-256 of the raw bytes, so nothing is rounded away.
 """
 
@@ -64,14 +65,24 @@ def _staircase(*chunks: int) -> np.ndarray:
     return np.vstack([sim.advance(n).samples for n in chunks])
 
 
-def _sweep(*chunks: int) -> np.ndarray:
+SWEEP = {"type": "sweep", "u_lo": 3.0, "u_hi": 4.0, "step": 0.5, "dwell": 300, "kick": 0.001}
+
+
+def _sweep(*chunks: int, variant: str = "full", turbulence: bool = True) -> np.ndarray:
     """Kicks, T_L = L / U changing at every plateau, and buffeting with its own bandwidth."""
-    prof = profile_from_dict({
-        "type": "sweep", "u_lo": 3.0, "u_hi": 4.0, "step": 0.5, "dwell": 300, "kick": 0.001,
-        "turbulence": {"intensity": 0.05, "length_scale": 40.0, "seed": 99,
-                       "buffeting": {"intensity": 0.02, "bandwidth": 3.0}}})
-    sim = Simulator(preset("paper-q1022"), schedule=prof.schedule(0.0, 0.0))
+    prof = profile_from_dict({**SWEEP, **({"turbulence": {
+        "intensity": 0.05, "length_scale": 40.0, "seed": 99,
+        "buffeting": {"intensity": 0.02, "bandwidth": 3.0}}} if turbulence else {})})
+    sim = Simulator(preset("paper-q1022"), variant=variant, schedule=prof.schedule(0.0, 0.0))
     return np.vstack([sim.advance(n).samples for n in chunks])
+
+
+def _smooth(*chunks: int) -> np.ndarray:
+    return _sweep(*chunks, turbulence=False)
+
+
+def _smooth_no_absorber(*chunks: int) -> np.ndarray:
+    return _sweep(*chunks, variant="no_absorber", turbulence=False)
 
 
 @pytest.mark.parametrize(("run", "chunks", "rows_at", "psi_hex", "digest"), [
@@ -81,10 +92,17 @@ def _sweep(*chunks: int) -> np.ndarray:
     (_sweep, ((12000,), (5, 2000, 7, 9988)), (100, 6000, 11999),
      ("0x1.549c6627a385cp-14", "-0x1.6ebd779e18a7ap-11", "-0x1.df999bb967b1ep-12"),
      "c09451ef703de004"),
-], ids=["staircase", "sweep-length-scale"])
+    (_smooth, ((5, 2000, 7, 9988),), (100, 6000, 11999),
+     ("0x1.a767920614fb1p-14", "-0x1.f312fe37d2dc2p-11", "-0x1.dd121e37ad360p-13"),
+     "c131972acccaa2e0"),
+    (_smooth_no_absorber, ((5, 2000, 7, 9988),), (100, 6000, 11999),
+     ("0x1.ab0422bdc8ceep-14", "-0x1.5c4b1989168c6p-9", "-0x1.462c53ab5eba3p-5"),
+     "e58bbd451236608c"),
+], ids=["staircase", "sweep-length-scale", "smooth", "smooth-no-absorber"])
 def test_gusty_simulator_runs_are_pinned(run, chunks: tuple, rows_at: tuple, psi_hex: tuple,
                                          digest: str) -> None:
-    """Whole runs (every column of every sample), in one advance and in odd chunks."""
+    """Whole runs (every column of every sample), in one advance and in odd chunks; the
+    smooth runs pin the integrator's path without gusts."""
     for cut in chunks:
         rows = run(*cut)
         assert tuple(float(rows[i, 1]).hex() for i in rows_at) == psi_hex
