@@ -50,8 +50,12 @@ def pipeline(profile: dict = PROFILE, *, identification: bool = True) -> dict:
     only after the end-of-schedule marker, which follows the last block. No other state
     subscriber loads the machine; the samples the analysis received are read from its
     ``/diagnostics`` afterwards (outside the timed interval) and must be all of them.
+    With identification on, the experiment ends with the later of the last plateau and the
+    last ``analysis/prediction`` message, waited for (untimed) until the analysis reports
+    no identification pending after the last plateau.
     """
     from diagnostic_msgs.msg import DiagnosticArray
+    from std_msgs.msg import String
 
     from seesaw_ros.nodes.client import RigClient
     from seesaw_ros.nodes.common import topic_qos
@@ -62,14 +66,25 @@ def pipeline(profile: dict = PROFILE, *, identification: bool = True) -> dict:
              log_dir="/tmp/seesaw_bench_logs"):
         with RigClient() as c:
             analysis: dict[str, str] = {}
+            drained = {"after": float("inf"), "at": float("inf")}
+            last_prediction = [0.0]
 
             def on_diagnostics(msg: DiagnosticArray) -> None:
                 for st in msg.status:
                     if st.name.endswith("seesaw_analysis"):
                         analysis.update({kv.key: kv.value for kv in st.values})
+                        now = time.perf_counter()
+                        if now > drained["after"] and analysis.get(
+                                "identification/pending", "0") == "0":
+                            drained["at"] = min(drained["at"], now)
+
+            def on_prediction(_msg: String) -> None:
+                last_prediction[0] = time.perf_counter()
 
             c.node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics,
                                        topic_qos("/diagnostics"))
+            c.node.create_subscription(String, "analysis/prediction", on_prediction,
+                                       topic_qos("analysis/prediction"))
             c.wait_for_wind_node()
             c.wait_for_simulator_ready()
             # Discovery done, down to the topics followed: what follows is the experiment.
@@ -78,10 +93,15 @@ def pipeline(profile: dict = PROFILE, *, identification: bool = True) -> dict:
             answer = c.send({"action": "start", "name": "bench", "profile": profile})
             c.wait_finished(timeout=600)
             c.spin_until(lambda: len(c.plateaus) >= answer["levels"], 60.0)
-            done = time.perf_counter()
+            done = plateaus_done = drained["after"] = time.perf_counter()
             expected = int(round(answer["end"] * 8))  # 8 samples per tau
             c.spin_until(lambda: int(analysis.get("received/samples", 0)) >= expected, 10.0)
+            if identification:
+                c.spin_until(lambda: drained["at"] < float("inf"), 120.0)
+                done = max(done, last_prediction[0])
     return {"startup_s": ready - wall0, "experiment_wall_s": done - ready,
+            "identification_lag_s": max(0.0, last_prediction[0] - plateaus_done)
+            if identification else 0.0,
             "total_wall_s": time.perf_counter() - wall0, "tau": answer["end"],
             "samples_expected": expected,
             "samples_received": int(analysis.get("received/samples", 0)),

@@ -19,6 +19,7 @@ from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.nodes.parameters import declare_node_parameters
+from seesaw_ros.nodes.worker import OrderedWorker
 from seesaw_ros.nodes.common import (
     Inputs, diagnostic, estimate_message, json_message, run_node,
     state_samples, topic_qos, use_sim_time,
@@ -34,6 +35,11 @@ class AnalysisNode(Node):
     Its results depend only on the samples, never on arrival times, so a replayed bag
     gives the same events as the live run (see :class:`~seesaw_ros.analysis.stream.StateStream`
     for runs, end markers and restarts).
+
+    The modal identification (``analysis/prediction``) runs on a worker thread fed in the
+    order the blocks arrive, so the state callback (onset analysis, estimates) never waits
+    for it; it publishes the same payloads in the same order as if it ran in the callback,
+    and :meth:`close` publishes all of them before it returns.
     """
 
     def __init__(self) -> None:
@@ -46,6 +52,8 @@ class AnalysisNode(Node):
         self.settings = AnalysisSettings.from_dict(values)
         self.stream = StateStream(self.settings)
         self.modal = ModalTracker()
+        # The tracker's calls (feed, finish) in arrival order, on one thread.
+        self.identify = OrderedWorker(self._publish_modal, name="identification")
         # The compiled envelope fit (0.3 s from numba's cache) loads now, not mid-run.
         load_compiled()
         self.pub_est = self.create_publisher(Float64MultiArray, "analysis/estimate",
@@ -90,11 +98,12 @@ class AnalysisNode(Node):
         return SetParametersResult(successful=True)
 
     def _on_state(self, s) -> None:
+        self.identify.check()
         self.received += 1
         self.samples += len(s)
-        self._publish(self.stream.feed(s))
         if self.identification:
-            self._publish_modal(self.modal.feed(s))
+            self.identify.submit(self.modal.feed, s)
+        self._publish(self.stream.feed(s))
         if not len(s):
             return
         lt = self.analyzer.latest
@@ -133,12 +142,16 @@ class AnalysisNode(Node):
                        if payload["predicted_u"] is not None else ""))
 
     def close(self) -> None:
-        """Publish the last plateau of an unfinished run on shutdown."""
+        """Publish the last plateau of an unfinished run on shutdown, and every
+        identification still queued."""
         self._publish(self.stream.finish())
         if self.identification:
-            self._publish_modal(self.modal.finish())
+            self.identify.submit(self.modal.finish)
+        self.identify.close()
+        self.identify.check()
 
     def _diagnostics(self) -> None:
+        self.identify.check()
         state = self.analyzer.state
         lt = self.analyzer.latest
         galloping = state in (OnsetState.GALLOPING, OnsetState.GROWING)
@@ -151,6 +164,7 @@ class AnalysisNode(Node):
                   "t": f"{lt.t:.6g}", "received/state": self.received,
                   "prediction": prediction_text(self._prediction),
                   "received/samples": self.samples,
+                  "identification/pending": self.identify.pending,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}
         text = f"{state.value}" + (" (oscillation growing or galloping)" if galloping else "")
