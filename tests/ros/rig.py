@@ -59,6 +59,21 @@ def samples(client) -> np.ndarray:
     return np.vstack(rows) if rows else np.empty((0, 6))
 
 
+def wait_matched(client, readers, timeout: float = 20.0) -> None:
+    """Block until each publisher in ``readers`` ({publisher: n}) has matched n subscriptions.
+
+    A publisher made a moment ago is matched with the rig's subscriptions only as discovery
+    goes on (the wind node's often a second or more later under load), and a volatile
+    topic's sample published before a reader matched never reaches it.
+    """
+    def short() -> dict[str, tuple[int, int]]:
+        return {p.topic_name: (p.get_subscription_count(), n) for p, n in readers.items()
+                if p.get_subscription_count() < n}
+
+    assert client.spin_until(lambda: not short(), timeout), (
+        f"publishers not matched within {timeout:g} s (topic: (matched, expected)): {short()}")
+
+
 def run_experiment(client, profile: dict, *, timeout: float = 120.0, settle: float = 1.0):
     """Start ``profile``, wait for it to finish and for the analysis to close its plateau."""
     answer = client.send({"action": "start", "name": "test", "profile": profile}, timeout=30)

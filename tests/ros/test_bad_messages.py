@@ -11,7 +11,7 @@ import pytest
 
 from seesaw_ros.launcher import rig_environment
 
-from .rig import running_rig, samples
+from .rig import running_rig, samples, wait_matched
 
 pytestmark = pytest.mark.ros
 
@@ -44,6 +44,16 @@ BAD_APPLIED = [math.nan, math.inf, -1.0, 1e6]
 #: Negative seconds killed every sim-time node. Best effort: each goes out 5 times.
 BAD_CLOCK = [(-1, 0), (5, 2_000_000_000)] * 5
 BAD_ESTIMATE = [[1.0, 2.0], [math.nan] * 6, [1.0, 0.5, 0, 0, 0, 99.0]]
+#: Subscriptions on each topic the test publishes to: the rig's nodes' (the recorder records
+#: every topic, /clock besides its own clock) and the client's (c: its inputs, state).
+READERS = {"wind/schedule": 2,  # simulator, recorder
+           "simulator/status": 3,  # wind, recorder, c
+           "state": 3,  # analysis, recorder, c
+           "wind/applied": 2,  # wind, recorder
+           "/clock": 4,  # wind, analysis, recorder (its clock and its recording)
+           **{t: 2 for t in ("wind/status", "wind/progress", "analysis/events",
+                             "analysis/plateaus", "recorder/status",
+                             "analysis/estimate")}}  # recorder, c
 BAD_COMMANDS = ["[]", "", '{"action": "start", "profile": {"type": "constant", "u": NaN}}']
 
 
@@ -97,6 +107,9 @@ def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_pa
             Float64MultiArray, "analysis/estimate", topic_qos("analysis/estimate"))
         pubs["/clock"] = c.node.create_publisher(Clock, f"{ns}/clock", topic_qos("/clock"))
         c.wait_for_publishers(("wind/status", "wind/progress", "simulator/status"))
+        # A bad message sent before its publisher matched a node's subscription would be lost
+        # on the way (volatile topics), not dropped by the node: wait for every reader.
+        wait_matched(c, {pubs[t]: n for t, n in READERS.items()})
         answer = c.send({"action": "start", "name": "hostile", "profile": STAIRS}, timeout=30)
         assert answer["accepted"], answer
 
