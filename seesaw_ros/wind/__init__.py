@@ -1,28 +1,62 @@
-"""Wind: piecewise-linear schedules, experiment profiles, turbulence and the command schema."""
+"""Wind: piecewise-linear schedules, experiment profiles, turbulence and the command schema.
 
-from seesaw_ros.wind.commands import (
-    WindCommand,
-    command_from_dict,
-    command_schedule,
-    command_to_dict,
-    command_to_json,
-    describe,
-    parse_command,
-)
-from seesaw_ros.wind.profiles import (
-    PROFILE_TYPES,
-    Constant,
-    CsvProfile,
-    Profile,
-    Ramp,
-    Staircase,
-    Step,
-    Sweep,
-    profile_from_dict,
-    register,
-)
-from seesaw_ros.wind.schedule import GustSegment, Kick, Plateau, WindSchedule
-from seesaw_ros.wind.turbulence import Buffeting, Turbulence, turbulence_from_dict
+The names below load their module on first use: ``seesaw_ros.wind.schedule`` alone (what
+the simulator needs) does not load the profiles, whose envelope loop brings scipy.stats
+(0.8 s of the simulator's 1.3 s start-up here).
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from seesaw_ros.wind.commands import (
+        WindCommand,
+        command_from_dict,
+        command_schedule,
+        command_to_dict,
+        command_to_json,
+        describe,
+        parse_command,
+    )
+    from seesaw_ros.wind.profiles import (
+        PROFILE_TYPES,
+        Constant,
+        CsvProfile,
+        Profile,
+        Ramp,
+        Staircase,
+        Step,
+        Sweep,
+        profile_from_dict,
+        register,
+    )
+    from seesaw_ros.wind.schedule import GustSegment, Kick, Plateau, WindSchedule
+    from seesaw_ros.wind.turbulence import Buffeting, Turbulence, turbulence_from_dict
+
+#: Exported name -> the module of this package that defines it.
+_MODULES = {
+    **dict.fromkeys(("WindCommand", "command_from_dict", "command_schedule", "command_to_dict",
+                     "command_to_json", "describe", "parse_command"), "commands"),
+    **dict.fromkeys(("PROFILE_TYPES", "Constant", "CsvProfile", "Profile", "Ramp", "Staircase",
+                     "Step", "Sweep", "profile_from_dict", "register"), "profiles"),
+    **dict.fromkeys(("GustSegment", "Kick", "Plateau", "WindSchedule"), "schedule"),
+    **dict.fromkeys(("Buffeting", "Turbulence", "turbulence_from_dict"), "turbulence"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    """An exported name, from its module (imported now if it was not)."""
+    try:
+        module = _MODULES[name]
+    except KeyError:
+        msg = f"module {__name__!r} has no attribute {name!r}"
+        raise AttributeError(msg) from None
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "PROFILE_TYPES",

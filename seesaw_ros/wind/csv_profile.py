@@ -41,7 +41,7 @@ from seesaw_ros.wind.fields import (
     set_field,
     show,
 )
-from seesaw_ros.wind.registry import Context, ProfileBase, register
+from seesaw_ros.wind.registry import Context, ProfileBase
 from seesaw_ros.wind.schedule import WindSchedule
 from seesaw_ros.wind.turbulence import Turbulence
 
@@ -49,7 +49,6 @@ _CSV_T = ("t", "tau")
 _CSV_U = ("u",)
 
 
-@register
 @dataclass(frozen=True)
 class CsvProfile(ProfileBase):
     """Tabulated wind: rows (t, U), t relative to the body start, linear in between.

@@ -488,11 +488,15 @@ def profile_from_dict(d: Any, *, where: str = "profile", base_dir: str | Path | 
         msg = f"{label} {exc.problem}" if exc.key else f"{label}: {exc.problem}"
         raise WindSpecError(msg) from None
 
-# Registered after the five above, so the type list reads in their order.
+# Registered after the five above, so the type list reads in their order whichever module
+# is imported first: csv here, and the envelope, which imports this module, once complete
+# (imported first, it is still incomplete here: hence the module, not its name).
 from seesaw_ros.wind.csv_profile import CsvProfile, confined_path  # noqa: E402 - see above
-from seesaw_ros.wind.envelope import Envelope  # noqa: E402 - see above
 
-__all__ = ["PROFILE_TYPES", "Constant", "Context", "CsvProfile", "Envelope", "Profile",
+register(CsvProfile)
+import seesaw_ros.wind.envelope  # noqa: E402, F401 - see above
+
+__all__ = ["PROFILE_TYPES", "Constant", "Context", "CsvProfile", "Profile",
            "ProfileBase",
            "Ramp", "Staircase", "Step", "Sweep", "after_settled", "allowed_keys",
            "confined_path", "profile_from_dict", "register"]
