@@ -15,6 +15,14 @@ from seesaw_ros.errors import SeesawError
 #: Sub-command modules; each defines ``register(subparsers)`` and sets ``func`` on its parser.
 COMMANDS = ("simulate", "theory", "rig", "watch", "bag", "experiment", "demo", "figures",
             "compare", "discovery", "study")
+#: The module that registers each sub-command (and alias): a command line that names one
+#: imports only that module (the others' imports took 1.6 s here, 8-16 s under load).
+COMMAND_MODULES = {
+    "simulate": "simulate", "theory": "theory", "up": "rig", "wind": "rig", "status": "rig",
+    "watch": "watch", "record": "bag", "replay": "bag", "play": "bag", "bag": "bag",
+    "experiment": "experiment", "demo": "demo", "figures": "figures", "compare": "compare",
+    "discovery-server": "discovery", "study": "study",
+}
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -29,15 +37,23 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The full argument parser."""
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser: every sub-command's, or with ``argv`` naming one, only the
+    sub-commands of its module (``--help``, no command or an unknown one: all of them)."""
     parser = OneLineParser(
         prog="seesaw-rig",
         description="Virtual wind-tunnel rig for a galloping seesaw oscillator with a tuned "
                     "absorber (Lumbantobing 2003).")
     parser.add_argument("--version", action="version", version=f"seesaw_ros {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name in COMMANDS:
+    chosen = None
+    for word in argv or ():
+        if not word.startswith("-"):
+            chosen = COMMAND_MODULES.get(word)
+            break
+        if word == "-h" or (len(word) > 2 and "--help".startswith(word)):
+            break  # the top-level help lists every sub-command
+    for name in COMMANDS if chosen is None else (chosen,):
         try:
             module = importlib.import_module(f"seesaw_ros.cli.{name}")
         except ModuleNotFoundError as exc:
@@ -56,7 +72,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     stdout (``seesaw-rig bag info BAG | head -1``) ends the command quietly.
     """
     try:
-        args = build_parser().parse_args(argv)
+        words = list(sys.argv[1:] if argv is None else argv)
+        args = build_parser(words).parse_args(words)
     except SystemExit as exc:
         return exc.code if isinstance(exc.code, int) else 2
     except BrokenPipeError:  # --help into a closed pipe
