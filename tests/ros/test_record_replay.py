@@ -129,13 +129,22 @@ def test_record_and_replay_refuse_bad_input_with_exit_2(live, tmp_path):
         "bad rate": (node_command("replay", parameters={"bag": str(bag), "rate": -1.0}),
                      "rate"),
     }
-    for what, (cmd, word) in cases.items():
-        proc = subprocess.run(cmd, env=rig_environment(), capture_output=True, text=True,
-                              timeout=60, check=False)
-        errors = [ln for ln in proc.stderr.splitlines() if ln.startswith("error:")]
-        assert proc.returncode == 2, (what, proc.stderr)
-        assert len(errors) == 1 and word in errors[0], (what, proc.stderr)
-        assert "Traceback" not in proc.stderr, (what, proc.stderr)
+    # All at once: each is a node start-up (imports, rclpy) that ends at its parameters.
+    procs = {what: subprocess.Popen(cmd, env=rig_environment(), stdout=subprocess.PIPE,
+                                    stderr=subprocess.PIPE, text=True)
+             for what, (cmd, _) in cases.items()}
+    try:
+        stderr = {what: proc.communicate(timeout=60)[1] for what, proc in procs.items()}
+    finally:
+        for proc in procs.values():
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    for what, (_, word) in cases.items():
+        errors = [ln for ln in stderr[what].splitlines() if ln.startswith("error:")]
+        assert procs[what].returncode == 2, (what, stderr[what])
+        assert len(errors) == 1 and word in errors[0], (what, stderr[what])
+        assert "Traceback" not in stderr[what], (what, stderr[what])
     assert not (tmp_path / "b").exists()
 
 
