@@ -22,10 +22,12 @@ demo: $(STAMP)
 
 # The pure core on both cores (pytest-xdist), then the live-rig tests one at a time (they
 # time real processes against each other); both run, and either one failing fails the target.
+# --dist loadscope: a module's tests share one worker, so its module fixtures run once (the
+# figures run was made on both workers).
 TEST_WORKERS ?= 2
 test: $(STAMP)
 	@status=0; \
-	$(BIN)/python -m pytest -n $(TEST_WORKERS) tests/core || status=$$?; \
+	$(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadscope tests/core || status=$$?; \
 	$(BIN)/python -m pytest tests/ros || status=$$?; \
 	if [ $$status -eq 5 ]; then echo "make test: no tests were collected" >&2; fi; \
 	exit $$status
