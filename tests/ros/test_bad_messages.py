@@ -40,6 +40,9 @@ BAD_STATE = [([7, 6], np.arange(6.0)), ([], np.arange(7.0)), ([2, 5], np.arange(
              ([1, 6], np.array([1e3, math.nan, 0, 0, 0, 0.6])),
              ([2, 6], np.array([2e3, 0, 0, 0, 0, 1, 1e3, 0, 0, 0, 0, 1.0])),
              ([3], np.arange(3.0)), ([200_000, 1], np.zeros(200_000))]
+#: simulator/wind blocks: the layout is not (rows, 2), a value is not finite, times go back.
+BAD_WIND = [([3, 6], np.arange(6.0)), ([2, 2], np.arange(3.0)), ([1, 2], np.array([1.0, math.inf])),
+            ([2, 2], np.array([5e3, 1.0, 4e3, 1.0])), ([4], np.arange(4.0))]
 BAD_APPLIED = [math.nan, math.inf, -1.0, 1e6]
 #: Negative seconds killed every sim-time node. Best effort: each goes out 5 times.
 BAD_CLOCK = [(-1, 0), (5, 2_000_000_000)] * 5
@@ -49,6 +52,7 @@ BAD_ESTIMATE = [[1.0, 2.0], [math.nan] * 6, [1.0, 0.5, 0, 0, 0, 99.0]]
 READERS = {"wind/schedule": 2,  # simulator, recorder
            "simulator/status": 3,  # wind, recorder, c
            "state": 3,  # analysis, recorder, c
+           "simulator/wind": 2,  # analysis, recorder
            "wind/applied": 2,  # wind, recorder
            "/clock": 4,  # wind, analysis, recorder (its clock and its recording)
            **{t: 2 for t in ("wind/status", "wind/progress", "analysis/events",
@@ -101,6 +105,8 @@ def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_pa
                                     for s in m.status}), topic_qos("/diagnostics"))
         pubs = {name: c.node.create_publisher(String, name, topic_qos(name)) for name in BAD_JSON}
         pubs["state"] = c.node.create_publisher(Float64MultiArray, "state", topic_qos("state"))
+        pubs["simulator/wind"] = c.node.create_publisher(Float64MultiArray, "simulator/wind",
+                                                         topic_qos("simulator/wind"))
         pubs["wind/applied"] = c.node.create_publisher(Float64, "wind/applied",
                                                        topic_qos("wind/applied"))
         pubs["analysis/estimate"] = c.node.create_publisher(
@@ -122,6 +128,7 @@ def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_pa
         batches = [
             *[("/clock", Clock(clock=Time(sec=s, nanosec=n))) for s, n in BAD_CLOCK],
             *[("state", block(*b)) for b in BAD_STATE],
+            *[("simulator/wind", block(*b)) for b in BAD_WIND],
             *[("wind/applied", Float64(data=u)) for u in BAD_APPLIED],
             *[("analysis/estimate", Float64MultiArray(data=d)) for d in BAD_ESTIMATE],
             *[(name, String(data=t)) for name, texts in BAD_JSON.items() for t in texts],
@@ -155,6 +162,7 @@ def test_malformed_messages_on_every_input_change_nothing_and_are_counted(tmp_pa
 
         expected = {("seesaw_simulator", "wind/schedule"): sent["wind/schedule"],
                     ("seesaw_analysis", "state"): sent["state"],
+                    ("seesaw_analysis", "simulator/wind"): sent["simulator/wind"],
                     ("seesaw_wind", "wind/applied"): sent["wind/applied"],
                     ("seesaw_wind", "wind/command"): len(BAD_COMMANDS) + fences,
                     ("seesaw_recorder", "wind/schedule"): sent["wind/schedule"]}
