@@ -9,6 +9,7 @@ import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -23,6 +24,7 @@ from seesaw_ros.nodes.common import (
     Inputs, diagnostic, json_message, run_node,
     state_message, topic_qos, wind_message,
 )
+from seesaw_ros.topics import topic
 from seesaw_ros.validate import wind_schedule
 from seesaw_ros.nodes.parameters import (
     declare_node_parameters, model_changes, model_parameters,
@@ -31,6 +33,16 @@ from seesaw_ros.wind.schedule import WindSchedule
 from seesaw_ros.wind.turbulence import Buffeting, Turbulence
 
 _NUMERIC = ("sample_rate", "max_step", "psi_max")
+
+
+#: Blocks the simulator publishes on 'state' before it waits until every reliable
+#: subscriber has acknowledged them: half the topic's history depth. A subscriber slower
+#: than the integrator (a recorder on a loaded machine) then never has a block dropped
+#: from the publisher's history before it got it; the integrator waits for it instead.
+ACK_WINDOW = topic("state").qos.depth // 2
+#: Longest single wait for the acknowledgments (wall s); the executor serves the node's
+#: other callbacks between waits.
+ACK_WAIT_S = 0.1
 
 
 def _stamp(t: float) -> Time:
@@ -73,6 +85,8 @@ class SimulatorNode(Node):
         unit_series(Turbulence(0.01, 0, time_scale=1.0, buffeting=Buffeting(0.01)), 2,
                     half_step=0.5 * self.sim.options.step)
         self.paused = False
+        self._unacked = 0
+        self.ack_waits = 0
         self.sent = {"state": 0, "simulator/wind": 0, "/clock": 0, "joint_states": 0,
                      "wind/applied": 0,
                      "simulator/status": 0, "/diagnostics": 0}
@@ -233,8 +247,14 @@ class SimulatorNode(Node):
             if due < enough:
                 return False
             n = min(n, due)
+        if self._unacked >= ACK_WINDOW:
+            if not self._all_acked():
+                self.ack_waits += 1
+                return True
+            self._unacked = 0
         chunk = self.sim.advance(n)
         if len(chunk.samples):
+            self._unacked += 1
             self._end_marked = False
             # The wind first: the analysis holds a state block until its wind is there.
             self.pub_wind.publish(wind_message(chunk.samples[:, 0], chunk.wind))
@@ -265,6 +285,10 @@ class SimulatorNode(Node):
             return False
         self._report()
         return True
+
+    def _all_acked(self) -> bool:
+        wait = Duration(nanoseconds=int(ACK_WAIT_S * 1e9))
+        return all(pub.wait_for_all_acked(wait) for pub in (self.pub_state, self.pub_wind))
 
     def _mark_end(self) -> None:
         # End-of-run marker: an empty block, in order with the data, so an analyzer
@@ -318,7 +342,7 @@ class SimulatorNode(Node):
         text = {"diverged": f"diverged at tau = {self.sim.time:g}; call simulator/reset",
                 "waiting": f"waiting for {st['waiting_for']}"}.get(run_state, run_state)
         values = {"state": run_state, "t": f"{self.sim.time:.6g}", "u": f"{self.sim.wind():.6g}",
-                  "variant": self.sim.variant,
+                  "variant": self.sim.variant, "waits/acknowledgment": self.ack_waits,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}
         self.pub_diag.publish(diagnostic(self, level=level, message=text, values=values))

@@ -25,7 +25,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 RUN_WALL_S = 20.0
 CONSTANT = {"type": "constant", "u": 1.5, "kick": 0.01}
-SIM_TOPICS = ("state", "/clock", "joint_states", "wind/applied")
+SIM_TOPICS = ("state", "simulator/wind", "/clock", "joint_states", "wind/applied")
 WIND_TOPICS = ("wind/schedule", "wind/status", "wind/progress")
 #: Best-effort by contract (ROS convention for /clock; joint_states is a live view): DDS
 #: may drop them on the way, no subscriber can recover that, so only counted.
@@ -94,6 +94,7 @@ def test_full_speed_rig_for_20_s_loses_no_message(tmp_path):
             received = dict(recorder[-1]["received"])
             wind_sent = {k[len("sent/"):]: int(v) for k, v in diag["seesaw_wind"].items()
                          if k.startswith("sent/")}
+            waits = diag.get("seesaw_simulator", {}).get("waits/acknowledgment")
     finally:
         codes = rig.stop()
     assert all(code == 0 for code in codes.values()), codes
@@ -104,7 +105,8 @@ def test_full_speed_rig_for_20_s_loses_no_message(tmp_path):
             in_bag[name] = in_bag.get(name, 0) + 1
     sent = {**{k: sim_sent[k] for k in SIM_TOPICS}, **{k: wind_sent[k] for k in WIND_TOPICS}}
     report = {k: (sent[k], received.get(k), in_bag.get(k, 0)) for k in sent}
-    print(f"stress: {wall:.1f} s wall, {sim_sent['state']} state blocks; "
+    print(f"stress: {wall:.1f} s wall, {sim_sent['state']} state blocks, the simulator "
+          f"waited for acknowledgments {waits} times; "
           f"(sent, recorder received, in bag): {report}")
     assert sim_sent["state"] > 100, report  # it did run at speed
     assert all(report[k][1] == report[k][2] for k in report), report  # received -> bag
