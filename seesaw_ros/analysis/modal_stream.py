@@ -9,8 +9,11 @@ there and updates the prediction from every stable plateau so far.
 Which identification: a record whose leading block Hankel matrix has numerical rank at
 most the model's state dimension (singular value ``FREE_DECAY_RANK`` below the largest) is
 a free response (a kick in smooth wind) and is identified by ERA on the record itself from
-the plateau start ('free_decay'); any other record is ambient and identified by
-'ssi_cov' (primary) and 'random_decrement' from ``settle_tau`` on.
+the plateau start ('free_decay'). Every plateau also gets the state matrix fitted to the
+full-rate state and the measured wind (:mod:`seesaw_ros.analysis.state_fit`,
+'state_regression'); a record that fit explains and that is not a free decay is a kick's
+response in measured gusts, identified by it alone. Any other record is ambient and is
+identified by 'ssi_cov' (primary) and 'random_decrement' from ``settle_tau`` on.
 """
 
 from __future__ import annotations
@@ -91,8 +94,9 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
 
     ``state``, the plateau's state-matrix fit, joins the fits (last) where the measured
     state and wind explain the record (an unmeasured input such as buffeting biases it, to
-    no damping at all); it is the primary one only where the output-only methods find no
-    mode.
+    no damping at all). Such a record that is not a free decay is the transient response
+    to a kick in measured gusts: the ambient methods, biased on a transient, are not run,
+    and the state fit is the primary one.
     """
     keep = [c for c in range(y.shape[1]) if np.any(y[:, c] != 0.0)]
     if not keep or y.shape[0] < 4 * int(span / dt) + 8:
@@ -101,11 +105,12 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
     order = 2 * y.shape[1]
     fits: list[ModalFit] = []
     rec = y
+    explained = state is not None and state.explained and bool(state.fit.modes)
     try:
         if is_free_decay(y[1:], order=order):
             rec = y[1:]
             fits.append(identify(rec, dt, method="free_decay", span=span))
-        else:
+        elif not explained:
             rec = y[settle:] if y.shape[0] - settle > 8 * int(span / dt) else y
             for method in ("ssi_cov", "random_decrement"):
                 fits.append(identify(rec, dt, method=method, span=span))
@@ -113,7 +118,7 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
         fits = []
     if fits and not fits[0].modes:
         fits = []
-    if state is not None and state.explained and state.fit.modes:
+    if explained and state is not None:
         fits.append(state.fit)
     if not fits:
         return None
@@ -133,11 +138,12 @@ class ModalTracker:
         decimate: keep every ``decimate``-th sample (4 at 8 samples per tau: dt = 0.5).
         min_plateau_tau: shorter runs of constant wind are not identified.
         settle_tau: ambient records skip this much of the plateau start.
-        max_tau: at most the newest ``max_tau`` of a plateau is kept.
+        max_tau: at most the newest ``max_tau`` of a plateau is kept (and identified): memory
+            stays bounded under an endless constant wind (2e5 tau: 6.4 MB at dt 0.5).
     """
 
     def __init__(self, *, decimate: int = 4, min_plateau_tau: float = 400.0,
-                 settle_tau: float = 400.0, max_tau: float = 2e6) -> None:
+                 settle_tau: float = 400.0, max_tau: float = 2e5) -> None:
         if int(decimate) != decimate or decimate < 1:
             msg = f"decimate = {decimate!r} must be an integer >= 1"
             raise AnalysisError(msg)
@@ -205,8 +211,17 @@ class ModalTracker:
             if sel.shape[0]:
                 self._chunks.append(sel[:, [1, 3]].copy())
                 self._kept += sel.shape[0]
+                self._trim()
             self._t_last = float(rows[b - 1, 0])
         return out
+
+    def _trim(self) -> None:
+        """Drop the oldest chunks while the rest still hold the newest ``max_tau``."""
+        if math.isnan(self._dt):
+            return
+        keep = int(self.max_tau / self._dt)
+        while len(self._chunks) > 1 and self._kept - self._chunks[0].shape[0] >= keep:
+            self._kept -= self._chunks.pop(0).shape[0]
 
     def finish(self) -> list[PlateauIdentification | Prediction]:
         """Close the last plateau."""

@@ -44,7 +44,6 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
-from scipy.stats import kendalltau
 
 from seesaw_ros.analysis.modal_id import ModalFit
 from seesaw_ros.analysis.state_fit import StateFit, state_crossing
@@ -260,6 +259,9 @@ def _method(method: str, rows: list[PlateauModes], n_modes: int, rng: np.random.
 
 
 def _trend(values: list[float]) -> float:
+    # Imported here: scipy.stats costs every rig node ~0.8 s of start-up otherwise.
+    from scipy.stats import kendalltau
+
     v = np.array(values, dtype=float)
     ok = np.isfinite(v)
     if ok.sum() < 3:
