@@ -38,8 +38,13 @@ from seesaw_ros.errors import AnalysisError
 #: Relative singular value under which the raw-record Hankel counts as rank-deficient.
 FREE_DECAY_RANK = 1e-4
 #: A plateau whose |psi| exceeds this is not a linear response (the analysis's
-#: ``linear_amplitude_max``): the prediction, a linear extrapolation, is withheld.
+#: ``linear_amplitude_max``): its modes are not identified (method ``NOT_LINEAR``), and the
+#: prediction, a linear extrapolation, is withheld.
 LINEAR_PEAK = 0.02
+NOT_LINEAR = "nonlinear"
+#: Block rows of a free decay's Hankel matrix, in tau: ERA is exact for a free response at
+#: any number of rows above the order, and 30 tau (60 rows) costs a fifth of 60 tau.
+FREE_DECAY_SPAN = 30.0
 
 
 class PlateauIdentification(NamedTuple):
@@ -102,6 +107,14 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
     if not keep or y.shape[0] < 4 * int(span / dt) + 8:
         return None
     y = y[:, keep]
+    peak = float(np.max(np.abs(y[:, 0])))
+    if peak > LINEAR_PEAK:
+        # A limit cycle or an oscillation grown past the linear range: the trivial state's
+        # modes are not in it, and identifying them would cost the most of any plateau.
+        return PlateauIdentification(u=u, t0=t0, t1=t1, method=NOT_LINEAR,
+                                     fits=(ModalFit(NOT_LINEAR, (), dt, y.shape[0]),),
+                                     variance=float(np.var(y[:, 0])), peak=peak,
+                                     autocorrelation=math.nan, state=state)
     order = 2 * y.shape[1]
     fits: list[ModalFit] = []
     rec = y
@@ -109,7 +122,7 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
     try:
         if is_free_decay(y[1:], order=order):
             rec = y[1:]
-            fits.append(identify(rec, dt, method="free_decay", span=span))
+            fits.append(identify(rec, dt, method="free_decay", span=FREE_DECAY_SPAN))
         elif not explained:
             rec = y[settle:] if y.shape[0] - settle > 8 * int(span / dt) else y
             for method in ("ssi_cov", "random_decrement"):

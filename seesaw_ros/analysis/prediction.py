@@ -259,14 +259,18 @@ def _method(method: str, rows: list[PlateauModes], n_modes: int, rng: np.random.
 
 
 def _trend(values: list[float]) -> float:
-    # Imported here: scipy.stats costs every rig node ~0.8 s of start-up otherwise.
-    from scipy.stats import kendalltau
-
+    """Kendall's tau-b of the finite values against their order (NaN below 3 of them)."""
     v = np.array(values, dtype=float)
-    ok = np.isfinite(v)
-    if ok.sum() < 3:
+    v = v[np.isfinite(v)]
+    n = v.size
+    if n < 3:
         return math.nan
-    return float(kendalltau(np.arange(v.size)[ok], v[ok]).statistic)
+    # Pairs i < j: concordant when v rises. The order has no ties; tau-b divides by the
+    # pairs untied in v too.
+    d = np.sign(v[None, :] - v[:, None])[np.triu_indices(n, 1)]
+    pairs = n * (n - 1) / 2
+    untied = float(np.count_nonzero(d))
+    return float(d.sum() / math.sqrt(pairs * untied)) if untied else math.nan
 
 
 def _primary(methods: tuple[MethodPrediction, ...]) -> MethodPrediction:

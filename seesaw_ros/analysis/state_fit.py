@@ -321,11 +321,11 @@ def state_crossing(fits: Sequence[StateFit], lo: float, hi: float) -> StateCross
     """
     total = np.sum([np.sum(f.grams, axis=0) for f in fits], axis=0)
     u = _crossing(total, lo, hi)
+    if not math.isfinite(u):
+        return StateCrossing(math.nan, math.nan, math.nan, ())
     seg = tuple(_crossing(np.sum([f.grams[k] for f in fits if k < len(f.grams)], axis=0),
                           lo, hi) for k in range(SEGMENTS))
     s = np.array(seg)
-    if not math.isfinite(u):
-        return StateCrossing(math.nan, math.nan, math.nan, seg)
     if np.all(np.isfinite(s)):
         from scipy.stats import t as student_t  # here: scipy.stats slows every node's start
 

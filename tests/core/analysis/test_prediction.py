@@ -138,3 +138,24 @@ def test_an_unstable_last_plateau_is_reported_as_such():
     pred = predict(rows)
     assert pred.status == "unstable"
     assert pred.plateaus == (0.5, 0.6, 0.7, 0.8)
+
+
+def test_early_warning_trend_is_kendalls_tau_b():
+    """The trend (numpy, no scipy.stats at start-up) equals scipy's tau-b, ties and NaN too
+    (NaN below three finite values)."""
+    from scipy.stats import kendalltau
+
+    from seesaw_ros.analysis.prediction import _trend
+
+    rng = np.random.default_rng(1)
+    for n in (3, 5, 9, 20):
+        for k in range(20):
+            v = rng.normal(size=n)
+            if k % 3 == 0:
+                v[1] = v[0]
+            if k % 5 == 0:
+                v[2] = math.nan
+            ok = np.isfinite(v)
+            ref = kendalltau(np.arange(n)[ok], v[ok]).statistic if ok.sum() >= 3 else math.nan
+            assert _trend(list(v)) == pytest.approx(ref, abs=1e-12, nan_ok=True)
+    assert math.isnan(_trend([1.0, math.nan, 2.0]))
