@@ -101,7 +101,8 @@ def cost() -> None:
     for _ in range(n):
         ident = identify_plateau(y, 0.5, u=3.0, t0=0.0, t1=2000.0, settle=800)
     t_kick = (time.perf_counter() - t0) / n
-    amb = ambient_response(p, 3.0, duration=2e5, dt=0.5, seed=0)
+    # s0 small enough that |psi| stays in the linear range (the tracker skips |psi| > 0.02).
+    amb = ambient_response(p, 3.0, duration=2e5, dt=0.5, seed=0, s0=1e-9)
     t0 = time.perf_counter()
     ident_amb = identify_plateau(amb, 0.5, u=3.0, t0=0.0, t1=2e5, settle=800)
     t_amb = time.perf_counter() - t0
