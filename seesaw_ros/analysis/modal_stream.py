@@ -257,7 +257,7 @@ class ModalTracker:
         rows = [PlateauModes(p.u, p.t1, p.fits[0], p.variance, p.autocorrelation, p.state)
                 for p in self.plateaus]
         pred = predict(rows)
-        if pred.status == "ok" and any(p.peak > LINEAR_PEAK for p in self.plateaus):
+        if pred.status != "unstable" and any(p.peak > LINEAR_PEAK for p in self.plateaus):
             pred = pred._replace(status="nonlinear", predicted_u=math.nan, low=math.nan,
                                  high=math.nan, margin=math.nan)
         self.predictions.append(pred)

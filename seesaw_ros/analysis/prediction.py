@@ -297,7 +297,9 @@ def predict(rows: Sequence[PlateauModes], *, n_modes: int | None = None) -> Pred
     most common mode count over the plateaus.
     """
     found = [r for r in rows if r.fit.modes]
-    last = max(found, key=lambda r: r.t) if found else None
+    # The prediction is made after the latest plateau, with or without modes (one past the
+    # linear range has none).
+    last = max(rows, key=lambda r: r.t) if rows else None
     rows = sorted((r for r in found if r.fit.modes[0].sigma < 0.0), key=lambda r: r.u)
     counts = [min(len(r.fit.modes), 2) for r in rows]
     n = n_modes or (max(set(counts), key=counts.count) if counts else 1)
@@ -309,7 +311,7 @@ def predict(rows: Sequence[PlateauModes], *, n_modes: int | None = None) -> Pred
     after_u = last.u if last else math.nan
     if len(used) < MIN_PLATEAUS:
         status = "insufficient"
-    elif last is not None and last.fit.modes[0].sigma >= 0.0:
+    elif last is not None and last.fit.modes and last.fit.modes[0].sigma >= 0.0:
         status = "unstable"
     elif math.isnan(primary.u):
         status = "no_crossing"

@@ -159,3 +159,21 @@ def test_early_warning_trend_is_kendalls_tau_b():
             ref = kendalltau(np.arange(n)[ok], v[ok]).statistic if ok.sum() >= 3 else math.nan
             assert _trend(list(v)) == pytest.approx(ref, abs=1e-12, nan_ok=True)
     assert math.isnan(_trend([1.0, math.nan, 2.0]))
+
+
+def test_a_plateau_past_the_linear_range_is_not_identified_and_withholds_the_prediction():
+    """|psi| > 0.02: method 'nonlinear' with no modes; the prediction after it is made
+    after that plateau (its wind and time) with status 'nonlinear' and no number."""
+    from seesaw_ros.analysis.modal_stream import modal_payload
+
+    sch = Staircase((2.0, 2.5), 500.0).schedule(0.0, 2.0)
+    rows = Simulator(ModelParameters(q=1.022), schedule=sch, initial=[0.05, 0, 0, 0]).run(
+        1000.0).samples
+    tr = ModalTracker()
+    out = tr.feed(rows) + tr.finish()
+    first = tr.plateaus[0]
+    assert (first.method, first.fits[0].modes) == ("nonlinear", ())
+    preds = [o for o in out if isinstance(o, Prediction)]
+    assert [(p.after_u, p.status) for p in preds] == [(2.0, "nonlinear"), (2.5, "nonlinear")]
+    payload = modal_payload(preds[0])
+    assert payload["t"] == first.t1 and payload["predicted_u"] is None
