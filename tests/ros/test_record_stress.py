@@ -90,7 +90,17 @@ def test_full_speed_rig_for_20_s_loses_no_message(tmp_path):
                 return (len(recorder) >= 3 and recorder[-1]["received"] == recorder[-3]["received"]
                         and recorder[-1]["received"]["state"] >= sim_sent["state"])
 
-            c.spin_until(settled, 10.0)
+            # The recorder can be slower than the simulator at full speed: its DDS reader
+            # acknowledges a block on receipt (so the simulator's wait for acknowledgments
+            # keeps none from being lost), and the blocks it has not written yet wait in
+            # its keep-all history. Wait while that drains, 10 s without progress at most.
+            seen = -1
+            while not settled():
+                now = recorder[-1]["received"]["state"] if recorder else 0
+                if now == seen:
+                    break
+                seen = now
+                c.spin_until(settled, 10.0)
             received = dict(recorder[-1]["received"])
             wind_sent = {k[len("sent/"):]: int(v) for k, v in diag["seesaw_wind"].items()
                          if k.startswith("sent/")}
