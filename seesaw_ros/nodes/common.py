@@ -43,6 +43,7 @@ from seesaw_ros.nodes.parameters import check_overrides  # noqa: E402
 from seesaw_ros.topics import (  # noqa: E402
     ESTIMATE_COLUMNS,
     ESTIMATE_LABEL,
+    STATE_COLUMNS,
     STATE_LABELS,
     WIND_COLUMNS,
     WIND_LABELS,
@@ -91,11 +92,15 @@ def wind_message(t: np.ndarray, u: np.ndarray) -> Float64MultiArray:
 
 def wind_samples(msg: Float64MultiArray) -> np.ndarray:
     """Rows of (t, U) from a ``simulator/wind`` block (checked as a state block is)."""
+    return _block_rows("simulator/wind", msg, len(WIND_COLUMNS))
+
+
+def _block_rows(topic_name: str, msg: Float64MultiArray, columns: int) -> np.ndarray:
+    """The checked rows of a block message (see ``validate.state_rows``)."""
     raw = msg.data
     data = (np.frombuffer(raw, dtype=np.float64) if isinstance(raw, array.array)
             else np.asarray(raw, dtype=np.float64))
-    return state_rows("simulator/wind", data, [d.size for d in msg.layout.dim],
-                      columns=len(WIND_COLUMNS))
+    return state_rows(topic_name, data, [d.size for d in msg.layout.dim], columns=columns)
 
 
 def estimate_message(values: Sequence[float]) -> Float64MultiArray:
@@ -114,10 +119,7 @@ def state_samples(msg: Float64MultiArray) -> np.ndarray:
         MessageError: a layout that does not describe the data as rows of 6 columns,
             a non-finite value or times that do not increase (see ``validate.state_rows``).
     """
-    raw = msg.data
-    data = (np.frombuffer(raw, dtype=np.float64) if isinstance(raw, array.array)
-            else np.asarray(raw, dtype=np.float64))
-    return state_rows("state", data, [d.size for d in msg.layout.dim])
+    return _block_rows("state", msg, len(STATE_COLUMNS))
 
 
 def json_data(topic: str) -> Callable[[String], dict[str, Any]]:
