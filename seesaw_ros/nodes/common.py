@@ -368,6 +368,7 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
     node = None
     executor: Executor | None = None
     wake: SignalWake | None = None
+    code = 0
     try:
         executor = node_executor()
         wake = SignalWake(executor, stop)
@@ -378,26 +379,53 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
             executor.spin_once(timeout_sec=0.1)
     except (SeesawError, ParameterException) as exc:
         print(f"error: {exc}", file=sys.stderr)
-        return 2
+        code = 2
     except ExternalShutdownException:
         pass
     finally:
-        if wake is not None:
-            wake.close()
-        if node is not None:
-            close = getattr(node, "close", None)
-            if close is not None:
-                close()
-                if node.context.ok():  # a node that shut rclpy down itself waited already
-                    _wait_acked(node, CLOSE_ACK_SECONDS)
-            if executor is not None:
-                executor.remove_node(node)
-            node.destroy_node()
-        if executor is not None:
-            executor.shutdown()
-        if rclpy.ok():
-            rclpy.shutdown()
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        try:
+            if wake is not None:
+                wake.close()
+            if node is not None:
+                code = _close_node(node, code)
+        finally:
+            # Always, even when close() raised: a process that left rclpy initialised
+            # could hang at exit (a recorder whose close() met a full disk never exited).
+            _teardown(node, executor, previous)
     # A node that stopped itself on a failure it reported sets exit_code.
-    return int(getattr(node, "exit_code", 0))
+    return code or int(getattr(node, "exit_code", 0))
+
+
+#: Longest wait (s) for the executor's running callbacks when a node stops.
+SHUTDOWN_SECONDS = 5.0
+
+
+def _close_node(node: Node, code: int) -> int:
+    """Run the node's ``close()``; a SeesawError there (a bag that cannot be finalized on
+    a full disk) is reported like one while spinning, and makes the exit code non-zero."""
+    close = getattr(node, "close", None)
+    if close is None:
+        return code
+    try:
+        close()
+    except SeesawError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return code or 1
+    if node.context.ok():  # a node that shut rclpy down itself waited already
+        _wait_acked(node, CLOSE_ACK_SECONDS)
+    return code
+
+
+def _teardown(node: Node | None, executor: Executor | None,
+              previous: dict[int, Any]) -> None:
+    if node is not None:
+        if executor is not None:
+            executor.remove_node(node)
+        node.destroy_node()
+    if executor is not None and executor.shutdown(timeout_sec=SHUTDOWN_SECONDS) is False:
+        print(f"warning: callbacks still running {SHUTDOWN_SECONDS:g} s after shutdown",
+              file=sys.stderr)
+    if rclpy.ok():
+        rclpy.shutdown()
+    for sig, handler in previous.items():
+        signal.signal(sig, handler)
