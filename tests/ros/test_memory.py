@@ -1,16 +1,21 @@
 """Memory stays bounded under an endless constant wind: every node's RSS stays flat.
 
-The rig runs a galloping constant wind (U = 7, above the onset at 5.46) as fast as it
-goes: 2e5 tau of warm-up, then six intervals of 3e5 tau (as far as the analysis got), the
-resident set of each node process read from /proc at each interval's end. The analysis
-node used to keep every cycle of the open plateau, ~340 bytes each: 11-142 MB per interval
-here, 2.3 GB in 150 s in the issue. It now keeps 24 bytes per cycle, up to a fixed number
-of cycles.
+The rig runs a galloping constant wind (U = 7, above the onset at 5.46) at 5e4 tau per
+wall second: 1e5 tau of warm-up, then four intervals of 1e5 tau (as far as the analysis
+got), the resident set of each node process read from /proc at each interval's end. The
+analysis node used to keep every cycle of the open plateau, ~340 bytes each: 5 MB per
+interval here (11-142 MB per 3e5 tau, 2.3 GB in 150 s in the issue). It now keeps 24 bytes
+per cycle, up to a fixed number of cycles.
+
+Why paced, not flat out: at 2 samples per tau a galloping cycle is 6 samples, and the
+online analysis (about 15 us of Python per cycle) then costs about twice the integrator's
+time per block. Flat out, its backlog grows in DDS's reader history (up to the topic's
+depth of 1000 state blocks, ~390 KB each), which a CI run read as 6-43 MB of growth in
+every interval: memory of the transport, not of the node. At 5e4 tau/s the analysis needs
+about a quarter of a core, so what is measured is the node's own memory.
 
 A leak of that kind grows in every interval; the test takes each node's smallest growth
-over the intervals. A reliable DDS history filling up while a subscriber lags (bounded by
-its depth of 1000 state blocks, ~390 KB each here) adds steps of tens of MB to some
-intervals, at random, which the smallest growth ignores.
+over the intervals, so a step of allocator or transport noise in one interval is ignored.
 """
 
 from __future__ import annotations
@@ -26,11 +31,13 @@ from .rig import running_rig
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 #: Sim time of the warm-up (start-up allocations, the oscillation growing) and intervals.
-WARMUP_TAU, INTERVAL_TAU, INTERVALS = 2e5, 3e5, 6
+WARMUP_TAU, INTERVAL_TAU, INTERVALS = 1e5, 1e5, 4
+#: Sim tau per wall second: a quarter of what the analysis sustains here.
+PACE = 5e4
 #: Growth allowed in the calmest interval: allocator noise, and for the analysis 48 bytes
-#: per cycle (it keeps 24 until its fixed limit; the old leak kept ~340). Measured with
-#: ~48000 cycles per interval: analysis 0.7-2.8 MB per interval against 2.7 MB allowed;
-#: before the fix 11-142 MB, the smallest 4x over.
+#: per cycle (it keeps 24 until its fixed limit). Measured with ~16000 cycles per interval:
+#: analysis 0.6-1.9 MB per interval, smallest 0.56-0.86, against 1.26 MB allowed; with the
+#: cycle objects kept again (the old leak) 6.2-7.2 MB, the smallest 5x over.
 SLACK_KIB, PER_CYCLE_BYTES = 512, 48
 
 
@@ -46,7 +53,8 @@ def rss_kib(pid: int) -> int:
 
 def test_rss_stays_flat_under_an_endless_constant_wind(tmp_path) -> None:
     nodes = ("recorder", "simulator", "wind", "analysis")
-    params = {"simulator": {"sample_rate": 2.0}, "recorder": {"output": str(tmp_path / "bag")}}
+    params = {"simulator": {"sample_rate": 2.0, "real_time_factor": PACE},
+              "recorder": {"output": str(tmp_path / "bag")}}
     with running_rig(tmp_path, nodes=nodes, parameters=params) as (rig, client):
         answer = client.send({"action": "start", "name": "endless",
                               "profile": {"type": "constant", "u": 7.0, "kick": 0.01}},
