@@ -417,7 +417,7 @@ def _close_node(node: Node, code: int) -> int:
 
 
 def _teardown(node: Node | None, executor: Executor | None,
-              previous: dict[int, Any]) -> None:
+              previous: dict[signal.Signals, Any]) -> None:
     if node is not None:
         if executor is not None:
             executor.remove_node(node)
