@@ -44,6 +44,10 @@ CHUNK = 1024
 SKIP = 4
 #: Segments of a plateau fitted alone for the uncertainties.
 SEGMENTS = 4
+#: Student's t 97.5 % quantile at SEGMENTS - 1 = 3 degrees of freedom (scipy.stats.t.ppf,
+#: checked by a test): a constant, because importing scipy.stats took 0.7 s, and it came
+#: mid-run, at the analysis node's first state-matrix prediction.
+T975 = 3.1824463052837078
 #: Largest relative psi'' residual of a plateau the prediction uses (measured inputs only:
 #: 1e-8 after a kick in smooth wind, 8e-5 in 5 % measured gusts, 0.1 with buffeting).
 EXPLAINED = 1e-3
@@ -327,9 +331,7 @@ def state_crossing(fits: Sequence[StateFit], lo: float, hi: float) -> StateCross
                           lo, hi) for k in range(SEGMENTS))
     s = np.array(seg)
     if np.all(np.isfinite(s)):
-        from scipy.stats import t as student_t  # here: scipy.stats slows every node's start
-
-        half = float(student_t.ppf(0.975, s.size - 1) * np.std(s, ddof=1) / math.sqrt(s.size))
+        half = float(T975 * np.std(s, ddof=1) / math.sqrt(s.size))
         return StateCrossing(u, u - half, u + half, seg)
     finite = s[np.isfinite(s)]
     return StateCrossing(u, float(min(u, finite.min())) if finite.size else math.nan,

@@ -50,3 +50,11 @@ def test_the_pooled_fit_extrapolates_the_state_matrix_beyond_the_plateaus():
     u = 4.5
     ref = state_matrix(P, u, variant="full")
     assert np.max(np.abs(a0 + u * u * a2 + u * a1 - ref)) < 5e-5 * np.max(np.abs(ref))
+
+
+def test_the_interval_quantile_is_students_t_at_the_segments_degrees_of_freedom():
+    from scipy.stats import t
+
+    from seesaw_ros.analysis.state_fit import SEGMENTS, T975
+
+    assert T975 == pytest.approx(t.ppf(0.975, SEGMENTS - 1), rel=1e-12)
