@@ -11,9 +11,10 @@ most the model's state dimension (singular value ``FREE_DECAY_RANK`` below the l
 a free response (a kick in smooth wind) and is identified by ERA on the record itself from
 the plateau start ('free_decay'). Every plateau also gets the state matrix fitted to the
 full-rate state and the measured wind (:mod:`seesaw_ros.analysis.state_fit`,
-'state_regression'); a record that fit explains and that is not a free decay is a kick's
-response in measured gusts, identified by it alone. Any other record is ambient and is
-identified by 'ssi_cov' (primary) and 'random_decrement' from ``settle_tau`` on.
+'state_regression'); a record that fit explains in varying wind, or that is not a free
+decay, is a kick's response in measured gusts, identified by it alone. Any other record
+is ambient and is identified by 'ssi_cov' (primary) and 'random_decrement' from
+``settle_tau`` on.
 """
 
 from __future__ import annotations
@@ -43,8 +44,9 @@ FREE_DECAY_RANK = 1e-4
 LINEAR_PEAK = 0.02
 NOT_LINEAR = "nonlinear"
 #: Block rows of a free decay's Hankel matrix, in tau: ERA is exact for a free response at
-#: any number of rows above the order, and 30 tau (60 rows) costs a fifth of 60 tau.
-FREE_DECAY_SPAN = 30.0
+#: any number of rows above the order. 10 tau (20 rows) took 4.4 ms per plateau, 30 tau
+#: 12.5 ms, for the same sigma to 1e-10 (kicked plateaus at Q = 1.022, U = 3 and 3.8).
+FREE_DECAY_SPAN = 10.0
 
 
 class PlateauIdentification(NamedTuple):
@@ -99,9 +101,9 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
 
     ``state``, the plateau's state-matrix fit, joins the fits (last) where the measured
     state and wind explain the record (an unmeasured input such as buffeting biases it, to
-    no damping at all). Such a record that is not a free decay is the transient response
-    to a kick in measured gusts: the ambient methods, biased on a transient, are not run,
-    and the state fit is the primary one.
+    no damping at all). Such a record in varying wind, or one that is not a free decay, is
+    the transient response to a kick in measured gusts: neither ERA nor the ambient
+    methods (biased on a transient) are run, and the state fit is the primary one.
     """
     keep = [c for c in range(y.shape[1]) if np.any(y[:, c] != 0.0)]
     if not keep or y.shape[0] < 4 * int(span / dt) + 8:
@@ -119,8 +121,12 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
     fits: list[ModalFit] = []
     rec = y
     explained = state is not None and state.explained and bool(state.fit.modes)
+    # In measured gusts a kick's response is forced, however close to rank-deficient its
+    # Hankel matrix (the gust enters as U^2 psi, small with psi): ERA on it picked the wrong
+    # mode on 3 of 20 such plateaus of the gusty sweep. The state fit takes the wind in.
+    gust_explained = explained and state is not None and state.gusty
     try:
-        if is_free_decay(y[1:], order=order):
+        if not gust_explained and is_free_decay(y[1:], order=order):
             rec = y[1:]
             fits.append(identify(rec, dt, method="free_decay", span=FREE_DECAY_SPAN))
         elif not explained:
@@ -256,10 +262,9 @@ class ModalTracker:
         self.plateaus.append(ident)
         rows = [PlateauModes(p.u, p.t1, p.fits[0], p.variance, p.autocorrelation, p.state)
                 for p in self.plateaus]
-        pred = predict(rows)
-        if pred.status != "unstable" and any(p.peak > LINEAR_PEAK for p in self.plateaus):
-            pred = pred._replace(status="nonlinear", predicted_u=math.nan, low=math.nan,
-                                 high=math.nan, margin=math.nan)
+        # Once a plateau has left the linear range, extrapolating its modes would be a
+        # confident wrong number: nothing is extrapolated (and no time spent on it).
+        pred = predict(rows, extrapolate=all(p.peak <= LINEAR_PEAK for p in self.plateaus))
         self.predictions.append(pred)
         return [ident, pred]
 

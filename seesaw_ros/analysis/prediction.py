@@ -100,12 +100,11 @@ class Prediction(NamedTuple):
         predicted_u: primary predicted critical wind (NaN when none).
         low: lower end of its 95 % interval.
         high: upper end (inf when some draws never cross).
-        method: the primary method.
+        method: the primary method ('none' when nothing is extrapolated).
         status: 'ok', 'insufficient' (fewer than ``MIN_PLATEAUS`` plateaus with modes),
             'no_crossing' (no instability within reach of the trend), 'unstable' (the
-            last plateau already shows a non-negative growth rate), or 'nonlinear' (set
-            by :class:`~seesaw_ros.analysis.modal_stream.ModalTracker`: a plateau's
-            response was not linear).
+            last plateau already shows a non-negative growth rate), or 'nonlinear' (a
+            plateau's response was not linear: nothing is extrapolated).
         plateaus: winds of the plateaus used.
         methods: every method's prediction.
         variance_trend: Kendall's tau of the variance over the plateaus (NaN below 3).
@@ -290,17 +289,28 @@ def _primary(methods: tuple[MethodPrediction, ...]) -> MethodPrediction:
     return next(m for m in methods if m.method == "damping_trend")
 
 
-def predict(rows: Sequence[PlateauModes], *, n_modes: int | None = None) -> Prediction:
+def predict(rows: Sequence[PlateauModes], *, n_modes: int | None = None,
+            extrapolate: bool = True) -> Prediction:
     """The prediction from the plateaus ``rows`` (rising wind), after the last of them.
 
     ``n_modes``: modes each fit needs (2 with the absorber, 1 without); by default the
-    most common mode count over the plateaus.
+    most common mode count over the plateaus. ``extrapolate=False`` (a plateau's response
+    was not linear): no method is run, the status is 'nonlinear', or 'unstable' when the
+    last plateau grows; only the early-warning trends are computed.
     """
     found = [r for r in rows if r.fit.modes]
     # The prediction is made after the latest plateau, with or without modes (one past the
     # linear range has none).
     last = max(rows, key=lambda r: r.t) if rows else None
     rows = sorted((r for r in found if r.fit.modes[0].sigma < 0.0), key=lambda r: r.u)
+    if not extrapolate:
+        grows = last is not None and bool(last.fit.modes) and last.fit.modes[0].sigma >= 0.0
+        return Prediction(
+            after_u=last.u if last else math.nan, t=last.t if last else math.nan,
+            predicted_u=math.nan, low=math.nan, high=math.nan, method="none",
+            status="unstable" if grows else "nonlinear", plateaus=(), methods=(),
+            variance_trend=_trend([r.variance for r in rows]),
+            autocorrelation_trend=_trend([r.autocorrelation for r in rows]), margin=math.nan)
     counts = [min(len(r.fit.modes), 2) for r in rows]
     n = n_modes or (max(set(counts), key=counts.count) if counts else 1)
     rng = np.random.default_rng(20031)

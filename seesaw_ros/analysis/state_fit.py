@@ -70,6 +70,8 @@ class StateFit(NamedTuple):
         residual: relative rms residual of the psi'' fit.
         fit: its modes, as method 'state_regression'.
         grams: per segment, the sums of outer products of (regressors, targets), 8 x 8.
+        gusty: whether the measured wind varied on the plateau (its response then is not
+            a free one, whatever its rank).
     """
 
     u: float
@@ -77,6 +79,7 @@ class StateFit(NamedTuple):
     residual: float
     fit: ModalFit
     grams: tuple[np.ndarray, ...]
+    gusty: bool = False
 
     @property
     def explained(self) -> bool:
@@ -153,7 +156,7 @@ class StateAccumulator:
                 found.append([])
         modes = [with_segment_errors(m, found) for m in _modes(a)]
         fit = ModalFit("state_regression", tuple(modes), self.dt, n_fit)
-        return StateFit(self.u, a, residual, fit, tuple(parts))
+        return StateFit(self.u, a, residual, fit, tuple(parts), self._wind_varies)
 
 
 def _channels(gram: np.ndarray) -> list[int]:

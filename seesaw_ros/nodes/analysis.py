@@ -14,13 +14,13 @@ from seesaw_ros.analysis import (
     AnalysisSettings, BoundaryEstimate, OnsetEvent, OnsetState, PlateauReport,
 )
 from seesaw_ros.analysis.envelope import load_compiled
-from seesaw_ros.analysis.modal_stream import ModalTracker, modal_payload, prediction_text
+from seesaw_ros.analysis.modal_stream import modal_payload, prediction_text
 from seesaw_ros.analysis.payload import record_payload
 from seesaw_ros.analysis.stream import StateStream
 from seesaw_ros.analysis.wind_join import WindJoin
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.nodes.parameters import declare_node_parameters
-from seesaw_ros.nodes.worker import OrderedWorker
+from seesaw_ros.nodes.tracker_process import TrackerProcess
 from seesaw_ros.nodes.common import (
     Inputs, diagnostic, estimate_message, json_message, run_node,
     state_samples, topic_qos, use_sim_time, wind_samples,
@@ -37,10 +37,11 @@ class AnalysisNode(Node):
     gives the same events as the live run (see :class:`~seesaw_ros.analysis.stream.StateStream`
     for runs, end markers and restarts).
 
-    The modal identification (``analysis/prediction``) runs on a worker thread fed in the
-    order the blocks arrive, so the state callback (onset analysis, estimates) never waits
-    for it; it publishes the same payloads in the same order as if it ran in the callback,
-    and :meth:`close` publishes all of them before it returns.
+    The modal identification (``analysis/prediction``) runs in a child process
+    (:class:`~seesaw_ros.nodes.tracker_process.TrackerProcess`) fed in the order the blocks
+    arrive, so the state callback (onset analysis, estimates) never waits for it, and the
+    two run on separate cores; it publishes the same payloads in the same order as if it
+    ran in the callback, and :meth:`close` publishes all of them before it returns.
     """
 
     def __init__(self) -> None:
@@ -49,13 +50,12 @@ class AnalysisNode(Node):
         use_sim_time(self, self.inputs)
         values = declare_node_parameters(self, "analysis")
         # Modal identification per plateau and the onset prediction (analysis/prediction).
-        self.identification = bool(values.pop("identification"))
+        identification = bool(values.pop("identification"))
         self.settings = AnalysisSettings.from_dict(values)
         self.stream = StateStream(self.settings)
-        self.modal = ModalTracker()
         self.join = WindJoin()
-        # The tracker's calls (feed, finish) in arrival order, on one thread.
-        self.identify = OrderedWorker(self._publish_modal, name="identification")
+        # The tracker's calls (feed, finish) in arrival order, in its own process.
+        self.identify = TrackerProcess(self._publish_modal) if identification else None
         # The compiled envelope fit (0.3 s from numba's cache) loads now, not mid-run.
         load_compiled()
         self.pub_est = self.create_publisher(Float64MultiArray, "analysis/estimate",
@@ -97,16 +97,17 @@ class AnalysisNode(Node):
             return SetParametersResult(successful=False, reason=str(exc))
         self.settings = new
         self.stream = StateStream(new)
-        self.modal = ModalTracker()
+        if self.identify is not None:
+            self.identify.restart()
         self.join = WindJoin()
         self.get_logger().info("analysis settings changed: analysis restarted")
         return SetParametersResult(successful=True)
 
     def _on_state(self, s) -> None:
-        self.identify.check()
+        self._check_identification()
         self.received += 1
         self.samples += len(s)
-        if self.identification:
+        if self.identify is not None:
             self._feed_modal(self.join.state(s))
         self._publish(self.stream.feed(s))
         if not len(s):
@@ -135,12 +136,17 @@ class AnalysisNode(Node):
                                            f"({rec.method}, {rec.direction} leg)")
 
     def _on_wind(self, w) -> None:
-        if self.identification:
+        if self.identify is not None:
             self._feed_modal(self.join.wind(w))
 
     def _feed_modal(self, pairs) -> None:
+        assert self.identify is not None
         for rows, wind in pairs:
-            self.identify.submit(self.modal.feed, rows, wind)
+            self.identify.feed(rows, wind)
+
+    def _check_identification(self) -> None:
+        if self.identify is not None:
+            self.identify.check()
 
     def _publish_modal(self, outputs) -> None:
         for rec in outputs:
@@ -158,14 +164,14 @@ class AnalysisNode(Node):
         """Publish the last plateau of an unfinished run on shutdown, and every
         identification still queued."""
         self._publish(self.stream.finish())
-        if self.identification:
+        if self.identify is not None:
             self._feed_modal(self.join.flush())
-            self.identify.submit(self.modal.finish)
-        self.identify.close()
-        self.identify.check()
+            self.identify.finish()
+            self.identify.close()
+            self.identify.check()
 
     def _diagnostics(self) -> None:
-        self.identify.check()
+        self._check_identification()
         state = self.analyzer.state
         lt = self.analyzer.latest
         galloping = state in (OnsetState.GALLOPING, OnsetState.GROWING)
@@ -179,7 +185,7 @@ class AnalysisNode(Node):
                   "prediction": prediction_text(self._prediction),
                   "received/samples": self.samples,
                   "unmatched/simulator/wind": self.join.unmatched,
-                  "identification/pending": self.identify.pending,
+                  "identification/pending": self.identify.pending if self.identify else 0,
                   **{f"sent/{k}": v for k, v in self.sent.items()},
                   **self.inputs.diagnostic_values()}
         text = f"{state.value}" + (" (oscillation growing or galloping)" if galloping else "")

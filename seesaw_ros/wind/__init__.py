@@ -7,8 +7,9 @@ the simulator needs) does not load the profiles, whose envelope loop brings scip
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from seesaw_ros.lazy_exports import lazy_getattr
 
 if TYPE_CHECKING:
     from seesaw_ros.wind.commands import (
@@ -46,17 +47,7 @@ _MODULES = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    """An exported name, from its module (imported now if it was not)."""
-    try:
-        module = _MODULES[name]
-    except KeyError:
-        msg = f"module {__name__!r} has no attribute {name!r}"
-        raise AttributeError(msg) from None
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
+__getattr__ = lazy_getattr(__name__, _MODULES)
 
 __all__ = [
     "PROFILE_TYPES",
