@@ -5,9 +5,11 @@ Reports wall time, simulated tau per wall second end to end, delivered state sam
 per second, and the ratio against the simulation core alone on the same schedule.
 
 ``--turbulence`` runs the same sweep in 5 % von Karman gusts (T_L = 10 tau, seed 1).
-``--throughput`` runs it twice: in smooth wind with the analysis's identification off
-(the baseline), then in those gusts with identification on, and prints the throughput
-ratio of the second to the first (the target is >= 0.8).
+``--throughput`` runs it three times: in smooth wind with the analysis's identification
+off (the baseline), in those gusts with identification on, and in smooth wind with it on;
+it prints the throughput ratio of the second to the first (the target is >= 0.8) and, for
+reference, to the third. Each run reports the CPU seconds each rig process (and the
+analysis's identification child) spent on the experiment (Linux /proc).
 """
 
 from __future__ import annotations
@@ -63,7 +65,7 @@ def pipeline(profile: dict = PROFILE, *, identification: bool = True) -> dict:
     wall0 = time.perf_counter()
     with Rig(parameters={"simulator": {"q": 1.022},
                          "analysis": {"identification": identification}},
-             log_dir="/tmp/seesaw_bench_logs"):
+             log_dir="/tmp/seesaw_bench_logs") as rig:
         with RigClient() as c:
             analysis: dict[str, str] = {}
             drained = {"after": float("inf"), "at": float("inf")}
@@ -90,6 +92,7 @@ def pipeline(profile: dict = PROFILE, *, identification: bool = True) -> dict:
             # Discovery done, down to the topics followed: what follows is the experiment.
             c.wait_for_publishers(("wind/status", "wind/progress", "analysis/plateaus"))
             ready = time.perf_counter()
+            cpu0 = cpu_seconds(rig)
             answer = c.send({"action": "start", "name": "bench", "profile": profile})
             c.wait_finished(timeout=600)
             c.spin_until(lambda: len(c.plateaus) >= answer["levels"], 60.0)
@@ -99,6 +102,7 @@ def pipeline(profile: dict = PROFILE, *, identification: bool = True) -> dict:
             if identification:
                 c.spin_until(lambda: drained["at"] < float("inf"), 120.0)
                 done = max(done, last_prediction[0])
+            cpu = {k: round(v - cpu0.get(k, 0.0), 3) for k, v in cpu_seconds(rig).items()}
     return {"startup_s": ready - wall0, "experiment_wall_s": done - ready,
             "identification_lag_s": max(0.0, last_prediction[0] - plateaus_done)
             if identification else 0.0,
@@ -107,7 +111,30 @@ def pipeline(profile: dict = PROFILE, *, identification: bool = True) -> dict:
             "samples_received": int(analysis.get("received/samples", 0)),
             "plateaus": len(c.plateaus),
             "predictions": sum(p["type"] == "prediction" for p in c.predictions),
-            "boundaries": [round(e["u"], 4) for e in c.events if e["type"] == "boundary"]}
+            "boundaries": [round(e["u"], 4) for e in c.events if e["type"] == "boundary"],
+            "cpu_s": cpu}
+
+
+def cpu_seconds(rig: Rig) -> dict[str, float]:
+    """CPU seconds (user + system) so far of each rig process and of its children."""
+    tick = os.sysconf("SC_CLK_TCK")
+
+    def stat(pid: int) -> list[str]:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
+            return f.read().rsplit(")", 1)[1].split()
+
+    parents = {p.pid: name for name, p in rig.procs.items()}
+    out: dict[str, float] = {}
+    for pid in [int(d) for d in os.listdir("/proc") if d.isdigit()]:
+        try:
+            st = stat(pid)
+        except OSError:
+            continue
+        name = parents.get(pid) or (f"{parents[int(st[1])]}/child"
+                                    if int(st[1]) in parents else None)
+        if name:
+            out[name] = (int(st[11]) + int(st[12])) / tick
+    return out
 
 
 def figures(profile: dict = PROFILE, *, identification: bool = True) -> dict:
@@ -138,13 +165,18 @@ def main() -> None:
         return
     smooth = figures(identification=False)
     gusty = figures({**PROFILE, "turbulence": TURBULENCE}, identification=True)
-    print("--- smooth wind, identification off")
-    _print(smooth)
-    print("--- 5 % gusts, identification on")
-    _print(gusty)
+    smooth_id = figures(identification=True)
+    for title, out in (("smooth wind, identification off", smooth),
+                       ("5 % gusts, identification on", gusty),
+                       ("smooth wind, identification on", smooth_id)):
+        print(f"--- {title}")
+        _print(out)
     ratio = gusty["pipeline_tau_per_s"] / smooth["pipeline_tau_per_s"]
-    print(f"{'throughput_ratio':<26} {ratio:.6g}  (gusts + identification / smooth; "
-          "target >= 0.8)")
+    print(f"{'throughput_ratio':<26} {ratio:.6g}  (gusts + identification / smooth without "
+          "it; target >= 0.8)")
+    ratio_id = gusty["pipeline_tau_per_s"] / smooth_id["pipeline_tau_per_s"]
+    print(f"{'throughput_ratio_both_id':<26} {ratio_id:.6g}  (gusts / smooth, both with "
+          "identification)")
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ whole recorded stream.
 
 The names below load their module on first use: the modal identification
 (``seesaw_ros.analysis.modal_stream``, run in a process of its own by the analysis node)
-does not load the online analyzer and numba with it (0.35 s of its 0.5 s start-up).
+does not load the online analyzer and numba with it: it imports in 0.13 s, not 0.49 s.
 """
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
 """Wind: piecewise-linear schedules, experiment profiles, turbulence and the command schema.
 
 The names below load their module on first use: ``seesaw_ros.wind.schedule`` alone (what
-the simulator needs) does not load the profiles, whose envelope loop brings scipy.stats
-(0.8 s of the simulator's 1.3 s start-up here).
+the simulator needs) does not load the profiles and the rest (their envelope loop brought
+scipy.stats, 0.8 s of the simulator's 1.3 s start-up, until the prediction stopped using
+it; the profiles alone take 0.07 s more now).
 """
 
 from __future__ import annotations

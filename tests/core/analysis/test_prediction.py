@@ -70,6 +70,9 @@ def test_gusts_with_the_measured_wind_predict_the_onset_within_2_percent(case, s
     assert last.predicted_u == pytest.approx(uc, rel=0.02)
     assert last.low <= last.predicted_u <= last.high
     assert all(pl.state is not None and pl.state.explained for pl in tr.plateaus)
+    # A kick's response in measured gusts is forced, however free-decay-like its rank:
+    # identified by the state fit alone (ERA on it picked wrong modes).
+    assert all(pl.method == "state_regression" and len(pl.fits) == 1 for pl in tr.plateaus)
 
 
 def test_an_unseen_input_keeps_the_state_matrix_out_of_the_prediction():
@@ -175,5 +178,7 @@ def test_a_plateau_past_the_linear_range_is_not_identified_and_withholds_the_pre
     assert (first.method, first.fits[0].modes) == ("nonlinear", ())
     preds = [o for o in out if isinstance(o, Prediction)]
     assert [(p.after_u, p.status) for p in preds] == [(2.0, "nonlinear"), (2.5, "nonlinear")]
+    # Nothing is extrapolated once a plateau has been nonlinear.
+    assert all((p.method, p.methods, p.plateaus) == ("none", (), ()) for p in preds)
     payload = modal_payload(preds[0])
     assert payload["t"] == first.t1 and payload["predicted_u"] is None
