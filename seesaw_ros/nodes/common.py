@@ -389,8 +389,9 @@ def run_node(factory: Callable[[], Node], args: Sequence[str] | None = None) -> 
             if node is not None:
                 code = _close_node(node, code)
         finally:
-            # Always, even when close() raised: a process that left rclpy initialised
-            # could hang at exit (a recorder whose close() met a full disk never exited).
+            # Always, even when close() raised: a process that leaves rclpy initialised
+            # can hang at exit (CI's full-disk test timed out where the recorder's close()
+            # raised and skipped all of this).
             _teardown(node, executor, previous)
     # A node that stopped itself on a failure it reported sets exit_code.
     return code or int(getattr(node, "exit_code", 0))

@@ -2,10 +2,11 @@
 
 The rig runs a galloping constant wind (U = 7, above the onset at 5.46) at 5e4 tau per
 wall second: 1e5 tau of warm-up, then four intervals of 1e5 tau (as far as the analysis
-got), the resident set of each node process read from /proc at each interval's end. The
-analysis node used to keep every cycle of the open plateau, ~340 bytes each: 5 MB per
-interval here (11-142 MB per 3e5 tau, 2.3 GB in 150 s in the issue). It now keeps 24 bytes
-per cycle, up to a fixed number of cycles.
+got), the resident set of each node process (with its children: the analysis's
+identification process) read from /proc at each interval's end. The analysis node used to
+keep every cycle of the open plateau, ~340 bytes each: 5 MB per interval here (11-142 MB
+per 3e5 tau, 2.3 GB in 150 s in the issue). It now keeps 24 bytes per cycle, up to a fixed
+number of cycles.
 
 Why paced, not flat out: at 2 samples per tau a galloping cycle is 6 samples, and the
 online analysis (about 15 us of Python per cycle) then costs about twice the integrator's
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
 import statistics
 
 import pytest
@@ -42,7 +44,19 @@ SLACK_KIB, PER_CYCLE_BYTES = 512, 48
 
 
 def rss_kib(pid: int) -> int:
-    """VmRSS of a process in KiB."""
+    """VmRSS of a process and of its children (the analysis's identification) in KiB."""
+    kids = []
+    for d in os.listdir("/proc"):
+        try:
+            with open(f"/proc/{d}/stat", encoding="ascii") as f:
+                if d.isdigit() and int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
+                    kids.append(int(d))
+        except OSError:
+            continue
+    return _own_rss_kib(pid) + sum(_own_rss_kib(k) for k in kids)
+
+
+def _own_rss_kib(pid: int) -> int:
     with open(f"/proc/{pid}/status", encoding="ascii") as f:
         for line in f:
             if line.startswith("VmRSS:"):
