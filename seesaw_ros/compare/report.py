@@ -140,8 +140,8 @@ def _table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
 
 
 def _prediction(c: RunComparison) -> dict[str, Any]:
-    onset = next((b.u for b in c.theory.boundaries if b.direction == DESTABILIZING), None)
-    return onset_prediction(c.run.path, onset)
+    return onset_prediction(c.run.path, [b.u for b in c.theory.boundaries
+                                         if b.direction == DESTABILIZING])
 
 
 def _run_section(c: RunComparison) -> list[str]:
