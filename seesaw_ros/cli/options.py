@@ -15,7 +15,7 @@ from typing import Any
 from collections.abc import Callable
 from pathlib import Path
 
-from seesaw_ros.model.equations import VARIANTS
+from seesaw_ros.model.options import VARIANTS
 from seesaw_ros.model.parameters import PRESETS, ModelParameters, parse_override, resolve
 
 #: Largest number accepted by a numeric option without a tighter bound of its own.

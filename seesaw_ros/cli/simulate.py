@@ -17,7 +17,8 @@ from seesaw_ros.cli.options import (
 from seesaw_ros.analysis.oscillation import steady_oscillation
 from seesaw_ros.errors import ParameterError
 from seesaw_ros.model.integrator import COLUMNS
-from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
+from seesaw_ros.model.options import SimulatorOptions, parse_state
+from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.wind.schedule import WindSchedule
 
 

@@ -20,7 +20,7 @@ from seesaw_ros.analysis.settings import AnalysisSettings
 from seesaw_ros.errors import (
     AnalysisError, ExperimentError, ParameterError, SeesawError, TheoryError, WindSpecError,
 )
-from seesaw_ros.model.equations import VARIANTS
+from seesaw_ros.model.options import VARIANTS
 from seesaw_ros.model.parameters import PRESETS, ModelParameters, from_mapping
 from seesaw_ros.textfile import read_text_file
 from seesaw_ros.wind.commands import STATE_KEYS, parse_initial

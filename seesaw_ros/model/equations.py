@@ -27,9 +27,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from seesaw_ros.model.options import VARIANTS
 from seesaw_ros.model.parameters import ModelParameters
 
-VARIANTS = ("full", "reduced", "linear", "no_absorber")
 FULL, REDUCED, LINEAR, NO_ABSORBER = range(4)
 
 # Layout of the packed parameter vector the compiled kernels take.

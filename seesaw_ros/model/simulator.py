@@ -3,56 +3,20 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
-from seesaw_ros.errors import ParameterError, SimulationError
+from seesaw_ros.errors import SimulationError
 from seesaw_ros.model.equations import pack, variant_code
 from seesaw_ros.model.gust import NO_GUST, GustGenerator
 from seesaw_ros.model.integrator import COLUMNS, DIVERGED, integrate
+from seesaw_ros.model.options import SimulatorOptions, parse_state
 from seesaw_ros.model.parameters import ModelParameters
 from seesaw_ros.wind.schedule import WindSchedule
 from seesaw_ros.wind.settle import is_settled
 
-STATE_KEYS = ("psi", "dpsi", "w", "dw")
 _SMOOTH = (np.empty(0), np.empty(0), 0, NO_GUST, 0)
-
-
-@dataclass(frozen=True)
-class SimulatorOptions:
-    """Numerical options of the simulator.
-
-    Attributes:
-        sample_rate: output samples per unit tau (> 0).
-        max_step: largest RK4 step; the step is ``1/(sample_rate*k)`` with the smallest
-            integer ``k`` that keeps it at or below ``max_step``.
-        psi_max: divergence bound: a run whose |psi| exceeds it ends with status
-            ``diverged``. The paper's galloping amplitudes are below 1; 20 is far beyond
-            anything quasi-steady theory describes.
-    """
-
-    sample_rate: float = 8.0
-    max_step: float = 1.0 / 16.0
-    psi_max: float = 20.0
-
-    def __post_init__(self) -> None:
-        for name in ("sample_rate", "max_step", "psi_max"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                msg = f"simulator option {name!r} = {v!r} is out of range (allowed: finite > 0)"
-                raise ParameterError(msg)
-
-    @property
-    def steps_per_sample(self) -> int:
-        """RK4 steps per output sample."""
-        return max(1, math.ceil((1.0 / self.sample_rate) / self.max_step - 1e-9))
-
-    @property
-    def step(self) -> float:
-        """The RK4 step in tau."""
-        return 1.0 / (self.sample_rate * self.steps_per_sample)
 
 
 class Chunk(NamedTuple):
@@ -69,36 +33,6 @@ class Chunk(NamedTuple):
     def column(self, name: str) -> np.ndarray:
         """One named column (see :data:`seesaw_ros.model.integrator.COLUMNS`)."""
         return self.samples[:, COLUMNS.index(name)]
-
-
-def parse_state(text: str | dict[str, Any] | None) -> np.ndarray:
-    """Initial state from ``'psi=0.5,dpsi=0,w=0,dw=0'`` or a mapping; omitted parts are 0."""
-    y = np.zeros(4)
-    if not text:
-        return y
-    items = text.items() if isinstance(text, dict) else (
-        part.split("=", 1) if "=" in part else (part, None)
-        for part in str(text).split(",") if part.strip())
-    seen: set[str] = set()
-    for key, value in items:
-        key = str(key).strip()
-        if key not in STATE_KEYS:
-            msg = f"unknown state component {key!r} (known: {', '.join(STATE_KEYS)})"
-            raise ParameterError(msg)
-        if key in seen:
-            msg = f"state component {key!r} is given twice in {text!r}; give it once"
-            raise ParameterError(msg)
-        seen.add(key)
-        try:
-            v = float(value)  # type: ignore[arg-type]
-        except (TypeError, ValueError):
-            msg = f"state component {key!r} needs a number, got {value!r}"
-            raise ParameterError(msg) from None
-        if not math.isfinite(v):
-            msg = f"state component {key!r} must be finite, got {v!r}"
-            raise ParameterError(msg)
-        y[STATE_KEYS.index(key)] = v
-    return y
 
 
 class Simulator:

@@ -19,7 +19,8 @@ from std_srvs.srv import SetBool, Trigger
 from seesaw_ros import __version__
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.model.gust import unit_series
-from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
+from seesaw_ros.model.options import SimulatorOptions, parse_state
+from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.nodes.common import (
     Inputs, diagnostic, json_message, run_node,
     state_message, topic_qos, wind_message,

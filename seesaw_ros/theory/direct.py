@@ -15,7 +15,8 @@ import numpy as np
 
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters
-from seesaw_ros.model.simulator import Simulator, SimulatorOptions
+from seesaw_ros.model.options import SimulatorOptions
+from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.wind.schedule import WindSchedule
 
 

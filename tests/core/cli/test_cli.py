@@ -96,7 +96,7 @@ def test_theory_takes_ros_style_overrides_like_plain_ones():
 def test_initial_state_components_are_given_once():
     """``--initial psi=1,psi=2`` is refused instead of keeping the last."""
     from seesaw_ros.errors import ParameterError
-    from seesaw_ros.model.simulator import parse_state
+    from seesaw_ros.model.options import parse_state
 
     assert list(parse_state("psi=1,dw=2")) == [1.0, 0.0, 0.0, 2.0]
     with pytest.raises(ParameterError, match="'psi' is given twice"):

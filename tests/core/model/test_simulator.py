@@ -7,7 +7,8 @@ import pytest
 
 from seesaw_ros.errors import ParameterError, SimulationError
 from seesaw_ros.model.parameters import preset
-from seesaw_ros.model.simulator import Simulator, SimulatorOptions, parse_state
+from seesaw_ros.model.options import SimulatorOptions, parse_state
+from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.wind.schedule import Kick, WindSchedule
 
 P = preset("paper").replace(Q=1.022)

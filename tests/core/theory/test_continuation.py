@@ -199,7 +199,8 @@ def test_hopf_points_beyond_the_stability_boundaries(low_damping):
 
 def _separation_rate(p, u, cycle, perturbed, duration, window):
     """Growth rate per tau of the windowed maximum of |w - w_cycle| between two runs."""
-    from seesaw_ros.model.simulator import Simulator, SimulatorOptions
+    from seesaw_ros.model.options import SimulatorOptions
+    from seesaw_ros.model.simulator import Simulator
     from seesaw_ros.wind.schedule import WindSchedule
 
     runs = [Simulator(p, options=SimulatorOptions(sample_rate=4.0),

@@ -9,7 +9,8 @@ import pytest
 
 from seesaw_ros.errors import TheoryError
 from seesaw_ros.model.parameters import ModelParameters, preset
-from seesaw_ros.model.simulator import Simulator, SimulatorOptions
+from seesaw_ros.model.options import SimulatorOptions
+from seesaw_ros.model.simulator import Simulator
 from seesaw_ros.theory.asymptotic import amplitude_no_absorber
 from seesaw_ros.theory.continuation import limit_cycle_branches
 from seesaw_ros.theory.direct import _refined
