@@ -10,7 +10,6 @@ the first onset it read as 110 % off.)
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -29,8 +28,9 @@ def summarize_predictions(payloads: Iterable[dict[str, Any]], onsets: Sequence[f
     within ``CALLED_REL`` of it, or None; ``final`` the last prediction with a number, or
     None. A prediction is ``{after_u, predicted_u, low, high, method, onset, error,
     lead}``: ``onset`` the first of ``onsets`` above ``after_u`` (None above all of them,
-    and ``error``, ``lead`` NaN), ``error`` predicted_u / onset - 1, ``lead`` = 1 -
-    after_u / onset (how far below the onset it was made).
+    and ``error``, ``lead`` None: the summary goes into strict JSON), ``error``
+    predicted_u / onset - 1, ``lead`` = 1 - after_u / onset (how far below the onset it
+    was made).
     """
     ordered = sorted(float(u) for u in onsets)
 
@@ -38,13 +38,13 @@ def summarize_predictions(payloads: Iterable[dict[str, Any]], onsets: Sequence[f
         onset = next((u for u in ordered if u > p["after_u"]), None)
         return {"after_u": p["after_u"], "predicted_u": p["predicted_u"], "low": p["low"],
                 "high": p["high"], "method": p["method"], "onset": onset,
-                "error": p["predicted_u"] / onset - 1.0 if onset else math.nan,
-                "lead": 1.0 - p["after_u"] / onset if onset else math.nan}
+                "error": p["predicted_u"] / onset - 1.0 if onset else None,
+                "lead": 1.0 - p["after_u"] / onset if onset else None}
 
     rows = [row(p) for p in payloads
             if p.get("type") == "prediction" and p.get("predicted_u") is not None]
-    called = [next((r for r in rows if r["onset"] == u and abs(r["error"]) <= CALLED_REL),
-                   None) for u in ordered]
+    called = [next((r for r in rows if r["onset"] == u and r["error"] is not None
+                    and abs(r["error"]) <= CALLED_REL), None) for u in ordered]
     return {"predictions": len(rows), "onsets": ordered, "called": called,
             "final": rows[-1] if rows else None}
 

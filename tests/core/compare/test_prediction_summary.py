@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import math
+import json
 
 import pytest
 
@@ -30,7 +30,9 @@ def test_each_prediction_is_held_against_the_next_onset_above_its_wind() -> None
     assert first["lead"] == pytest.approx(1 - 3.75 / 4.048)
     assert (second["after_u"], second["onset"]) == (8.25, 8.5066)
     final = s["final"]
-    assert final["after_u"] == 9.0 and final["onset"] is None and math.isnan(final["error"])
+    assert (final["after_u"], final["onset"], final["error"], final["lead"]) == \
+        (9.0, None, None, None)
+    json.dumps(s, allow_nan=False)  # compare.json is strict JSON
     text = "\n".join(prediction_lines(s))
     assert "onset 4.0480, first within 2 %: after U = 3.75" in text
     assert "onset 8.5066, first within 2 %: after U = 8.25" in text
