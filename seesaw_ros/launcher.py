@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, cast
 
+from seesaw_ros import distro
 from seesaw_ros.errors import SeesawError
 from seesaw_ros.network import NetworkOptions, apply_network
 from seesaw_ros.topics import recorded_topics
@@ -47,6 +48,10 @@ FASTDDS_PROFILE = Path(__file__).with_name("fastdds_profile.xml")
 #: The same timings with Fast DDS's own transports, for discovery beyond this host.
 FASTDDS_NETWORK_PROFILE = Path(__file__).with_name("fastdds_profile_network.xml")
 _PROFILES_VAR = "FASTDDS_DEFAULT_PROFILES_FILE"
+#: Distributions on Fast DDS 2, which does not load the rig's profile: it reads
+#: FASTRTPS_DEFAULT_PROFILES_FILE, and the profile's Fast DDS 3 tags (heartbeat_period)
+#: fail its parser, which then drops the whole file.
+FAST_DDS_2 = frozenset({"humble", "iron", "jazzy"})
 
 
 def use_fastdds_profile(env: MutableMapping[str, str]) -> None:
@@ -80,6 +85,13 @@ def rig_environment(*, network: bool | NetworkOptions = False, domain_id: int | 
         options = network if isinstance(network, NetworkOptions) else NetworkOptions()
         own = {str(FASTDDS_PROFILE), str(FASTDDS_NETWORK_PROFILE)}
         generated = options.interfaces or options.max_message_size
+        running = distro.running_distro(env) if generated else ""
+        if running in FAST_DDS_2:
+            msg = (f"--interface and --max-message-size need Fast DDS 3 (Kilted): on "
+                   f"{running} Fast DDS 2 does not load the rig's profile, so the rig would "
+                   f"listen on every interface anyway; use --peers and a distinct "
+                   f"ROS_DOMAIN_ID there, or the Kilted wheels")
+            raise LaunchError(msg)
         if generated and env.get(_PROFILES_VAR, str(FASTDDS_PROFILE)) not in own:
             msg = (f"--interface and --max-message-size need the rig's Fast DDS profile, but "
                    f"{_PROFILES_VAR}={env[_PROFILES_VAR]} is set (its transports decide); "

@@ -6,6 +6,7 @@ from seesaw_ros.errors import ParameterError
 from seesaw_ros.launcher import (
     FASTDDS_NETWORK_PROFILE,
     FASTDDS_PROFILE,
+    LaunchError,
     Rig,
     node_command,
     rig_environment,
@@ -51,6 +52,19 @@ def test_localhost_by_default_and_namespaced_clock():
     assert "/clock:=/rig1/clock" in cmd and "use_sim_time:=true" in cmd
     assert "amplitude_on:=0.05" in cmd
     assert "/clock:=" not in " ".join(node_command("simulator"))
+
+
+def test_an_interface_allowlist_is_refused_where_fast_dds_2_would_ignore_it():
+    """Fast DDS 2 (Jazzy) does not load the rig's profile: an allowlist there would be a
+    promise the rig does not keep, so it is refused; plain --network still works."""
+    from seesaw_ros.network import NetworkOptions
+
+    for option in (NetworkOptions(interfaces=("eth0",)), NetworkOptions(max_message_size=1400)):
+        with pytest.raises(LaunchError, match=r"need Fast DDS 3 .* on jazzy"):
+            rig_environment(network=option, base={"ROS_DISTRO": "jazzy"})
+        assert rig_environment(network=option, base={"ROS_DISTRO": "kilted"})
+    assert rig_environment(network=True, base={"ROS_DISTRO": "jazzy"})[
+        "ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"
 
 
 def test_rig_processes_get_the_fastdds_profile_unless_the_user_has_one():
