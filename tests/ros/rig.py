@@ -38,6 +38,10 @@ def running_rig(tmp_path, *, nodes=("simulator", "wind", "analysis"), parameters
     try:
         with RigClient(ns) as client:
             client.blocks = []
+            if "analysis" in nodes:
+                # Volatile: a run of a few ms (a divergence) publishes all its estimates
+                # before a late match (seen on Jazzy under load: the client got none).
+                client.wait_for_publishers(["analysis/estimate"])
             if collect_state:
                 sub = client.inputs.subscribe(Float64MultiArray, "state", client.blocks.append,
                                               state_samples)
