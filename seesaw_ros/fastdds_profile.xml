@@ -2,6 +2,8 @@
 <!--
   Fast DDS profile of every seesaw_ros process (nodes, clients, tests, benchmarks),
   loaded through FASTDDS_DEFAULT_PROFILES_FILE unless the user has set that variable.
+  Fast DDS 3 only: Fast DDS 2 (the Jazzy wheels) reads FASTRTPS_DEFAULT_PROFILES_FILE and
+  rejects this file's tags (heartbeat_period), so a Jazzy rig runs on Fast DDS's defaults.
 
   Participants: announce themselves every 0.5 s (Fast DDS: 3 s), and 20 times at
   0.1 s when they start (Fast DDS: 5). The rig's processes start a second or so apart

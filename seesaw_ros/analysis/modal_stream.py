@@ -122,8 +122,9 @@ def identify_plateau(y: np.ndarray, dt: float, *, u: float, t0: float, t1: float
     rec = y
     explained = state is not None and state.explained and bool(state.fit.modes)
     # In measured gusts a kick's response is forced, however close to rank-deficient its
-    # Hankel matrix (the gust enters as U^2 psi, small with psi): ERA on it picked the wrong
-    # mode on 3 of 20 such plateaus of the gusty sweep. The state fit takes the wind in.
+    # Hankel matrix (the gust enters as U^2 psi, small with psi): ERA on it (10 tau of rows)
+    # picked the wrong mode on 3 of 20 such plateaus of the gusty sweep. The state fit
+    # takes the wind in.
     gust_explained = explained and state is not None and state.gusty
     try:
         if not gust_explained and is_free_decay(y[1:], order=order):
