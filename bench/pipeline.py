@@ -26,6 +26,7 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(random.SystemRandom().randint(102, 20
 from seesaw_ros.launcher import Rig
 from seesaw_ros.model.parameters import preset
 from seesaw_ros.model.simulator import Simulator
+from seesaw_ros.testing.processes import child_pids
 from seesaw_ros.wind.commands import command_schedule, parse_command
 
 PROFILE = {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
@@ -119,21 +120,16 @@ def cpu_seconds(rig: Rig) -> dict[str, float]:
     """CPU seconds (user + system) so far of each rig process and of its children."""
     tick = os.sysconf("SC_CLK_TCK")
 
-    def stat(pid: int) -> list[str]:
+    def cpu(pid: int) -> float:
         with open(f"/proc/{pid}/stat", encoding="ascii") as f:
-            return f.read().rsplit(")", 1)[1].split()
+            st = f.read().rsplit(")", 1)[1].split()
+        return (int(st[11]) + int(st[12])) / tick
 
-    parents = {p.pid: name for name, p in rig.procs.items()}
     out: dict[str, float] = {}
-    for pid in [int(d) for d in os.listdir("/proc") if d.isdigit()]:
-        try:
-            st = stat(pid)
-        except OSError:
-            continue
-        name = parents.get(pid) or (f"{parents[int(st[1])]}/child"
-                                    if int(st[1]) in parents else None)
-        if name:
-            out[name] = (int(st[11]) + int(st[12])) / tick
+    for name, p in rig.procs.items():
+        out[name] = cpu(p.pid)
+        for kid in child_pids(p.pid):
+            out[f"{name}/child"] = cpu(kid)
     return out
 
 

@@ -185,17 +185,23 @@ def _ros_value(value: object) -> str:
     return str(value)
 
 
+def die_with_parent(sig: signal.Signals) -> None:
+    """Have the kernel send this process ``sig`` when its parent dies (Linux
+    ``PR_SET_PDEATHSIG``; nothing where libc has no prctl)."""
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, sig)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
 def _die_with_parent() -> None:  # pragma: no cover - runs in the child
     os.setsid()
     # Stop signals wait (blocked, the mask survives exec) until the node has installed its
     # handlers (nodes.common.run_node unblocks them): a SIGINT during the imports killed a
     # simulator with -2 instead of stopping it cleanly.
     signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
-    try:
-        libc = ctypes.CDLL("libc.so.6", use_errno=True)
-        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-    except OSError:
-        pass
+    die_with_parent(signal.SIGTERM)
 
 
 @dataclass
@@ -338,11 +344,7 @@ class Rig:
 
 def _own_session_dying_with_parent() -> None:  # pragma: no cover - runs in the child
     os.setsid()
-    try:
-        libc = ctypes.CDLL("libc.so.6", use_errno=True)
-        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-    except OSError:
-        pass
+    die_with_parent(signal.SIGTERM)
 
 
 def discovery_server_command() -> tuple[list[str], dict[str, str]]:

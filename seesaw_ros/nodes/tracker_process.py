@@ -29,7 +29,7 @@ import traceback
 from collections.abc import Callable
 from typing import IO, Any
 
-from seesaw_ros.launcher import STOP_SIGNALS
+from seesaw_ros.launcher import STOP_SIGNALS, die_with_parent
 
 #: Longest wait (s) in :meth:`TrackerProcess.close` for the child to answer what is queued.
 CLOSE_SECONDS = 8.0
@@ -198,10 +198,7 @@ def main() -> int:  # pragma: no cover - runs in the child
     for sig in STOP_SIGNALS:
         signal.signal(sig, signal.SIG_IGN)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    die_with_parent(signal.SIGKILL)
     answers = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
     with os.fdopen(0, "rb", closefd=False) as requests:

@@ -1,1 +1,2 @@
-"""Test and benchmark helpers that need no ROS: namespaced hosts (netns) and a netem hub."""
+"""Test and benchmark helpers that need no ROS: namespaced hosts (netns), a netem hub, and
+a process's children (processes)."""

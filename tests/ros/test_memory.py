@@ -23,10 +23,11 @@ from __future__ import annotations
 
 import itertools
 import math
-import os
 import statistics
 
 import pytest
+
+from seesaw_ros.testing.processes import child_pids
 
 from .rig import running_rig
 
@@ -45,15 +46,7 @@ SLACK_KIB, PER_CYCLE_BYTES = 512, 48
 
 def rss_kib(pid: int) -> int:
     """VmRSS of a process and of its children (the analysis's identification) in KiB."""
-    kids = []
-    for d in os.listdir("/proc"):
-        try:
-            with open(f"/proc/{d}/stat", encoding="ascii") as f:
-                if d.isdigit() and int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
-                    kids.append(int(d))
-        except OSError:
-            continue
-    return _own_rss_kib(pid) + sum(_own_rss_kib(k) for k in kids)
+    return _own_rss_kib(pid) + sum(_own_rss_kib(k) for k in child_pids(pid))
 
 
 def _own_rss_kib(pid: int) -> int:

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from seesaw_ros.launcher import rig_environment
+from seesaw_ros.testing.processes import child_pids
 
 from .rig import namespace, run_experiment, running_rig, samples
 
@@ -88,12 +89,6 @@ def test_bad_startup_parameter_exits_nonzero_with_a_reason():
     assert "'beta2' = -1.0 is out of range" in out.stderr
 
 
-def _children(pid: int) -> list[int]:
-    out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(pid)], capture_output=True,
-                         text=True)
-    return [int(x) for x in out.stdout.split()]
-
-
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_up_stops_every_child(sig):
     """``seesaw-rig up`` starts three node processes; SIGINT or SIGTERM leaves none behind
@@ -106,7 +101,7 @@ def test_up_stops_every_child(sig):
     try:
         line = proc.stdout.readline()
         assert "rig up" in line and "LOCALHOST" in line
-        kids = _children(proc.pid)
+        kids = child_pids(proc.pid)
         assert len(kids) == 3
         time.sleep(2.0)
         proc.send_signal(sig)

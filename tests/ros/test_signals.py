@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from seesaw_ros.launcher import rig_environment
+from seesaw_ros.testing.processes import child_pids
 
 from .rig import namespace
 
@@ -37,12 +38,6 @@ def _cli(*args: str, ignore_sigint: bool = False, **kw) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "seesaw_ros.cli", *args],
                             env=rig_environment(), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, preexec_fn=preexec, **kw)
-
-
-def _children(pid: int) -> list[int]:
-    out = subprocess.run(["ps", "-o", "pid=", "--ppid", str(pid)], capture_output=True,
-                         text=True, check=False)
-    return [int(x) for x in out.stdout.split()]
 
 
 def _alive(pid: int) -> bool:
@@ -81,10 +76,10 @@ def _kill_all(proc: subprocess.Popen, pids: list[int]) -> None:
 
 def _wait_children(proc: subprocess.Popen, n: int, timeout: float = 30.0) -> list[int]:
     deadline = time.monotonic() + timeout
-    kids = _children(proc.pid)
+    kids = child_pids(proc.pid)
     while len(kids) < n and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.1)
-        kids = _children(proc.pid)
+        kids = child_pids(proc.pid)
     assert len(kids) == n, (kids, proc.poll())
     return kids
 
@@ -201,7 +196,7 @@ def test_an_interrupted_experiment_says_so_and_writes_what_it_knows(tmp_path, si
     kids: list[int] = []
     try:
         _read_until(proc, "started:")
-        kids = _children(proc.pid)
+        kids = child_pids(proc.pid)
         assert len(kids) == 4, kids
         if sig == signal.SIGINT:
             second = subprocess.run(
