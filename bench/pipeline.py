@@ -5,11 +5,16 @@ Reports wall time, simulated tau per wall second end to end, delivered state sam
 per second, and the ratio against the simulation core alone on the same schedule.
 
 ``--turbulence`` runs the same sweep in 5 % von Karman gusts (T_L = 10 tau, seed 1).
-``--throughput`` runs it three times: in smooth wind with the analysis's identification
-off (the baseline), in those gusts with identification on, and in smooth wind with it on;
-it prints the throughput ratio of the second to the first (the target is >= 0.8) and, for
-reference, to the third. Each run reports the CPU seconds each rig process (and the
-analysis's identification child) spent on the experiment (Linux /proc).
+``--throughput [ROUNDS]`` compares four configurations: smooth wind with the analysis's
+identification off (the baseline), those gusts with it off, the gusts with it on, and
+smooth wind with it on. One rig run first warms the machine up and is not counted (the
+first rig of a process came up to 1.7x slower); then ROUNDS rounds (default 3) run the
+four in turn, so that a slow spell of the shared machine hits all of them. It prints each
+configuration's median and range of the experiment's wall time and of the CPU seconds
+each rig process (and the analysis's identification child) spent on it (Linux /proc),
+and the throughput ratios of the medians: gusts with identification against the
+baseline (the target is >= 0.8), gusts alone against the baseline, and gusts against
+smooth wind both with identification.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ from __future__ import annotations
 import json
 import os
 import random
+import statistics
 import sys
 import time
 
@@ -150,29 +156,59 @@ def _print(out: dict) -> None:
     print(json.dumps(out))
 
 
+#: The --throughput configurations: (title, gusts, identification).
+CONFIGS = (("smooth wind, identification off", False, False),
+           ("5 % gusts, identification off", True, False),
+           ("5 % gusts, identification on", True, True),
+           ("smooth wind, identification on", False, True))
+
+
+def throughput(rounds: int) -> None:
+    """Print the --throughput comparison (see the module docstring)."""
+    pipeline(identification=False)  # warm-up, not counted
+    runs: dict[str, list[dict]] = {title: [] for title, _, _ in CONFIGS}
+    for _ in range(rounds):
+        for title, gusty, ident in CONFIGS:
+            prof = {**PROFILE, "turbulence": TURBULENCE} if gusty else PROFILE
+            runs[title].append(pipeline(prof, identification=ident))
+    median = {}
+    for title, _, _ in CONFIGS:
+        outs = runs[title]
+        walls = [o["experiment_wall_s"] for o in outs]
+        median[title] = statistics.median(walls)
+        print(f"--- {title}: {len(outs)} runs")
+        print(f"{'experiment_wall_s':<26} median {median[title]:.3f}  "
+              f"range {min(walls):.3f} - {max(walls):.3f}")
+        for name in sorted({k for o in outs for k in o["cpu_s"]}):
+            cpu = [o["cpu_s"].get(name, 0.0) for o in outs]
+            print(f"{'cpu_s ' + name:<26} median {statistics.median(cpu):.3f}  "
+                  f"range {min(cpu):.3f} - {max(cpu):.3f}")
+        if outs[0]["predictions"]:
+            lag = [o["identification_lag_s"] for o in outs]
+            print(f"{'identification_lag_s':<26} median {statistics.median(lag):.3f}")
+        print(f"{'samples_received':<26} {[o['samples_received'] for o in outs]} of "
+              f"{outs[0]['samples_expected']}")
+        print(json.dumps({"config": title, "runs": outs}))
+    base, gusts, target, smooth_id = (median[t] for t, _, _ in CONFIGS)
+    print(f"{'throughput_ratio':<26} {base / target:.3f}  (gusts + identification / smooth "
+          "without it; target >= 0.8)")
+    print(f"{'throughput_ratio_gusts':<26} {base / gusts:.3f}  (gusts / smooth, both "
+          "without identification)")
+    print(f"{'throughput_ratio_both_id':<26} {smooth_id / target:.3f}  (gusts / smooth, both "
+          "with identification)")
+
+
 def main() -> None:
-    """Print the figures (``--throughput``: smooth baseline, then gusts + identification)."""
-    if "--throughput" not in sys.argv[1:]:
-        profile = {**PROFILE, "turbulence": TURBULENCE} if "--turbulence" in sys.argv[1:] \
-            else PROFILE
-        out = figures(profile)
-        out["turbulence"] = json.dumps(profile.get("turbulence"))
-        _print(out)
+    """Print the figures (``--throughput``: the four configurations and their ratios)."""
+    args = sys.argv[1:]
+    if "--throughput" in args:
+        i = args.index("--throughput")
+        throughput(int(args[i + 1]) if len(args) > i + 1 else 3)
         return
-    smooth = figures(identification=False)
-    gusty = figures({**PROFILE, "turbulence": TURBULENCE}, identification=True)
-    smooth_id = figures(identification=True)
-    for title, out in (("smooth wind, identification off", smooth),
-                       ("5 % gusts, identification on", gusty),
-                       ("smooth wind, identification on", smooth_id)):
-        print(f"--- {title}")
-        _print(out)
-    ratio = gusty["pipeline_tau_per_s"] / smooth["pipeline_tau_per_s"]
-    print(f"{'throughput_ratio':<26} {ratio:.6g}  (gusts + identification / smooth without "
-          "it; target >= 0.8)")
-    ratio_id = gusty["pipeline_tau_per_s"] / smooth_id["pipeline_tau_per_s"]
-    print(f"{'throughput_ratio_both_id':<26} {ratio_id:.6g}  (gusts / smooth, both with "
-          "identification)")
+    profile = {**PROFILE, "turbulence": TURBULENCE} if "--turbulence" in args else PROFILE
+    out = figures(profile)
+    out["turbulence"] = json.dumps(profile.get("turbulence"))
+    _print(out)
 
 
 if __name__ == "__main__":
