@@ -25,6 +25,23 @@ def _installed() -> Iterable[tuple[str, str]]:
             yield name.lower(), dist.version
 
 
+def _known_wheel() -> str:
+    """The distribution of an installed ``ros-<known distro>-rclpy`` or ``ros-rclpy`` wheel,
+    by name lookups (a millisecond; scanning every installed distribution took 80 ms, and
+    every node start asks, for its Fast DDS profile)."""
+    for name in sorted(set(RCLPY_MAJOR.values())):
+        try:
+            metadata.version(f"ros-{name}-rclpy")
+        except metadata.PackageNotFoundError:
+            continue
+        return name
+    try:
+        major = metadata.version("ros-rclpy").split(".", 1)[0]
+    except metadata.PackageNotFoundError:
+        return ""
+    return RCLPY_MAJOR.get(int(major), "") if major.isdigit() else ""
+
+
 def running_distro(
     environ: Mapping[str, str] = os.environ,
     packages: Iterable[tuple[str, str]] | None = None,
@@ -38,6 +55,10 @@ def running_distro(
     named = environ.get("ROS_DISTRO", "").strip().lower()
     if _NAME.match(named):
         return named
+    if packages is None:
+        known = _known_wheel()
+        if known:
+            return known
     pairs = list(_installed() if packages is None else packages)
     for name, _ in pairs:
         match = _PREFIXED.match(name.lower())

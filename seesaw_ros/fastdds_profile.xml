@@ -2,8 +2,10 @@
 <!--
   Fast DDS profile of every seesaw_ros process (nodes, clients, tests, benchmarks),
   loaded through FASTDDS_DEFAULT_PROFILES_FILE unless the user has set that variable.
-  Fast DDS 3 only: Fast DDS 2 (the Jazzy wheels) reads FASTRTPS_DEFAULT_PROFILES_FILE and
-  rejects this file's tags (heartbeat_period), so a Jazzy rig runs on Fast DDS's defaults.
+  Written for Fast DDS 3. Fast DDS 2 (Humble to Jazzy) reads FASTRTPS_DEFAULT_PROFILES_FILE
+  and drops a file with a Fast DDS 3 name in it (heartbeat_period): there the rig points
+  that variable at a copy with Fast DDS 2's names (heartbeatPeriod), which it writes to the
+  temp directory (seesaw_ros.network.fast_dds_2_dialect).
 
   Participants: announce themselves every 0.5 s (Fast DDS: 3 s), and 20 times at
   0.1 s when they start (Fast DDS: 5). The rig's processes start a second or so apart

@@ -25,7 +25,7 @@ from typing import IO, cast
 
 from seesaw_ros import distro
 from seesaw_ros.errors import SeesawError
-from seesaw_ros.network import NetworkOptions, apply_network
+from seesaw_ros.network import NetworkOptions, apply_network, fast_dds_2_dialect, write_profile
 from seesaw_ros.topics import recorded_topics
 
 #: Node short names and their modules, in start order. Stopping goes in reverse.
@@ -48,23 +48,46 @@ FASTDDS_PROFILE = Path(__file__).with_name("fastdds_profile.xml")
 #: The same timings with Fast DDS's own transports, for discovery beyond this host.
 FASTDDS_NETWORK_PROFILE = Path(__file__).with_name("fastdds_profile_network.xml")
 _PROFILES_VAR = "FASTDDS_DEFAULT_PROFILES_FILE"
-#: Distributions on Fast DDS 2, which does not load the rig's profile: it reads
-#: FASTRTPS_DEFAULT_PROFILES_FILE, and the profile's Fast DDS 3 tags (heartbeat_period)
-#: fail its parser, which then drops the whole file.
+#: Distributions on Fast DDS 2, which reads FASTRTPS_DEFAULT_PROFILES_FILE instead and
+#: spells the writers' times in camel case (heartbeatPeriod): its parser drops a whole
+#: file that has a Fast DDS 3 name in it. Their rig processes get the profile in that
+#: dialect (:func:`seesaw_ros.network.fast_dds_2_dialect`), written to the temp directory.
 FAST_DDS_2 = frozenset({"humble", "iron", "jazzy"})
+_PROFILES_VAR_2 = "FASTRTPS_DEFAULT_PROFILES_FILE"
+
+
+def fast_dds_2(env: Mapping[str, str]) -> bool:
+    """Whether the distribution ``env`` runs (:func:`~seesaw_ros.distro.running_distro`)
+    is on Fast DDS 2."""
+    return distro.running_distro(env) in FAST_DDS_2
+
+
+def _profiles_var(env: Mapping[str, str]) -> tuple[str, bool]:
+    """(the variable Fast DDS reads its profiles file from, whether it is Fast DDS 2)."""
+    old = fast_dds_2(env)
+    return (_PROFILES_VAR_2 if old else _PROFILES_VAR), old
+
+
+def _profile_file(base: Path, old: bool) -> str:
+    """The path of the rig profile ``base`` as Fast DDS 3 (or 2, ``old``) reads it."""
+    if not old:
+        return str(base)
+    return str(write_profile(fast_dds_2_dialect(base.read_text(encoding="utf-8"))))
 
 
 def use_fastdds_profile(env: MutableMapping[str, str]) -> None:
-    """Point ``FASTDDS_DEFAULT_PROFILES_FILE`` at the rig's profile for ``env``'s discovery
-    range: :data:`FASTDDS_PROFILE` for ``LOCALHOST``, else :data:`FASTDDS_NETWORK_PROFILE`.
+    """Point Fast DDS's profiles variable (``FASTDDS_DEFAULT_PROFILES_FILE``; on Fast DDS 2
+    ``FASTRTPS_DEFAULT_PROFILES_FILE``) at the rig's profile for ``env``'s discovery range:
+    :data:`FASTDDS_PROFILE` for ``LOCALHOST``, else :data:`FASTDDS_NETWORK_PROFILE`.
 
     A user's own profile file wins; it then decides timings and transports too.
     """
-    own = {str(FASTDDS_PROFILE), str(FASTDDS_NETWORK_PROFILE)}
-    if env.get(_PROFILES_VAR, str(FASTDDS_PROFILE)) not in own:
-        return
+    var, old = _profiles_var(env)
+    own = {_profile_file(p, old) for p in (FASTDDS_PROFILE, FASTDDS_NETWORK_PROFILE)}
     local = env.get("ROS_AUTOMATIC_DISCOVERY_RANGE") == "LOCALHOST"
-    env[_PROFILES_VAR] = str(FASTDDS_PROFILE if local else FASTDDS_NETWORK_PROFILE)
+    mine = _profile_file(FASTDDS_PROFILE if local else FASTDDS_NETWORK_PROFILE, old)
+    if env.get(var, mine) in own:
+        env[var] = mine
 
 
 class LaunchError(SeesawError):
@@ -83,24 +106,18 @@ def rig_environment(*, network: bool | NetworkOptions = False, domain_id: int | 
     env = dict(os.environ if base is None else base)
     if network:
         options = network if isinstance(network, NetworkOptions) else NetworkOptions()
-        own = {str(FASTDDS_PROFILE), str(FASTDDS_NETWORK_PROFILE)}
+        var, old = _profiles_var(env)
+        own = {_profile_file(p, old) for p in (FASTDDS_PROFILE, FASTDDS_NETWORK_PROFILE)}
         generated = options.interfaces or options.max_message_size
-        running = distro.running_distro(env) if generated else ""
-        if running in FAST_DDS_2:
-            msg = (f"--interface and --max-message-size need Fast DDS 3 (Kilted): on "
-                   f"{running} Fast DDS 2 does not load the rig's profile, so the rig would "
-                   f"listen on every interface anyway; use --peers and a distinct "
-                   f"ROS_DOMAIN_ID there, or the Kilted wheels")
-            raise LaunchError(msg)
-        if generated and env.get(_PROFILES_VAR, str(FASTDDS_PROFILE)) not in own:
+        if generated and env.get(var) not in (None, *own):
             msg = (f"--interface and --max-message-size need the rig's Fast DDS profile, but "
-                   f"{_PROFILES_VAR}={env[_PROFILES_VAR]} is set (its transports decide); "
+                   f"{var}={env[var]} is set (its transports decide); "
                    f"unset it or put an interfaceWhiteList or maxMessageSize in that file")
             raise LaunchError(msg)
         if generated:
-            env.pop(_PROFILES_VAR, None)
+            env.pop(var, None)
         apply_network(env, options, base_profile=FASTDDS_NETWORK_PROFILE,
-                      profiles_var=_PROFILES_VAR)
+                      profiles_var=var, fast_dds_2=old)
     else:
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
         for var in ("ROS_STATIC_PEERS", "ROS_DISCOVERY_SERVER", "ROS_SUPER_CLIENT"):
@@ -362,7 +379,11 @@ def discovery_server_command() -> tuple[list[str], dict[str, str]]:
     env = dict(os.environ)
     env["LD_LIBRARY_PATH"] = os.pathsep.join(
         [*libs, *filter(None, env.get("LD_LIBRARY_PATH", "").split(os.pathsep))])
-    return [str(exe), "42"], env
+    # Fast DDS 3's binary is a wrapper that takes the tool's command index first (42: the
+    # server); Fast DDS 2's is the server itself, which takes its id (0: the first of
+    # ROS_DISCOVERY_SERVER) and exits on any other argument.
+    first = ["-i", "0"] if fast_dds_2(env) else ["42"]
+    return [str(exe), *first], env
 
 
 @dataclass

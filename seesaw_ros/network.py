@@ -197,6 +197,36 @@ def network_profile(base: Path, interfaces: Sequence[str] = (),
     return ET.tostring(tree.getroot(), encoding="unicode", xml_declaration=True) + "\n"
 
 
+#: Fast DDS 3 names of the QoS times that Fast DDS 2 spells in camel case (the rest of the
+#: rig's profiles reads the same in both: the two schemas differ in these and in features
+#: the profiles do not use).
+_FAST_DDS_2_NAMES = {
+    "heartbeat_period": "heartbeatPeriod",
+    "initial_heartbeat_delay": "initialHeartbeatDelay",
+    "nack_response_delay": "nackResponseDelay",
+    "nack_supression_duration": "nackSupressionDuration",
+    "initial_acknack_delay": "initialAcknackDelay",
+    "heartbeat_response_delay": "heartbeatResponseDelay",
+    "expects_inline_qos": "expectsInlineQos",
+}
+
+
+def fast_dds_2_dialect(text: str) -> str:
+    """A Fast DDS 3 profile (XML ``text``) as Fast DDS 2 (Humble to Jazzy) parses it.
+
+    Fast DDS 2's parser rejects the Fast DDS 3 names of the writer and reader times
+    (``heartbeat_period``) and then drops the whole file; the same elements in its camel
+    case (``heartbeatPeriod``) load.
+    """
+    ET.register_namespace("", _NS)
+    root = ET.fromstring(text)
+    for el in root.iter():
+        local = el.tag.rsplit("}", 1)[-1]
+        if local in _FAST_DDS_2_NAMES:
+            el.tag = el.tag[:len(el.tag) - len(local)] + _FAST_DDS_2_NAMES[local]
+    return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
+
+
 def write_profile(text: str, *, directory: str | Path | None = None) -> Path:
     """Write a generated profile once, named by its content hash; returns its path."""
     where = Path(directory or tempfile.gettempdir())
@@ -210,14 +240,14 @@ def write_profile(text: str, *, directory: str | Path | None = None) -> Path:
 
 
 def apply_network(env: MutableMapping[str, str], options: NetworkOptions, *,
-                  base_profile: Path, profiles_var: str) -> None:
+                  base_profile: Path, profiles_var: str, fast_dds_2: bool = False) -> None:
     """Set ``env`` for a networked rig process as ``options`` ask.
 
     Discovery range SUBNET unless the user set another non-LOCALHOST one;
     ``ROS_STATIC_PEERS`` for peers (semicolon list); ``ROS_DISCOVERY_SERVER`` and
     ``ROS_SUPER_CLIENT`` (so the graph lists every node) for a Discovery Server; a
     generated profile (the network profile with an interface allowlist, a datagram size)
-    for interfaces or a maximum message size.
+    for interfaces or a maximum message size, in Fast DDS 2's dialect with ``fast_dds_2``.
     """
     if env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST") == "LOCALHOST":
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
@@ -229,4 +259,5 @@ def apply_network(env: MutableMapping[str, str], options: NetworkOptions, *,
         env["ROS_SUPER_CLIENT"] = "TRUE"
     if options.interfaces or options.max_message_size:
         text = network_profile(base_profile, options.interfaces, options.max_message_size)
-        env[profiles_var] = str(write_profile(text))
+        env[profiles_var] = str(write_profile(fast_dds_2_dialect(text) if fast_dds_2
+                                              else text))

@@ -328,7 +328,8 @@ class Coordinator:
                            f"{len(self._queue)} to run")
         env = rig_environment(network=self.network)
         saved = {k: os.environ.get(k) for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE",
-                                                 "FASTDDS_DEFAULT_PROFILES_FILE")}
+                                                 "FASTDDS_DEFAULT_PROFILES_FILE",
+                                                 "FASTRTPS_DEFAULT_PROFILES_FILE")}
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = env["ROS_AUTOMATIC_DISCOVERY_RANGE"]
         use_fastdds_profile(os.environ)
         ctx = get_context("spawn")

@@ -24,5 +24,9 @@ def test_wheel_name_then_version() -> None:
 
 
 def test_the_installed_rclpy_wheel_names_one() -> None:
-    """The venv's ROS 2 wheels (the ros or jazzy extra) say which distribution they are."""
+    """The venv's ROS 2 wheels (the ros or jazzy extra) say which distribution they are;
+    the name lookups find the one that scanning every installed distribution finds."""
+    from seesaw_ros.distro import _installed
+
     assert running_distro({}) != ""
+    assert running_distro({}) == running_distro({}, list(_installed()))

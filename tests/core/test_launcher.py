@@ -54,17 +54,47 @@ def test_localhost_by_default_and_namespaced_clock():
     assert "/clock:=" not in " ".join(node_command("simulator"))
 
 
-def test_an_interface_allowlist_is_refused_where_fast_dds_2_would_ignore_it():
-    """Fast DDS 2 (Jazzy) does not load the rig's profile: an allowlist there would be a
-    promise the rig does not keep, so it is refused; plain --network still works."""
-    from seesaw_ros.network import NetworkOptions
+def test_fast_dds_2_gets_the_profile_in_its_own_variable_and_dialect():
+    """Fast DDS 2 (Humble to Jazzy) reads FASTRTPS_DEFAULT_PROFILES_FILE and drops a file
+    with Fast DDS 3 names in it (heartbeat_period): the rig writes it the same profile with
+    the camel-case names, for localhost, the network, and an allowlist alike."""
+    import xml.etree.ElementTree as ET
 
-    for option in (NetworkOptions(interfaces=("eth0",)), NetworkOptions(max_message_size=1400)):
-        with pytest.raises(LaunchError, match=r"need Fast DDS 3 .* on jazzy"):
-            rig_environment(network=option, base={"ROS_DISTRO": "jazzy"})
-        assert rig_environment(network=option, base={"ROS_DISTRO": "kilted"})
-    assert rig_environment(network=True, base={"ROS_DISTRO": "jazzy"})[
-        "ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"
+    from seesaw_ros.network import NetworkOptions, network_profile
+
+    def tags(path: str) -> list[str]:
+        return [el.tag.rsplit("}", 1)[-1] for el in ET.parse(path).getroot().iter()]
+
+    def renamed(base: str) -> list[str]:
+        return [{"heartbeat_period": "heartbeatPeriod"}.get(t, t) for t in tags(base)]
+
+    local = rig_environment(base={"ROS_DISTRO": "jazzy"})
+    assert "FASTDDS_DEFAULT_PROFILES_FILE" not in local
+    assert tags(local["FASTRTPS_DEFAULT_PROFILES_FILE"]) == renamed(str(FASTDDS_PROFILE))
+    net = rig_environment(network=True, base=local)
+    assert tags(net["FASTRTPS_DEFAULT_PROFILES_FILE"]) == renamed(str(FASTDDS_NETWORK_PROFILE))
+    # Back to localhost from the network profile: it is the rig's own, so it is replaced.
+    assert rig_environment(base=net)["FASTRTPS_DEFAULT_PROFILES_FILE"] == \
+        local["FASTRTPS_DEFAULT_PROFILES_FILE"]
+    allow = rig_environment(network=NetworkOptions(interfaces=("eth0",),
+                                                   max_message_size=1400),
+                            base={"ROS_DISTRO": "jazzy"})
+    path = allow["FASTRTPS_DEFAULT_PROFILES_FILE"]
+    kilted = ET.fromstring(network_profile(FASTDDS_NETWORK_PROFILE, ("eth0",), 1400).split(
+        "\n", 1)[1])
+    assert tags(path) == [{"heartbeat_period": "heartbeatPeriod"}.get(el.tag.rsplit("}")[-1],
+                                                                      el.tag.rsplit("}")[-1])
+                          for el in kilted.iter()]
+    assert "heartbeat_period" not in open(path, encoding="utf-8").read()
+    # A user's own file in Fast DDS 2's variable wins, as in Fast DDS 3's.
+    own = rig_environment(base={"ROS_DISTRO": "jazzy",
+                                "FASTRTPS_DEFAULT_PROFILES_FILE": "/etc/mine.xml"})
+    assert own["FASTRTPS_DEFAULT_PROFILES_FILE"] == "/etc/mine.xml"
+    with pytest.raises(LaunchError, match=r"FASTRTPS_DEFAULT_PROFILES_FILE=/etc/mine\.xml"):
+        rig_environment(network=NetworkOptions(interfaces=("eth0",)), base=own)
+    # Fast DDS 3 (Kilted) keeps the shipped file itself.
+    assert rig_environment(base={"ROS_DISTRO": "kilted"})[
+        "FASTDDS_DEFAULT_PROFILES_FILE"] == str(FASTDDS_PROFILE)
 
 
 def test_rig_processes_get_the_fastdds_profile_unless_the_user_has_one():

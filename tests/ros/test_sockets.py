@@ -87,4 +87,5 @@ def test_default_rig_binds_loopback_only_and_maps_shared_memory(tmp_path):
             assert all(s.proto == "udp" and s.port >= low for s in others), (name, sockets)
             assert len(others) <= 1 + _external_addresses(), (name, sockets)
             maps = Path(f"/proc/{pid}/maps").read_text()
-            assert "/dev/shm/fastdds_" in maps, name
+            # Fast DDS 3 names its segments fastdds_*, Fast DDS 2 (Jazzy) fastrtps_*.
+            assert "/dev/shm/fastdds_" in maps or "/dev/shm/fastrtps_" in maps, name
