@@ -22,7 +22,7 @@ from seesaw_ros.errors import SeesawError
 from seesaw_ros.nodes.parameters import declare_node_parameters
 from seesaw_ros.nodes.tracker_process import TrackerProcess
 from seesaw_ros.nodes.common import (
-    Inputs, diagnostic, estimate_message, json_message, run_node,
+    Inputs, diagnostic, estimate_message, json_message, log_info, run_node,
     state_samples, topic_qos, use_sim_time, wind_samples,
 )
 
@@ -129,11 +129,11 @@ class AnalysisNode(Node):
                 self.pub_events.publish(json_message(record_payload(rec)))
                 self.sent["analysis/events"] += 1
                 if isinstance(rec, OnsetEvent):
-                    self.get_logger().info(f"{rec.previous.value} -> {rec.kind.value} at "
-                                           f"U = {rec.u:g}, tau = {rec.t:g}")
+                    log_info(self, f"{rec.previous.value} -> {rec.kind.value} at "
+                                   f"U = {rec.u:g}, tau = {rec.t:g}")
                 else:
-                    self.get_logger().info(f"{rec.kind} boundary U = {rec.u:.4f} "
-                                           f"({rec.method}, {rec.direction} leg)")
+                    log_info(self, f"{rec.kind} boundary U = {rec.u:.4f} "
+                                   f"({rec.method}, {rec.direction} leg)")
 
     def _on_wind(self, w) -> None:
         if self.identify is not None:
@@ -155,8 +155,8 @@ class AnalysisNode(Node):
             self.sent["analysis/prediction"] += 1
             if payload["type"] == "prediction":
                 self._prediction = payload
-                self.get_logger().info(
-                    f"prediction after U = {payload['after_u']:g}: {payload['status']}"
+                log_info(
+                    self, f"prediction after U = {payload['after_u']:g}: {payload['status']}"
                     + (f", critical U = {payload['predicted_u']:.4f} ({payload['method']})"
                        if payload["predicted_u"] is not None else ""))
 

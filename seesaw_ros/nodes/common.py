@@ -26,6 +26,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue  # n
 from rclpy.clock import Clock as RclpyClock  # noqa: E402
 from rclpy.clock import ClockType  # noqa: E402
 from rclpy.exceptions import ParameterException  # noqa: E402
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy  # noqa: E402
+from rclpy.impl.logging_severity import LoggingSeverity  # noqa: E402
 from rclpy.executors import (  # noqa: E402
     Executor, ExternalShutdownException, SingleThreadedExecutor,
 )
@@ -51,6 +53,29 @@ from seesaw_ros.topics import (  # noqa: E402
     topic,
 )
 from seesaw_ros.validate import clock_seconds, json_object, state_rows  # noqa: E402
+
+
+def log_info(node: Node, text: str) -> None:
+    """``node.get_logger().info(text)`` without rclpy's caller lookup, for lines a node
+    writes per plateau or event.
+
+    rclpy finds the calling function, file and line of every log call through ``inspect``
+    (source lines, ``sys.modules``, a ``realpath`` per frame). On the analysis node, where
+    its identification's reader thread logs a prediction per plateau while the state
+    callback runs, the pipeline benchmark's 57 prediction lines cost 0.2 CPU s of the node
+    (0.77 against 0.57 s without them). The same rcutils call, the caller named from its
+    frame (a Python-level fallback if this rclpy lacks it).
+    """
+    logger = node.get_logger()
+    if not logger.is_enabled_for(LoggingSeverity.INFO):
+        return
+    call = getattr(_rclpy, "rclpy_logging_rcutils_log", None)
+    if call is None:
+        logger.info(text)
+        return
+    code = sys._getframe(1)
+    call(LoggingSeverity.INFO, logger.name, text, code.f_code.co_name,
+         code.f_code.co_filename, code.f_lineno)
 
 
 def qos(spec: QosSpec) -> QoSProfile:

@@ -41,3 +41,11 @@ def test_live_envelope_makes_the_pure_core_decisions(tmp_path):
     # it within 5 % of the onset.
     assert live_preds[-1]["method"] == "state_matrix"
     assert core.highest_u >= 0.95 * 4.048
+    # Each prediction is a line of the analysis node's log (written through rcutils without
+    # rclpy's caller lookup, nodes.common.log_info), with its wind and number.
+    lines = [ln for ln in (tmp_path / "logs" / "analysis.log").read_text().splitlines()
+             if "prediction after U = " in ln]
+    assert len(lines) == len(live_preds)
+    assert lines[-1].startswith("[INFO]")
+    assert lines[-1].endswith(f"after U = {live_preds[-1]['after_u']:g}: ok, critical U = "
+                              f"{live_preds[-1]['predicted_u']:.4f} (state_matrix)")
