@@ -8,7 +8,7 @@ per second, and the ratio against the simulation core alone on the same schedule
 ``--throughput [ROUNDS]`` compares four configurations: smooth wind with the analysis's
 identification off (the baseline), those gusts with it off, the gusts with it on, and
 smooth wind with it on. One rig run first warms the machine up and is not counted (the
-first rig of a process came up to 1.7x slower); then ROUNDS rounds (default 3) run the
+first rig run of a process took up to 1.7x longer); then ROUNDS rounds (default 3) run the
 four in turn, so that a slow spell of the shared machine hits all of them. It prints each
 configuration's median and range of the experiment's wall time and of the CPU seconds
 each rig process (and the analysis's identification child) spent on it (Linux /proc),
@@ -202,8 +202,10 @@ def main() -> None:
     """Print the figures (``--throughput``: the four configurations and their ratios)."""
     args = sys.argv[1:]
     if "--throughput" in args:
-        i = args.index("--throughput")
-        throughput(int(args[i + 1]) if len(args) > i + 1 else 3)
+        rest = args[args.index("--throughput") + 1:]
+        if rest and not (rest[0].isdigit() and int(rest[0]) > 0):
+            sys.exit(f"--throughput takes a number of rounds >= 1, got {rest[0]!r}")
+        throughput(int(rest[0]) if rest else 3)
         return
     profile = {**PROFILE, "turbulence": TURBULENCE} if "--turbulence" in args else PROFILE
     out = figures(profile)

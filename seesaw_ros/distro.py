@@ -27,8 +27,8 @@ def _installed() -> Iterable[tuple[str, str]]:
 
 def _known_wheel() -> str:
     """The distribution of an installed ``ros-<known distro>-rclpy`` or ``ros-rclpy`` wheel,
-    by name lookups (a millisecond; scanning every installed distribution took 80 ms, and
-    every node start asks, for its Fast DDS profile)."""
+    by name lookups (under a millisecond; scanning every installed distribution took 22 ms,
+    80 ms in a fresh process, and every node start asks, for its Fast DDS profile)."""
     for name in sorted(set(RCLPY_MAJOR.values())):
         try:
             metadata.version(f"ros-{name}-rclpy")

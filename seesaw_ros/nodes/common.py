@@ -73,9 +73,9 @@ def log_info(node: Node, text: str) -> None:
     if call is None:
         logger.info(text)
         return
-    code = sys._getframe(1)
-    call(LoggingSeverity.INFO, logger.name, text, code.f_code.co_name,
-         code.f_code.co_filename, code.f_lineno)
+    caller = sys._getframe(1)
+    call(LoggingSeverity.INFO, logger.name, text, caller.f_code.co_name,
+         caller.f_code.co_filename, caller.f_lineno)
 
 
 def qos(spec: QosSpec) -> QoSProfile:
