@@ -20,10 +20,10 @@ from seesaw_ros.analysis.settings import AnalysisSettings
 from seesaw_ros.errors import (
     AnalysisError, ExperimentError, ParameterError, SeesawError, TheoryError, WindSpecError,
 )
-from seesaw_ros.model.options import VARIANTS
+from seesaw_ros.model.options import STATE_KEYS, VARIANTS
 from seesaw_ros.model.parameters import PRESETS, ModelParameters, from_mapping
 from seesaw_ros.textfile import read_text_file
-from seesaw_ros.wind.commands import STATE_KEYS, parse_initial
+from seesaw_ros.wind.commands import parse_initial
 from seesaw_ros.wind.profiles import Profile, profile_from_dict
 
 #: Directory of the shipped experiment files.

@@ -17,6 +17,7 @@ from seesaw_ros.errors import ParameterError
 
 #: The model variants, by their codes in the compiled kernels (0, 1, 2, 3).
 VARIANTS = ("full", "reduced", "linear", "no_absorber")
+#: Components of a state, in the simulator's order (initial states, commands, the CLI).
 STATE_KEYS = ("psi", "dpsi", "w", "dw")
 
 

@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from seesaw_ros.errors import WindSpecError
+from seesaw_ros.model.options import STATE_KEYS
 from seesaw_ros.wind.assemble import assemble
 from seesaw_ros.wind.fields import (
     INTERVAL_OR_ZERO_SCHEMA,
@@ -40,8 +41,6 @@ MAX_NAME_CHARS = 128
 #: Longest command id (echoed in every answer and progress event of the command).
 MAX_ID_CHARS = 128
 ACTIONS = ("start", "stop")
-#: Components of an initial state, in the simulator's order.
-STATE_KEYS = ("psi", "dpsi", "w", "dw")
 #: Largest |component| of an initial state: psi, psi' as for a kick (the cubic C_N model is
 #: far out of range beyond 1 rad); w, w' as the divergence bound psi_max (absorber cycles
 #: reach |w| ~ 17 |psi| near resonance).
