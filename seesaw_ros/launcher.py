@@ -68,11 +68,13 @@ def _profiles_var(env: Mapping[str, str]) -> tuple[str, bool]:
     return (_PROFILES_VAR_2 if old else _PROFILES_VAR), old
 
 
-def _profile_file(base: Path, old: bool) -> str:
-    """The path of the rig profile ``base`` as Fast DDS 3 (or 2, ``old``) reads it."""
+def _rig_profiles(old: bool) -> dict[Path, str]:
+    """The paths of the rig's two profiles as Fast DDS 3 (or 2, ``old``: a copy in its
+    names, written now) reads them, by the shipped file."""
     if not old:
-        return str(base)
-    return str(write_profile(fast_dds_2_dialect(base.read_text(encoding="utf-8"))))
+        return {p: str(p) for p in (FASTDDS_PROFILE, FASTDDS_NETWORK_PROFILE)}
+    return {p: str(write_profile(fast_dds_2_dialect(p.read_text(encoding="utf-8"))))
+            for p in (FASTDDS_PROFILE, FASTDDS_NETWORK_PROFILE)}
 
 
 def use_fastdds_profile(env: MutableMapping[str, str]) -> None:
@@ -83,10 +85,10 @@ def use_fastdds_profile(env: MutableMapping[str, str]) -> None:
     A user's own profile file wins; it then decides timings and transports too.
     """
     var, old = _profiles_var(env)
-    own = {_profile_file(p, old) for p in (FASTDDS_PROFILE, FASTDDS_NETWORK_PROFILE)}
+    files = _rig_profiles(old)
     local = env.get("ROS_AUTOMATIC_DISCOVERY_RANGE") == "LOCALHOST"
-    mine = _profile_file(FASTDDS_PROFILE if local else FASTDDS_NETWORK_PROFILE, old)
-    if env.get(var, mine) in own:
+    mine = files[FASTDDS_PROFILE if local else FASTDDS_NETWORK_PROFILE]
+    if env.get(var, mine) in files.values():
         env[var] = mine
 
 
@@ -107,9 +109,8 @@ def rig_environment(*, network: bool | NetworkOptions = False, domain_id: int | 
     if network:
         options = network if isinstance(network, NetworkOptions) else NetworkOptions()
         var, old = _profiles_var(env)
-        own = {_profile_file(p, old) for p in (FASTDDS_PROFILE, FASTDDS_NETWORK_PROFILE)}
         generated = options.interfaces or options.max_message_size
-        if generated and env.get(var) not in (None, *own):
+        if generated and env.get(var) not in (None, *_rig_profiles(old).values()):
             msg = (f"--interface and --max-message-size need the rig's Fast DDS profile, but "
                    f"{var}={env[var]} is set (its transports decide); "
                    f"unset it or put an interfaceWhiteList or maxMessageSize in that file")
