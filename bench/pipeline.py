@@ -32,7 +32,7 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(random.SystemRandom().randint(102, 20
 from seesaw_ros.launcher import Rig
 from seesaw_ros.model.parameters import preset
 from seesaw_ros.model.simulator import Simulator
-from seesaw_ros.testing.processes import child_pids
+from seesaw_ros.testing.processes import child_pids, stat_fields
 from seesaw_ros.wind.commands import command_schedule, parse_command
 
 PROFILE = {"type": "sweep", "u_lo": 3.0, "u_hi": 10.0, "step": 0.25, "dwell": 2000,
@@ -127,8 +127,7 @@ def cpu_seconds(rig: Rig) -> dict[str, float]:
     tick = os.sysconf("SC_CLK_TCK")
 
     def cpu(pid: int) -> float:
-        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
-            st = f.read().rsplit(")", 1)[1].split()
+        st = stat_fields(pid)
         return (int(st[11]) + int(st[12])) / tick
 
     out: dict[str, float] = {}

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from seesaw_ros.launcher import rig_environment
-from seesaw_ros.testing.processes import child_pids
+from seesaw_ros.testing.processes import alive, child_pids
 
 from .rig import namespace, run_experiment, running_rig, samples
 
@@ -108,8 +108,7 @@ def test_up_stops_every_child(sig):
         assert proc.wait(timeout=30) == 0
         assert "rig down" in proc.stdout.read()
         for pid in kids:
-            assert (not os.path.exists(f"/proc/{pid}")
-                    or open(f"/proc/{pid}/stat").read().split()[2] == "Z")
+            assert not alive(pid)  # gone, or a zombie
     finally:
         for pid in kids:
             with contextlib.suppress(ProcessLookupError):

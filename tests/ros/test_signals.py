@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from seesaw_ros.launcher import rig_environment
-from seesaw_ros.testing.processes import child_pids
+from seesaw_ros.testing.processes import alive, child_pids
 
 from .rig import namespace
 
@@ -40,20 +40,12 @@ def _cli(*args: str, ignore_sigint: bool = False, **kw) -> subprocess.Popen:
                             stderr=subprocess.PIPE, text=True, preexec_fn=preexec, **kw)
 
 
-def _alive(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
-            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
-
-
 def _wait_gone(pids: list[int], timeout: float = 30.0) -> list[int]:
     """PIDs still alive after `timeout` seconds."""
     deadline = time.monotonic() + timeout
-    while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+    while any(alive(p) for p in pids) and time.monotonic() < deadline:
         time.sleep(0.1)
-    return [p for p in pids if _alive(p)]
+    return [p for p in pids if alive(p)]
 
 
 def _wait_for(path: Path, timeout: float = 30.0) -> bool:
@@ -67,7 +59,7 @@ def _wait_for(path: Path, timeout: float = 30.0) -> bool:
 def _kill_all(proc: subprocess.Popen, pids: list[int]) -> None:
     """The `finally` of every test: SIGKILL what is left, then reap."""
     for pid in pids:
-        if _alive(pid):
+        if alive(pid):
             os.kill(pid, signal.SIGKILL)
     if proc.poll() is None:
         proc.kill()
