@@ -22,12 +22,11 @@ from typing import Any, NamedTuple
 from seesaw_ros import live
 from seesaw_ros.analysis.settings import AnalysisSettings
 from seesaw_ros.errors import ParameterError, close_matches
-from seesaw_ros.model.options import VARIANTS
+from seesaw_ros.model.options import VARIANTS, SimulatorOptions, parse_state
 from seesaw_ros.model.parameters import (
     ALIASES, BOUNDS, KEYS, PRESETS, SCALAR_KEYS, Bound, ModelParameters, alias_text,
     canonical_name, load_parameters,
 )
-from seesaw_ros.model.options import SimulatorOptions, parse_state
 
 #: The parameter types, by their rclpy names.
 TYPES = ("bool", "integer", "double", "string", "double_array", "string_array")
